@@ -35,6 +35,12 @@ pub fn psi<S: Scalar>(a: S) -> S {
 
 /// Velocity cost `phi(vbar) = 0.1 + 0.9 v⁺ + 0.2 v⁻ + 9 v⁺ v⁺` (Figure S2; dimensionless),
 /// `v⁺ = pos_δ(vbar)`, `v⁻ = neg_δ(vbar)`, `δ = smoothing.velocity_width`.
+///
+/// The exact function has its minimum 0.1 at `vbar = 0`, grows with shortening and
+/// lengthening speed, and is larger for shortening than for lengthening at the same speed.
+/// Smoothed, `phi(0) = 0.1 + 0.55 δ + 2.25 δ²` and the minimum moves to
+/// `vbar ≈ -0.83 δ` (value `0.1 + 0.42 δ`); an isometric muscle's velocity cost is thus at
+/// most `0.55%` high with the default `δ = 1e-3`.
 #[inline]
 pub fn phi<S: Scalar>(vbar: S, smoothing: &Smoothing) -> S {
     let vp = smooth::pos(vbar, smoothing.velocity_width);
@@ -242,14 +248,8 @@ mod tests {
             );
         }
         let mut short = [0.0; 1];
-        let err = human_cost_rates(
-            CostModel::Work,
-            &params,
-            &states,
-            &EXACT,
-            &mut short,
-        )
-        .unwrap_err();
+        let err =
+            human_cost_rates(CostModel::Work, &params, &states, &EXACT, &mut short).unwrap_err();
         assert_eq!(
             err,
             LengthMismatch {

@@ -47,9 +47,11 @@
 //! second derivative at most `1 / (2δ)` (`1 / δ` for `abs_δ`) and satisfy
 //! `pos_δ - neg_δ = x` exactly. The widths live in [`Smoothing`]: `δ_v = 1e-3` on the
 //! normalised fibre velocity `vbar` (muscle terms) and `δ_P = 1e-4` on the prosthesis
-//! power `tau omega`. On a gait-like test trajectory the integrated cost changes by at
-//! most 0.1% for every model (test `smoothing_effect`). [`Smoothing::EXACT`] gives the
-//! non-smooth values for reports.
+//! power `tau omega`. On a gait-like test trajectory (Table S3 muscles, one stride) the
+//! integrated cost changes by 0.002% (Alexander-Minetti), 0 (force-squared, which has no
+//! kink), 0.004% (work-based muscles) and 0.03% (prosthesis work); the torque costs have no
+//! kink (test `smoothing_effect`). [`Smoothing::EXACT`] gives the non-smooth values for
+//! reports.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
@@ -62,8 +64,8 @@ pub mod smooth;
 pub use human::{human_cost_rate, human_cost_rates, LengthMismatch};
 pub use model::{CostModel, ParseCostModelError};
 pub use muscle::{
-    activation, ActivationConstraints, MuscleParams, MuscleParamsError, MuscleState, Tendon,
-    DEFAULT_VBAR_MAX,
+    activation, fibre_velocity, ActivationConstraints, MuscleParams, MuscleParamsError,
+    MuscleState, Tendon, DEFAULT_VBAR_MAX,
 };
 pub use prosthesis::{
     ProsthesisCost, ProsthesisCostParams, ProsthesisCostParamsError, DEFAULT_EPSILON,

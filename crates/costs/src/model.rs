@@ -2,7 +2,7 @@
 
 use crate::human;
 use crate::muscle::{MuscleParams, MuscleState};
-use crate::prosthesis::ProsthesisCost;
+use crate::prosthesis::{ProsthesisCost, ProsthesisCostParams};
 use crate::smooth::Smoothing;
 use gaitopt_ad::Scalar;
 use serde::{Deserialize, Serialize};
@@ -57,6 +57,20 @@ impl CostModel {
         smoothing: &Smoothing,
     ) -> S {
         human::human_cost_rate(self, params, state, smoothing)
+    }
+
+    /// Prosthesis cost rate of the paired model, see [`ProsthesisCost::rate`].
+    #[inline]
+    pub fn prosthesis_rate<S: Scalar>(
+        self,
+        params: &ProsthesisCostParams,
+        tau: S,
+        taudot: S,
+        omega: S,
+        smoothing: &Smoothing,
+    ) -> S {
+        self.prosthesis()
+            .rate(params, tau, taudot, omega, smoothing)
     }
 }
 

@@ -181,6 +181,16 @@ impl<S: Scalar> MuscleState<S> {
         }
     }
 
+    /// State from force and an already computed fibre shortening velocity.
+    #[inline]
+    pub fn from_fibre_velocity(params: &MuscleParams, force: S, v_fibre: S) -> Self {
+        Self {
+            force,
+            v_fibre,
+            vbar: normalised_velocity(params, v_fibre),
+        }
+    }
+
     /// Activation, see [`activation`].
     #[inline]
     pub fn activation(&self, params: &MuscleParams, smoothing: &Smoothing) -> S {
@@ -224,7 +234,10 @@ mod tests {
     #[test]
     fn fibre_velocity_elastic_and_rigid() {
         // Rising force (Fdot = 10) stretches the tendon: the fibre shortens faster.
-        close(fibre_velocity(&P, Tendon::Elastic, 0.05, 10.0), 0.05 + 10.0 / 500.0);
+        close(
+            fibre_velocity(&P, Tendon::Elastic, 0.05, 10.0),
+            0.05 + 10.0 / 500.0,
+        );
         close(fibre_velocity(&P, Tendon::Rigid, 0.05, 10.0), 0.05);
         // Falling force while the unit lengthens: the fibre lengthens faster.
         close(fibre_velocity(&P, Tendon::Elastic, -0.05, -10.0), -0.07);

@@ -173,9 +173,18 @@ mod tests {
             Smoothing::default().power_width,
         );
         let s = Smoothing::EXACT;
-        close(ProsthesisCost::TorqueAndRateSquared.rate(&P, 0.1, 0.5, 9.0, &s), 5.0);
-        close(ProsthesisCost::TorqueSquared.rate(&P, 0.1, 0.5, 9.0, &s), 4.0);
-        close(ProsthesisCost::AbsoluteWork.rate(&P, 0.1, 0.5, 2.0, &s), 0.2);
+        close(
+            ProsthesisCost::TorqueAndRateSquared.rate(&P, 0.1, 0.5, 9.0, &s),
+            5.0,
+        );
+        close(
+            ProsthesisCost::TorqueSquared.rate(&P, 0.1, 0.5, 9.0, &s),
+            4.0,
+        );
+        close(
+            ProsthesisCost::AbsoluteWork.rate(&P, 0.1, 0.5, 2.0, &s),
+            0.2,
+        );
     }
 
     #[test]

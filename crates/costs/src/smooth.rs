@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 /// thing for every muscle: the muscle terms smooth the normalised fibre velocity
 /// `vbar = v_fibre / v_max`, the prosthesis work term smooths the non-dimensional power
 /// `tau * omega`. The defaults change the integrated cost of a gait-like trajectory by
-/// less than 0.1% for every model (see the crate's `smoothing_effect` test).
+/// less than 0.03% for every model (see the crate's `smoothing_effect` test).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Smoothing {
@@ -36,7 +36,10 @@ pub struct Smoothing {
     pub velocity_width: f64,
     /// Width `δ_P` of the absolute value of the prosthesis power `tau * omega`
     /// (non-dimensional power, unit `M g^1.5 l^0.5`, about 2.2 kW for a 74 kg, 0.95 m
-    /// person); used by the prosthesis work cost. `0` is exact. Default `1e-4`.
+    /// person); used by the prosthesis work cost. `0` is exact. Default `1e-4` (0.2 W).
+    /// Its error is at most `δ_P` per unit time where the power is near zero, so it should
+    /// stay about 100 times below the stride-mean absolute prosthesis power (0.046 in the
+    /// test trajectory); lower it for gaits with very small prosthesis power.
     pub power_width: f64,
     /// Smallest value of the force-velocity factor `1 - vbar` in the activation
     /// `a = F / (F_iso (1 - vbar))` (dimensionless). It only acts at infeasible points
@@ -182,6 +185,30 @@ mod tests {
         let x = -1e4;
         let expected = d * d / (4.0 * 1e4);
         assert!((pos(x, d) - expected).abs() < 1e-6 * expected);
+    }
+
+    /// The curvature is bounded by `1 / (2δ)` (`1 / δ` for `abs`), reached at `x = 0`:
+    /// checked with finite differences of the exact first derivative.
+    #[test]
+    fn second_derivative_is_bounded() {
+        use gaitopt_ad::Dual;
+        let d = 1e-3;
+        let slope = |f: fn(Dual<1>, f64) -> Dual<1>, x: f64| f(Dual::variable(x, 0), d).eps[0];
+        let h = 1e-7;
+        let mut max = [0.0f64; 2];
+        for i in -2000..=2000 {
+            let x = f64::from(i) * 1e-5;
+            for (k, f) in [pos::<Dual<1>> as fn(Dual<1>, f64) -> Dual<1>, abs]
+                .into_iter()
+                .enumerate()
+            {
+                let curvature = (slope(f, x + h) - slope(f, x - h)) / (2.0 * h);
+                assert!(curvature > 0.0);
+                max[k] = max[k].max(curvature);
+            }
+        }
+        assert!((max[0] * 2.0 * d - 1.0).abs() < 1e-3, "{}", max[0]);
+        assert!((max[1] * d - 1.0).abs() < 1e-3, "{}", max[1]);
     }
 
     #[test]
