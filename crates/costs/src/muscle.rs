@@ -275,6 +275,18 @@ mod tests {
     }
 
     #[test]
+    fn tendon_names() {
+        assert_eq!(
+            serde_json::to_string(&Tendon::Elastic).unwrap(),
+            "\"elastic\""
+        );
+        assert_eq!(
+            serde_json::from_str::<Tendon>("\"rigid\"").unwrap(),
+            Tendon::Rigid
+        );
+    }
+
+    #[test]
     fn validate_rejects_non_positive() {
         assert!(P.validate().is_ok());
         let bad = MuscleParams { v_max: 0.0, ..P };

@@ -212,6 +212,15 @@ mod tests {
     }
 
     #[test]
+    fn serde_defaults_and_unknown_fields() {
+        let s: Smoothing = serde_json::from_str(r#"{"velocity_width": 1e-4}"#).unwrap();
+        assert_eq!(s.velocity_width, 1e-4);
+        assert_eq!(s.power_width, Smoothing::default().power_width);
+        let err = serde_json::from_str::<Smoothing>(r#"{"delta": 1e-4}"#).unwrap_err();
+        assert!(err.to_string().contains("delta"), "{err}");
+    }
+
+    #[test]
     fn validate_names_field_and_range() {
         assert!(Smoothing::default().validate().is_ok());
         assert!(Smoothing::EXACT.validate().is_ok());
