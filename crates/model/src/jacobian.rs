@@ -1,0 +1,390 @@
+//! Values and exact Jacobians of the forward dynamics and the impact map.
+//!
+//! Both maps solve a linear system `K(q) z = r(q, qd, u)` with the KKT matrix
+//! `K = [M, -J^T; J, 0]`. With the residual `R(x, z) = K z - r`, the implicit-function
+//! theorem gives `dz/dx = -K^-1 dR/dx` at the solution. `dR/dx` along the state
+//! directions comes from one inverse-dynamics pass in dual numbers (`O(n)` in the
+//! number of segments, no mass matrix in duals); the controls enter linearly through
+//! the constant map `B`, so their columns are `K^-1 [B; 0]`. All solves reuse the
+//! `f64` factorisations of `M` and of the Schur complement.
+
+use crate::contact::{Axis, ContactSet, Stabilization};
+use crate::dynamics::{backward_pass, forward_dynamics, impact, Data};
+use crate::error::ModelError;
+use crate::linalg::{ldl_pivoted_solve, ldl_solve};
+use crate::model::Model;
+use gaitopt_ad::Dual;
+
+/// Dual directions per pass of the dynamics residual (covers `2 nq = 18` in one pass).
+const DYN_DIRS: usize = 18;
+/// Dual directions per pass of the impact residual (covers `nq = 9` in one pass).
+const IMP_DIRS: usize = 9;
+
+/// Forward-dynamics values and Jacobians.
+///
+/// Jacobians are row-major with columns `[q (nq), qd (nq), controls (nu)]`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct DynamicsJacobian {
+    /// `qdd` (length `nq`).
+    pub qdd: Vec<f64>,
+    /// Contact forces, ground on body, in row order.
+    pub forces: Vec<f64>,
+    /// `d qdd / d [q, qd, u]`, `nq x (2 nq + nu)`.
+    pub d_qdd: Vec<f64>,
+    /// `d forces / d [q, qd, u]`, `n_rows x (2 nq + nu)`.
+    pub d_forces: Vec<f64>,
+}
+
+/// Impact-map values and Jacobians.
+///
+/// Jacobians are row-major with columns `[q (nq), qd_minus (nq)]`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ImpactJacobian {
+    /// Post-impact velocities.
+    pub qd_plus: Vec<f64>,
+    /// Impulses, ground on body, in row order.
+    pub impulses: Vec<f64>,
+    /// `d qd_plus / d [q, qd_minus]`, `nq x 2 nq`.
+    pub d_qd_plus: Vec<f64>,
+    /// `d impulses / d [q, qd_minus]`, `n_rows x 2 nq`.
+    pub d_impulses: Vec<f64>,
+}
+
+/// Preallocated workspace of [`forward_dynamics_jacobian`] and [`impact_jacobian`].
+#[derive(Clone, Debug)]
+pub struct JacobianWorkspace {
+    data: Data<f64>,
+    dyn_data: Data<Dual<DYN_DIRS>>,
+    imp_data: Data<Dual<IMP_DIRS>>,
+    dq: Vec<Dual<DYN_DIRS>>,
+    dqd: Vec<Dual<DYN_DIRS>>,
+    dqdd: Vec<Dual<DYN_DIRS>>,
+    dforces: Vec<Dual<DYN_DIRS>>,
+    dr1: Vec<Dual<DYN_DIRS>>,
+    dr2: Vec<Dual<DYN_DIRS>>,
+    iq: Vec<Dual<IMP_DIRS>>,
+    iv: Vec<Dual<IMP_DIRS>>,
+    idelta: Vec<Dual<IMP_DIRS>>,
+    ilambda: Vec<Dual<IMP_DIRS>>,
+    ir1: Vec<Dual<IMP_DIRS>>,
+    ir2: Vec<Dual<IMP_DIRS>>,
+    c1: Vec<f64>,
+    c2: Vec<f64>,
+    y: Vec<f64>,
+    zq: Vec<f64>,
+    zr: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl JacobianWorkspace {
+    /// Allocates the workspace for `model`.
+    pub fn new(model: &Model) -> Self {
+        let nq = model.nq();
+        let rows = model.max_contact_rows().max(2 * model.points().len());
+        JacobianWorkspace {
+            data: Data::new(model),
+            dyn_data: Data::new(model),
+            imp_data: Data::new(model),
+            dq: vec![Dual::default(); nq],
+            dqd: vec![Dual::default(); nq],
+            dqdd: vec![Dual::default(); nq],
+            dforces: vec![Dual::default(); rows],
+            dr1: vec![Dual::default(); nq],
+            dr2: vec![Dual::default(); rows],
+            iq: vec![Dual::default(); nq],
+            iv: vec![Dual::default(); nq],
+            idelta: vec![Dual::default(); nq],
+            ilambda: vec![Dual::default(); rows],
+            ir1: vec![Dual::default(); nq],
+            ir2: vec![Dual::default(); rows],
+            c1: vec![0.0; nq],
+            c2: vec![0.0; rows],
+            y: vec![0.0; nq],
+            zq: vec![0.0; nq],
+            zr: vec![0.0; rows],
+            tmp: vec![0.0; rows],
+        }
+    }
+}
+
+/// Solves `[M, -J^T; J, 0] [zq; zr] = -[c1; c2]` with the factorisations in `data`.
+fn kkt_solve(
+    data: &Data<f64>,
+    nq: usize,
+    c1: &[f64],
+    c2: &[f64],
+    y: &mut [f64],
+    zq: &mut [f64],
+    zr: &mut [f64],
+    tmp: &mut [f64],
+) {
+    let nr = data.n_rows;
+    y.copy_from_slice(c1);
+    ldl_solve(&data.factor, nq, y);
+    for r in 0..nr {
+        let jr = &data.jac[r * nq..(r + 1) * nq];
+        zr[r] = jr.iter().zip(y.iter()).map(|(a, b)| a * b).sum::<f64>() - c2[r];
+    }
+    ldl_pivoted_solve(
+        &data.schur[..nr * nr],
+        nr,
+        &data.perm[..nr],
+        &mut zr[..nr],
+        &mut tmp[..nr],
+    );
+    for k in 0..nq {
+        zq[k] = -y[k];
+    }
+    for r in 0..nr {
+        let xr = &data.x[r * nq..(r + 1) * nq];
+        for k in 0..nq {
+            zq[k] += xr[k] * zr[r];
+        }
+    }
+}
+
+/// Stores column `col` of the two Jacobian blocks.
+fn store_column(d_a: &mut [f64], d_b: &mut [f64], ncol: usize, col: usize, a: &[f64], b: &[f64]) {
+    for (i, v) in a.iter().enumerate() {
+        d_a[i * ncol + col] = *v;
+    }
+    for (i, v) in b.iter().enumerate() {
+        d_b[i * ncol + col] = *v;
+    }
+}
+
+/// Forward dynamics in `f64` with exact Jacobians with respect to `q`, `qd` and the
+/// controls (see [`DynamicsJacobian`]); values equal [`forward_dynamics`]'s.
+///
+/// # Errors
+/// As [`forward_dynamics`].
+#[allow(clippy::too_many_arguments)]
+pub fn forward_dynamics_jacobian(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    controls: &[f64],
+    contacts: &ContactSet,
+    stab: Stabilization,
+    out: &mut DynamicsJacobian,
+) -> Result<(), ModelError> {
+    forward_dynamics(model, &mut ws.data, q, qd, controls, contacts, stab)?;
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let nr = contacts.n_rows();
+    let ncol = 2 * nq + nu;
+    out.qdd.clear();
+    out.qdd.extend_from_slice(&ws.data.qdd);
+    out.forces.clear();
+    out.forces.extend_from_slice(&ws.data.contact_forces);
+    out.d_qdd.resize(nq * ncol, 0.0);
+    out.d_forces.resize(nr * ncol, 0.0);
+    for k in 0..nq {
+        ws.dqdd[k] = Dual::constant(ws.data.qdd[k]);
+    }
+    for r in 0..nr {
+        ws.dforces[r] = Dual::constant(ws.data.contact_forces[r]);
+    }
+    let alpha = stab.alpha;
+    let mut start = 0;
+    while start < 2 * nq {
+        let end = (start + DYN_DIRS).min(2 * nq);
+        let seed = |v: f64, i: usize| {
+            if (start..end).contains(&i) {
+                Dual::variable(v, i - start)
+            } else {
+                Dual::constant(v)
+            }
+        };
+        for k in 0..nq {
+            ws.dq[k] = seed(q[k], k);
+            ws.dqd[k] = seed(qd[k], nq + k);
+        }
+        let d = &mut ws.dyn_data;
+        d.kin.compute(model, &ws.dq, Some(&ws.dqd), Some(&ws.dqdd));
+        backward_pass(
+            model,
+            d,
+            model.gravity(),
+            contacts,
+            &ws.dforces[..nr],
+            &mut ws.dr1,
+        );
+        for (r, row) in contacts.rows().iter().enumerate() {
+            let pk = d.kin.point(model, row.point);
+            ws.dr2[r] = match row.axis {
+                Axis::X => pk.acc[0] + pk.vel[0] * (2.0 * alpha),
+                Axis::Y => {
+                    pk.acc[1] + pk.vel[1] * (2.0 * alpha) + (pk.pos[1] + ws.dq[1]) * (alpha * alpha)
+                }
+            };
+        }
+        for j in start..end {
+            for k in 0..nq {
+                ws.c1[k] = ws.dr1[k].eps[j - start];
+            }
+            for r in 0..nr {
+                ws.c2[r] = ws.dr2[r].eps[j - start];
+            }
+            kkt_solve(
+                &ws.data,
+                nq,
+                &ws.c1,
+                &ws.c2[..nr],
+                &mut ws.y,
+                &mut ws.zq,
+                &mut ws.zr,
+                &mut ws.tmp,
+            );
+            store_column(
+                &mut out.d_qdd,
+                &mut out.d_forces,
+                ncol,
+                j,
+                &ws.zq,
+                &ws.zr[..nr],
+            );
+        }
+        start = end;
+    }
+    // Controls: R1 = ... - B u, so dR1/du = -B and dz/du = -K^-1 [-B; 0].
+    let map = model.control_map();
+    for c in ws.c2.iter_mut() {
+        *c = 0.0;
+    }
+    for u in 0..nu {
+        for k in 0..nq {
+            ws.c1[k] = -map[k * nu + u];
+        }
+        kkt_solve(
+            &ws.data,
+            nq,
+            &ws.c1,
+            &ws.c2[..nr],
+            &mut ws.y,
+            &mut ws.zq,
+            &mut ws.zr,
+            &mut ws.tmp,
+        );
+        store_column(
+            &mut out.d_qdd,
+            &mut out.d_forces,
+            ncol,
+            2 * nq + u,
+            &ws.zq,
+            &ws.zr[..nr],
+        );
+    }
+    Ok(())
+}
+
+/// The impact map in `f64` with exact Jacobians with respect to `q` and `qd_minus`
+/// (see [`ImpactJacobian`]); values equal [`impact`]'s.
+///
+/// # Errors
+/// As [`impact`].
+pub fn impact_jacobian(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd_minus: &[f64],
+    contacts: &ContactSet,
+    out: &mut ImpactJacobian,
+) -> Result<(), ModelError> {
+    impact(model, &mut ws.data, q, qd_minus, contacts)?;
+    let nq = model.nq();
+    let nr = contacts.n_rows();
+    let ncol = 2 * nq;
+    out.qd_plus.clear();
+    out.qd_plus.extend_from_slice(&ws.data.qd_plus);
+    out.impulses.clear();
+    out.impulses.extend_from_slice(&ws.data.impulses);
+    out.d_qd_plus.resize(nq * ncol, 0.0);
+    out.d_impulses.resize(nr * ncol, 0.0);
+    for k in 0..nq {
+        ws.iv[k] = Dual::constant(ws.data.qd_plus[k]);
+        ws.idelta[k] = Dual::constant(ws.data.qd_plus[k] - qd_minus[k]);
+    }
+    for r in 0..nr {
+        ws.ilambda[r] = Dual::constant(ws.data.impulses[r]);
+    }
+    // R1 = M(q) (qd+ - qd-) - J^T Lambda, R2 = J(q) qd+.
+    let mut start = 0;
+    while start < nq {
+        let end = (start + IMP_DIRS).min(nq);
+        for k in 0..nq {
+            ws.iq[k] = if (start..end).contains(&k) {
+                Dual::variable(q[k], k - start)
+            } else {
+                Dual::constant(q[k])
+            };
+        }
+        let d = &mut ws.imp_data;
+        d.kin.compute(model, &ws.iq, None, Some(&ws.idelta));
+        backward_pass(model, d, 0.0, contacts, &ws.ilambda[..nr], &mut ws.ir1);
+        d.kin.compute(model, &ws.iq, Some(&ws.iv), None);
+        for (r, row) in contacts.rows().iter().enumerate() {
+            let v = d.kin.point(model, row.point).vel;
+            ws.ir2[r] = match row.axis {
+                Axis::X => v[0],
+                Axis::Y => v[1],
+            };
+        }
+        for j in start..end {
+            for k in 0..nq {
+                ws.c1[k] = ws.ir1[k].eps[j - start];
+            }
+            for r in 0..nr {
+                ws.c2[r] = ws.ir2[r].eps[j - start];
+            }
+            kkt_solve(
+                &ws.data,
+                nq,
+                &ws.c1,
+                &ws.c2[..nr],
+                &mut ws.y,
+                &mut ws.zq,
+                &mut ws.zr,
+                &mut ws.tmp,
+            );
+            store_column(
+                &mut out.d_qd_plus,
+                &mut out.d_impulses,
+                ncol,
+                j,
+                &ws.zq,
+                &ws.zr[..nr],
+            );
+        }
+        start = end;
+    }
+    // qd_minus: dR1/dqd- = -M, dR2/dqd- = 0.
+    for c in ws.c2.iter_mut() {
+        *c = 0.0;
+    }
+    for j in 0..nq {
+        for k in 0..nq {
+            ws.c1[k] = -ws.data.mass[k * nq + j];
+        }
+        kkt_solve(
+            &ws.data,
+            nq,
+            &ws.c1,
+            &ws.c2[..nr],
+            &mut ws.y,
+            &mut ws.zq,
+            &mut ws.zr,
+            &mut ws.tmp,
+        );
+        store_column(
+            &mut out.d_qd_plus,
+            &mut out.d_impulses,
+            ncol,
+            nq + j,
+            &ws.zq,
+            &ws.zr[..nr],
+        );
+    }
+    Ok(())
+}
