@@ -1,1 +1,32 @@
-//! placeholder
+//! The multiple-shooting transcription of the gait problem (Handford & Srinivasan 2016,
+//! Methods and MODEL.md section 6).
+//!
+//! This crate owns the decision-variable [`layout`], the RK4 shooting [`integrate`]r with
+//! exact sensitivities, the constraint rows and objective of the [`nlp`] (sparsity declared
+//! once, values filled per point, one dynamics evaluation per new point shared by the
+//! objective, constraints and Jacobian), and the built-in initial [`guess`]. It does not
+//! own the physics (`gaitopt-model`), the cost formulas (`gaitopt-costs`), the solver
+//! (`gaitopt-ipopt`) or files and configs (the `gaitopt-solve` layer above).
+//!
+//! Constraint design, following what is known to make this problem well posed: contact is
+//! not re-imposed at nodes (continuity, collision maps and touchdown events already imply
+//! it; the integrator keeps drift small through Baumgarte stabilisation); clearance is not
+//! imposed at the node where a point has just lifted off; the hip x of the first node is
+//! fixed; activation and fibre-velocity bounds are imposed at both ends of every segment,
+//! and the cost uses a safe force-velocity denominator everywhere.
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod dynamics;
+pub mod guess;
+pub mod integrate;
+pub mod layout;
+pub mod nlp;
+pub mod problem;
+pub mod rows;
+pub mod stage_cost;
+
+pub use layout::{Layout, Node};
+pub use nlp::{EvalFailure, EvalStats, GaitNlp};
+pub use problem::{phase_sequence, GaitProblem, Phase, Prosthesis, ProblemError, Symmetry, PAPER_PHASES};
+pub use rows::{RowKind, RowMeta};

@@ -1,0 +1,392 @@
+//! Problem configs: the TOML file, `--set key=value` overrides and their validation into
+//! one resolved problem before any work starts.
+//!
+//! Every key, its unit, default and range is documented in `configs/README.md`.
+
+use gaitopt_costs::{CostModel, Smoothing, Tendon};
+use gaitopt_model::{Model, Stabilization};
+use gaitopt_transcription::{phase_sequence, GaitProblem, Prosthesis, Symmetry, PAPER_PHASES};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Errors reading or validating a config.
+#[derive(Debug, Error)]
+pub enum ConfigError {
+    /// The file could not be read.
+    #[error("cannot read config {path}: {source}")]
+    Io {
+        /// Path.
+        path: String,
+        /// Cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// TOML syntax or an unknown key.
+    #[error("{origin}: {message}")]
+    Parse {
+        /// File or `--set`.
+        origin: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value outside its allowed range.
+    #[error("{field} = {value} is not allowed: {allowed}")]
+    Invalid {
+        /// Key.
+        field: String,
+        /// Value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// The model file failed to load.
+    #[error("model: {0}")]
+    Model(#[from] gaitopt_model::ModelError),
+    /// The problem failed to build.
+    #[error(transparent)]
+    Problem(#[from] gaitopt_transcription::ProblemError),
+}
+
+fn invalid(field: &str, value: impl ToString, allowed: &str) -> ConfigError {
+    ConfigError::Invalid { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+}
+
+/// Prosthesis settings.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ProsthesisConfig {
+    /// `robotic` (ideal torque motor) or `passive` (spring-damper).
+    pub kind: ProsthesisKind,
+    /// Prosthetic foot mass and inertia as a multiple of the biological foot's.
+    pub mass_factor: f64,
+    /// Passive stiffness, non-dimensional (`M g l` per rad).
+    pub stiffness: f64,
+    /// Passive damping ratio multiplier: `B = damping_factor * 2 sqrt(I K)` (paper: 1.73).
+    pub damping_factor: f64,
+    /// Prosthesis-cost scale `r`, m ("a typical muscle moment arm").
+    pub r: f64,
+    /// Torque-rate weight of the prosthesis cost.
+    pub eps: f64,
+}
+
+impl Default for ProsthesisConfig {
+    fn default() -> Self {
+        Self {
+            kind: ProsthesisKind::Robotic,
+            mass_factor: 1.0,
+            stiffness: 1.0,
+            damping_factor: 1.73,
+            r: gaitopt_costs::DEFAULT_R_METRES,
+            eps: 0.01,
+        }
+    }
+}
+
+/// Prosthesis actuation kind.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProsthesisKind {
+    /// Ideal torque motor.
+    Robotic,
+    /// Spring-damper.
+    Passive,
+}
+
+/// Tendon model name.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum TendonKind {
+    /// Series-elastic tendon.
+    Elastic,
+    /// Rigid tendon.
+    Rigid,
+}
+
+/// Solve strategy settings.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct StrategyConfig {
+    /// Solve first with one RK4 sub-step, then warm-start the full problem.
+    pub continuation: bool,
+    /// Iteration limit of the one-sub-step stage.
+    pub coarse_max_iter: u32,
+    /// A seed "reaches" the best when its cost is within this relative margin.
+    pub reach_tolerance: f64,
+}
+
+impl Default for StrategyConfig {
+    fn default() -> Self {
+        Self { continuation: true, coarse_max_iter: 1500, reach_tolerance: 1e-3 }
+    }
+}
+
+/// The whole config file.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    /// Model file; relative paths are relative to the config file.
+    pub model: PathBuf,
+    /// Weight of the human cost (eq. 1).
+    pub lambda: f64,
+    /// Average walking speed, m/s.
+    pub speed: f64,
+    /// `alexander-minetti`, `force-squared` or `work`.
+    pub cost_model: CostModel,
+    /// Approximate left-right symmetry constraint.
+    pub symmetry: bool,
+    /// Symmetry angle tolerance, rad.
+    pub symmetry_angle: f64,
+    /// Symmetry rate tolerance, rad/s.
+    pub symmetry_rate: f64,
+    /// `elastic` or `rigid`.
+    pub tendon: TendonKind,
+    /// Number of seeds (built-in guess plus random perturbations).
+    pub seeds: u32,
+    /// Shooting segments per phase.
+    pub segments: usize,
+    /// RK4 sub-steps per segment.
+    pub substeps: usize,
+    /// Baumgarte stabilisation rate of contact constraints, non-dimensional (1/time unit).
+    pub stabilization: f64,
+    /// Bound on normalised fibre shortening velocity at the samples.
+    pub vbar_max: f64,
+    /// Friction coefficient; 0 = unlimited friction.
+    pub friction: f64,
+    /// Minimum height of swing points, m.
+    pub clearance: f64,
+    /// Shortest phase duration, s.
+    pub duration_min: f64,
+    /// Longest phase duration, s.
+    pub duration_max: f64,
+    /// Smoothing of non-smooth cost terms.
+    pub smoothing: Smoothing,
+    /// Prosthesis.
+    pub prosthesis: ProsthesisConfig,
+    /// Solve strategy.
+    pub strategy: StrategyConfig,
+    /// Ipopt options.
+    pub solver: gaitopt_ipopt::Options,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        let solver = gaitopt_ipopt::Options {
+            tol: 1e-6,
+            constr_viol_tol: 1e-7,
+            max_iter: 3000,
+            hessian: gaitopt_ipopt::Hessian::LimitedMemory,
+            mu_strategy: gaitopt_ipopt::MuStrategy::Adaptive,
+            limited_memory_max_history: 20,
+            ..gaitopt_ipopt::Options::default()
+        };
+        Self {
+            model: PathBuf::from("../models/amputee.toml"),
+            lambda: 0.95,
+            speed: 1.3,
+            cost_model: CostModel::AlexanderMinetti,
+            symmetry: false,
+            symmetry_angle: 0.05,
+            symmetry_rate: 0.05,
+            tendon: TendonKind::Elastic,
+            seeds: 4,
+            segments: 6,
+            substeps: 4,
+            stabilization: 10.0,
+            vbar_max: 0.95,
+            friction: 0.0,
+            clearance: 0.0,
+            duration_min: 0.005,
+            duration_max: 1.0,
+            smoothing: Smoothing::default(),
+            prosthesis: ProsthesisConfig::default(),
+            strategy: StrategyConfig::default(),
+            solver,
+        }
+    }
+}
+
+/// Splits `key=value`, parsing the value as TOML (a bare word is taken as a string).
+fn parse_set(set: &str) -> Result<(Vec<String>, toml::Value), ConfigError> {
+    let (k, v) = set.split_once('=').ok_or_else(|| ConfigError::Parse {
+        origin: "--set".into(),
+        message: format!("'{set}' is not of the form key=value"),
+    })?;
+    let path: Vec<String> = k.trim().split('.').map(str::to_string).collect();
+    if path.iter().any(String::is_empty) {
+        return Err(ConfigError::Parse { origin: "--set".into(), message: format!("empty key in '{set}'") });
+    }
+    let v = v.trim();
+    let value = toml::from_str::<toml::Table>(&format!("v = {v}"))
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(v.to_string()));
+    Ok((path, value))
+}
+
+/// Reads a config file, applies `--set` overrides and validates it. Relative model paths
+/// are resolved against the config file's folder.
+pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| ConfigError::Io { path: path.display().to_string(), source })?;
+    let mut table: toml::Table = toml::from_str(&text)
+        .map_err(|e| ConfigError::Parse { origin: path.display().to_string(), message: e.to_string() })?;
+    for set in sets {
+        let (keys, value) = parse_set(set)?;
+        let mut t = &mut table;
+        for k in &keys[..keys.len() - 1] {
+            let entry = t.entry(k.clone()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            t = entry.as_table_mut().ok_or_else(|| ConfigError::Parse {
+                origin: "--set".into(),
+                message: format!("'{k}' is not a table in '{set}'"),
+            })?;
+        }
+        t.insert(keys[keys.len() - 1].clone(), value);
+    }
+    let origin = if sets.is_empty() { path.display().to_string() } else { format!("{} (with --set)", path.display()) };
+    let mut config: Config = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| ConfigError::Parse { origin, message: e.to_string() })?;
+    if config.model.is_relative() {
+        let base = path.parent().unwrap_or(Path::new("."));
+        config.model = base.join(&config.model);
+    }
+    config.validate()?;
+    Ok(config)
+}
+
+impl Config {
+    /// Checks every range that does not need the model.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if !(0.0..=1.0).contains(&self.lambda) {
+            return Err(invalid("lambda", self.lambda, "0 <= lambda <= 1"));
+        }
+        if self.lambda >= 1.0 && self.prosthesis.kind == ProsthesisKind::Robotic {
+            return Err(invalid(
+                "lambda",
+                self.lambda,
+                "lambda < 1 with a robotic prosthesis: at lambda = 1 the motor is cost-free, the \
+                 problem is ill-posed (the paper reports erratic torques); use e.g. 0.95",
+            ));
+        }
+        if !(self.speed > 0.0 && self.speed <= 3.0) {
+            return Err(invalid("speed", self.speed, "a walking speed in (0, 3] m/s"));
+        }
+        if self.seeds == 0 || self.seeds > 64 {
+            return Err(invalid("seeds", self.seeds, "1 ..= 64"));
+        }
+        if self.segments == 0 || self.segments > 50 {
+            return Err(invalid("segments", self.segments, "1 ..= 50 per phase"));
+        }
+        if self.substeps == 0 || self.substeps > 100 {
+            return Err(invalid("substeps", self.substeps, "1 ..= 100 per segment"));
+        }
+        if !(self.stabilization >= 0.0 && self.stabilization <= 1e3) {
+            return Err(invalid("stabilization", self.stabilization, "0 ..= 1000"));
+        }
+        if !(self.vbar_max > 0.0 && self.vbar_max < 1.0) {
+            return Err(invalid("vbar_max", self.vbar_max, "0 < vbar_max < 1"));
+        }
+        if !(self.friction >= 0.0) {
+            return Err(invalid("friction", self.friction, ">= 0 (0 = unlimited)"));
+        }
+        if !(self.clearance >= 0.0 && self.clearance < 0.2) {
+            return Err(invalid("clearance", self.clearance, "0 <= clearance < 0.2 m"));
+        }
+        if !(self.duration_min > 0.0 && self.duration_max > self.duration_min) {
+            return Err(invalid("duration_min", self.duration_min, "0 < duration_min < duration_max"));
+        }
+        let pc = &self.prosthesis;
+        if !(pc.mass_factor > 0.0 && pc.mass_factor <= 10.0) {
+            return Err(invalid("prosthesis.mass_factor", pc.mass_factor, "0 < mass_factor <= 10"));
+        }
+        if !(pc.stiffness > 0.0) {
+            return Err(invalid("prosthesis.stiffness", pc.stiffness, "a positive stiffness"));
+        }
+        if !(pc.damping_factor >= 0.0) {
+            return Err(invalid("prosthesis.damping_factor", pc.damping_factor, ">= 0"));
+        }
+        if !(pc.r > 0.0 && pc.r < 2.0) {
+            return Err(invalid("prosthesis.r", pc.r, "0 < r < 2 m"));
+        }
+        if !(pc.eps >= 0.0) {
+            return Err(invalid("prosthesis.eps", pc.eps, ">= 0"));
+        }
+        self.smoothing.validate().map_err(|e| invalid("smoothing", format!("{:?}", self.smoothing), &e.to_string()))?;
+        self.solver
+            .validate()
+            .map_err(|e| invalid(&format!("solver.{}", e.name), &e.value, &e.reason))?;
+        Ok(())
+    }
+
+    /// Loads the model and builds the non-dimensional problem.
+    pub fn problem(&self) -> Result<GaitProblem, ConfigError> {
+        if !self.model.exists() {
+            return Err(invalid("model", self.model.display(), "an existing model file (e.g. configs/models/amputee.toml)"));
+        }
+        let model = Model::from_file(&self.model)?;
+        let model = if model.actuators().is_empty() {
+            model
+        } else {
+            model.with_prosthesis_mass_factor(self.prosthesis.mass_factor)?
+        };
+        let units = *model.units();
+        let phases = phase_sequence(&model, &PAPER_PHASES)?;
+        let prosthesis = match self.prosthesis.kind {
+            ProsthesisKind::Robotic => Prosthesis::Robotic,
+            ProsthesisKind::Passive => {
+                let foot = model
+                    .legs()
+                    .iter()
+                    .find(|l| l.prosthesis)
+                    .map(|l| l.foot)
+                    .ok_or_else(|| invalid("prosthesis.kind", "passive", "a model with a prosthetic foot"))?;
+                let inertia = model.segments()[foot].inertia;
+                let k = self.prosthesis.stiffness;
+                Prosthesis::Passive { stiffness: k, damping: self.prosthesis.damping_factor * 2.0 * (inertia * k).sqrt() }
+            }
+        };
+        let time = units.time();
+        let length = units.length;
+        let problem = GaitProblem {
+            phases,
+            segments: self.segments,
+            substeps: self.substeps,
+            lambda: self.lambda,
+            speed: self.speed / units.speed(),
+            cost: self.cost_model,
+            tendon: match self.tendon {
+                TendonKind::Elastic => Tendon::Elastic,
+                TendonKind::Rigid => Tendon::Rigid,
+            },
+            smoothing: self.smoothing,
+            r: self.prosthesis.r / length,
+            eps: self.prosthesis.eps,
+            prosthesis,
+            stabilization: Stabilization { alpha: self.stabilization },
+            vbar_max: self.vbar_max,
+            friction: (self.friction > 0.0).then_some(self.friction),
+            clearance: self.clearance / length,
+            duration_bounds: (self.duration_min / time, self.duration_max / time),
+            symmetry: self.symmetry.then_some(Symmetry { angle: self.symmetry_angle, rate: self.symmetry_rate * time }),
+            model,
+        };
+        problem.validate()?;
+        Ok(problem)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_values_parse_as_toml_or_strings() {
+        let (k, v) = parse_set("prosthesis.kind=passive").unwrap();
+        assert_eq!(k, vec!["prosthesis", "kind"]);
+        assert_eq!(v, toml::Value::String("passive".into()));
+        let (_, v) = parse_set("lambda=0.5").unwrap();
+        assert_eq!(v, toml::Value::Float(0.5));
+        assert!(parse_set("lambda").is_err());
+    }
+}

@@ -1,0 +1,246 @@
+//! Seeded solves: every seed starts from the built-in guess (perturbed for seeds > 0) or a
+//! warm start, optionally runs a one-sub-step stage first (continuation), then the full
+//! problem; the best converged seed is the reported optimum.
+
+use crate::config::Config;
+use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
+use gaitopt_transcription::guess::{initial_guess, perturb};
+use gaitopt_transcription::{GaitNlp, GaitProblem, Layout};
+use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
+use thiserror::Error;
+
+/// Errors that stop a solve before it has a result.
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// Config or model failure.
+    #[error(transparent)]
+    Config(#[from] crate::config::ConfigError),
+    /// The NLP could not be built at the starting point.
+    #[error("building the NLP: {0}")]
+    Build(#[from] gaitopt_transcription::EvalFailure),
+    /// A warm start does not fit the problem.
+    #[error("--init: {0}")]
+    Init(String),
+}
+
+/// Progress events for the terminal.
+pub trait Progress {
+    /// An Ipopt iteration of `seed` in `stage` ("coarse" or "full").
+    fn iteration(&mut self, seed: u32, stage: &str, info: &IterationInfo);
+    /// A stage finished.
+    fn stage_done(&mut self, seed: u32, stage: &str, result: &StageResult);
+}
+
+/// No progress output.
+pub struct Quiet;
+
+impl Progress for Quiet {
+    fn iteration(&mut self, _: u32, _: &str, _: &IterationInfo) {}
+    fn stage_done(&mut self, _: u32, _: &str, _: &StageResult) {}
+}
+
+/// Outcome of one Ipopt run.
+#[derive(Clone, Debug)]
+pub struct StageResult {
+    /// Solver status (or the evaluation error that stopped it).
+    pub status: String,
+    /// Solver reported success.
+    pub solver_success: bool,
+    /// Objective at the returned point.
+    pub objective: f64,
+    /// Largest constraint or bound violation at the returned point.
+    pub violation: f64,
+    /// Iterations.
+    pub iterations: usize,
+    /// Wall time.
+    pub wall: Duration,
+    /// Time inside evaluations.
+    pub eval: Duration,
+    /// Returned point.
+    pub x: Vec<f64>,
+    /// Multipliers, when the solver returned any.
+    pub multipliers: Option<Multipliers>,
+}
+
+/// One seed's final result.
+#[derive(Clone, Debug)]
+pub struct SeedResult {
+    /// Seed number (0 = unperturbed start).
+    pub seed: u32,
+    /// The full-problem stage.
+    pub result: StageResult,
+    /// Solver success and violation within tolerance.
+    pub converged: bool,
+    /// Iterations of all stages.
+    pub iterations: usize,
+    /// Wall time of all stages.
+    pub wall: Duration,
+}
+
+/// The whole run.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// Every seed.
+    pub seeds: Vec<SeedResult>,
+    /// Index into `seeds` of the reported point: the best converged seed, or the
+    /// least-violating one when none converged.
+    pub best: usize,
+    /// Seeds whose cost is within the reach tolerance of the best (converged only).
+    pub seeds_reaching_best: usize,
+    /// Total wall time.
+    pub wall: Duration,
+}
+
+impl RunOutcome {
+    /// The reported seed.
+    pub fn best(&self) -> &SeedResult {
+        &self.seeds[self.best]
+    }
+}
+
+struct Forward<'a> {
+    progress: &'a mut dyn Progress,
+    seed: u32,
+    stage: &'a str,
+}
+
+impl Observer for Forward<'_> {
+    fn on_iteration(&mut self, info: &IterationInfo) -> ControlFlow<()> {
+        self.progress.iteration(self.seed, self.stage, info);
+        ControlFlow::Continue(())
+    }
+}
+
+/// Runs one Ipopt solve of `nlp` from its start point.
+pub fn run_stage(
+    nlp: &mut GaitNlp,
+    options: &gaitopt_ipopt::Options,
+    warm: Option<&Multipliers>,
+    progress: &mut dyn Progress,
+    seed: u32,
+    stage: &str,
+) -> StageResult {
+    let t0 = Instant::now();
+    let eval0 = nlp.stats.value_time + nlp.stats.jacobian_time;
+    let mut fwd = Forward { progress, seed, stage };
+    let outcome = gaitopt_ipopt::solve(nlp, options, Some(&mut fwd), warm);
+    let wall = t0.elapsed();
+    let eval = nlp.stats.value_time + nlp.stats.jacobian_time - eval0;
+    let res = match outcome {
+        Ok(r) => {
+            let (objective, violation) = match nlp.evaluate(&r.x, false) {
+                Ok(()) => (nlp.objective_value(), nlp.violation().0),
+                Err(_) => (f64::INFINITY, f64::INFINITY),
+            };
+            StageResult {
+                status: r.status.as_str().to_string(),
+                solver_success: matches!(r.status, Status::SolveSucceeded),
+                objective,
+                violation,
+                iterations: r.iterations,
+                wall,
+                eval,
+                x: r.x,
+                multipliers: Some(r.multipliers),
+            }
+        }
+        Err(e) => StageResult {
+            status: format!("error: {e}"),
+            solver_success: false,
+            objective: f64::INFINITY,
+            violation: f64::INFINITY,
+            iterations: 0,
+            wall,
+            eval,
+            x: Vec::new(),
+            multipliers: None,
+        },
+    };
+    fwd.progress.stage_done(seed, stage, &res);
+    res
+}
+
+/// The problem with a different number of sub-steps.
+fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
+    GaitProblem { substeps, ..problem.clone() }
+}
+
+/// Solves `config` from `seeds` starts (or from `init`, perturbed for seeds > 0).
+pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progress) -> Result<RunOutcome, RunError> {
+    let t0 = Instant::now();
+    let problem = config.problem()?;
+    let layout = Layout { phases: problem.phases.len(), segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    if let Some(z) = &init {
+        if z.len() != layout.len() {
+            return Err(RunError::Init(format!(
+                "the warm start has {} unknowns, this problem has {} (segments or model differ)",
+                z.len(),
+                layout.len()
+            )));
+        }
+    }
+    let warm_started = init.is_some();
+    let base = init.unwrap_or_else(|| initial_guess(&problem, &layout));
+    let mut full = GaitNlp::new(problem.clone(), base.clone())?;
+    let nm = problem.model.muscles().len();
+    let coarse_stage = config.strategy.continuation && problem.substeps > 1 && !warm_started;
+    let mut coarse = if coarse_stage { Some(GaitNlp::new(with_substeps(&problem, 1), base.clone())?) } else { None };
+    let tol = config.solver.constr_viol_tol;
+    let mut seeds = Vec::new();
+    for seed in 0..config.seeds {
+        let start = {
+            let (lo, hi) = full.variable_bounds();
+            perturb(&base, &layout, (lo, hi), u64::from(seed), nm)
+        };
+        let (mut iterations, mut wall) = (0, Duration::ZERO);
+        let mut from = start;
+        let mut warm: Option<Multipliers> = None;
+        if let Some(c) = coarse.as_mut() {
+            c.set_start(from.clone());
+            let opts = gaitopt_ipopt::Options { max_iter: config.strategy.coarse_max_iter, ..config.solver.clone() };
+            let r = run_stage(c, &opts, None, progress, seed, "coarse");
+            iterations += r.iterations;
+            wall += r.wall;
+            if !r.x.is_empty() && r.violation.is_finite() {
+                from = r.x.clone();
+                warm = r.multipliers.clone();
+            }
+        }
+        full.set_start(from);
+        let opts = if warm.is_some() {
+            gaitopt_ipopt::Options { warm_start: true, ..config.solver.clone() }
+        } else {
+            config.solver.clone()
+        };
+        let r = run_stage(&mut full, &opts, warm.as_ref(), progress, seed, "full");
+        iterations += r.iterations;
+        wall += r.wall;
+        let converged = r.solver_success && r.violation <= tol;
+        seeds.push(SeedResult { seed, result: r, converged, iterations, wall });
+    }
+    let best = pick_best(&seeds);
+    let best_obj = seeds[best].result.objective;
+    let reach = config.strategy.reach_tolerance;
+    let seeds_reaching_best = if seeds[best].converged {
+        seeds.iter().filter(|s| s.converged && s.result.objective <= best_obj + reach * best_obj.abs()).count()
+    } else {
+        0
+    };
+    Ok(RunOutcome { seeds, best, seeds_reaching_best, wall: t0.elapsed() })
+}
+
+/// Best converged seed by objective, else the one with the smallest violation.
+fn pick_best(seeds: &[SeedResult]) -> usize {
+    let by = |f: &dyn Fn(&SeedResult) -> f64, filter: &dyn Fn(&SeedResult) -> bool| {
+        seeds
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| filter(s))
+            .min_by(|a, b| f(a.1).total_cmp(&f(b.1)))
+            .map(|(i, _)| i)
+    };
+    by(&|s| s.result.objective, &|s| s.converged)
+        .or_else(|| by(&|s| s.result.violation, &|s| !s.result.x.is_empty()))
+        .unwrap_or(0)
+}

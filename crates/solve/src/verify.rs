@@ -1,0 +1,151 @@
+//! `gaitopt verify`: re-integrates a solution's controls from each segment start with a
+//! much finer integrator and checks drift, constraints and costs against tolerances.
+
+use crate::config::Config;
+use gaitopt_model::{impact, point_state, Data};
+use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
+use gaitopt_transcription::{GaitNlp, Layout};
+use serde_json::Value;
+use std::path::Path;
+
+/// Verification tolerances.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerances {
+    /// Sub-steps of the fine integrator as a multiple of the solve's.
+    pub refine: usize,
+    /// Largest allowed end-of-segment state difference between fine and solve integrators.
+    pub state_drift: f64,
+    /// Largest allowed constraint violation of the stored point.
+    pub constraint: f64,
+    /// Largest allowed relative difference of the recomputed costs.
+    pub cost: f64,
+    /// Largest allowed drift of stance contact points (position and velocity).
+    pub contact_drift: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Self { refine: 16, state_drift: 1e-3, constraint: 1e-6, cost: 1e-2, contact_drift: 1e-3 }
+    }
+}
+
+/// What the verification found.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Largest end-of-segment state difference (fine vs stored next node).
+    pub state_drift: f64,
+    /// Largest contact-point drift along the fine trajectory.
+    pub contact_drift: f64,
+    /// Largest constraint violation of the stored point, with the worst kind.
+    pub constraint: (f64, String),
+    /// Per-kind violations.
+    pub by_kind: Vec<(String, f64)>,
+    /// Human cost rate: stored, recomputed with the fine integrator.
+    pub human: (f64, f64),
+    /// Prosthesis cost rate: stored, recomputed.
+    pub prosthesis: (f64, f64),
+    /// The file says converged.
+    pub converged: bool,
+    /// Every check passed.
+    pub passed: bool,
+    /// Failed checks, human-readable.
+    pub failures: Vec<String>,
+}
+
+/// Verifies the solution file at `path`.
+pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let doc: Value = serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let config: Config = serde_json::from_value(doc["problem"].clone())
+        .map_err(|e| format!("{}: problem section: {e}", path.display()))?;
+    let z = crate::solution::read_decision_vector(path)?;
+    let problem = config.problem().map_err(|e| e.to_string())?;
+    let layout = Layout { phases: problem.phases.len(), segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    if z.len() != layout.len() {
+        return Err(format!("decision vector has {} entries, problem needs {}", z.len(), layout.len()));
+    }
+    let mut nlp = GaitNlp::new(problem.clone(), z.clone()).map_err(|e| e.to_string())?;
+    nlp.evaluate(&z, false).map_err(|e| e.to_string())?;
+    let (viol, worst) = nlp.violation();
+    let by_kind: Vec<(String, f64)> = nlp.violation_by_kind().into_iter().map(|(k, v)| (k.as_str().to_string(), v)).collect();
+    let fine = problem.substeps * tol.refine;
+    let mut integ = Integrator::new(&problem);
+    let mut data = Data::new(&problem.model);
+    let nq = problem.model.nq();
+    let (mut drift, mut contact_drift, mut cm, mut cp) = (0.0_f64, 0.0_f64, 0.0, 0.0);
+    for node in layout.all_nodes() {
+        let next = layout.next(node);
+        let phase = &problem.phases[node.phase];
+        let seg = SegmentInput {
+            phase,
+            x0: &z[layout.state(node)],
+            s0: &z[layout.controls(node)],
+            s1: &z[layout.controls(next)],
+            phase_duration: z[layout.duration(node.phase)],
+        };
+        let mut rec: Vec<Sample> = Vec::new();
+        let mut out = SegmentResult::default();
+        integ
+            .values(&problem, &seg, fine, Some(&mut rec), &mut out)
+            .map_err(|e| format!("phase {} segment {}: {e}", node.phase, node.seg))?;
+        cm += out.cost[0];
+        cp += out.cost[1];
+        // contact points of the phase stay on the ground and at rest
+        for s in &rec {
+            for &pt in phase.contacts.points() {
+                let st = point_state(&problem.model, &s.x[..nq], &s.x[nq..], pt);
+                contact_drift = contact_drift.max(st[1].abs()).max(st[2].abs()).max(st[3].abs());
+            }
+        }
+        // end state against the next node (through the collision map where one occurs)
+        let mut target = out.x_end.clone();
+        let next_phase = &problem.phases[next.phase];
+        if node.seg + 1 == layout.segments && next_phase.starts_with_impact() {
+            let (q, qd) = out.x_end.split_at(nq);
+            impact(&problem.model, &mut data, q, qd, &next_phase.contacts).map_err(|e| e.to_string())?;
+            target[nq..].copy_from_slice(&data.qd_plus);
+        }
+        if node.seg + 1 == layout.segments && next.phase == 0 {
+            let t: f64 = (0..layout.phases).map(|k| z[layout.duration(k)]).sum();
+            target[0] -= problem.speed * t;
+        }
+        let xn = &z[layout.state(next)];
+        for (a, b) in xn.iter().zip(&target) {
+            drift = drift.max((a - b).abs());
+        }
+    }
+    let t: f64 = (0..layout.phases).map(|k| z[layout.duration(k)]).sum();
+    let human = (doc["summary"]["human_cost_rate"].as_f64().unwrap_or(f64::NAN), cm / t);
+    let pros = (doc["summary"]["prosthesis_cost_rate"].as_f64().unwrap_or(f64::NAN), cp / t);
+    let converged = doc["status"]["converged"].as_bool().unwrap_or(false);
+    let mut failures = Vec::new();
+    if drift > tol.state_drift {
+        failures.push(format!("state drift {drift:.3e} > {:.1e}", tol.state_drift));
+    }
+    if contact_drift > tol.contact_drift {
+        failures.push(format!("contact drift {contact_drift:.3e} > {:.1e}", tol.contact_drift));
+    }
+    if viol > tol.constraint {
+        failures.push(format!("constraint violation {viol:.3e} ({}) > {:.1e}", worst.map_or("bound", |k| k.as_str()), tol.constraint));
+    }
+    for (name, (a, b)) in [("human cost rate", human), ("prosthesis cost rate", pros)] {
+        let rel = (a - b).abs() / a.abs().max(1e-6);
+        if !(rel <= tol.cost) {
+            failures.push(format!("{name}: stored {a:.6} vs recomputed {b:.6} (relative {rel:.2e} > {:.1e})", tol.cost));
+        }
+    }
+    if !converged {
+        failures.push("the file is marked converged: false".into());
+    }
+    Ok(Report {
+        state_drift: drift,
+        contact_drift,
+        constraint: (viol, worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string())),
+        by_kind,
+        human,
+        prosthesis: pros,
+        converged,
+        passed: failures.is_empty(),
+        failures,
+    })
+}

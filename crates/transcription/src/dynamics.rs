@@ -1,0 +1,115 @@
+//! One evaluation of the contact-constrained dynamics as the integrator sees it:
+//! `xdot = f(x, u)` for the state `x = (q, qd)` and physical controls `u`, with exact
+//! Jacobians. The passive prosthesis law `tau = -K ankle - B ankle_rate` is applied here,
+//! so that the rest of the transcription treats robotic and passive alike.
+
+use crate::problem::{GaitProblem, Prosthesis};
+use gaitopt_model::{
+    forward_dynamics, forward_dynamics_jacobian, ContactSet, Data, DynamicsJacobian,
+    JacobianWorkspace, ModelError,
+};
+
+/// Reusable buffers for dynamics evaluations of one problem.
+pub struct StageDynamics {
+    data: Data<f64>,
+    ws: JacobianWorkspace,
+    /// Last Jacobian result: `d_qdd` is `nq x (2 nq + nu)`, columns `[q, qd, u]`.
+    pub jac: DynamicsJacobian,
+    u: Vec<f64>,
+    nq: usize,
+    nu: usize,
+}
+
+impl StageDynamics {
+    /// Buffers sized for `problem`.
+    pub fn new(problem: &GaitProblem) -> Self {
+        let model = &problem.model;
+        Self {
+            data: Data::new(model),
+            ws: JacobianWorkspace::new(model),
+            jac: DynamicsJacobian::default(),
+            u: vec![0.0; problem.nu()],
+            nq: model.nq(),
+            nu: problem.nu(),
+        }
+    }
+
+    /// Applies the passive law to the controls (no-op for a robotic prosthesis).
+    fn controls(&mut self, problem: &GaitProblem, x: &[f64], u: &[f64]) -> &[f64] {
+        self.u.copy_from_slice(u);
+        if let Prosthesis::Passive { stiffness, damping } = problem.prosthesis {
+            let nm = problem.model.muscles().len();
+            for (a, act) in problem.model.actuators().iter().enumerate() {
+                let c = act.coordinate;
+                self.u[nm + a] = -stiffness * x[c] - damping * x[self.nq + c];
+            }
+        }
+        &self.u
+    }
+
+    /// Values only: returns `(qdd, contact forces)`.
+    pub fn values(
+        &mut self,
+        problem: &GaitProblem,
+        contacts: &ContactSet,
+        x: &[f64],
+        u: &[f64],
+    ) -> Result<(&[f64], &[f64]), ModelError> {
+        let nq = self.nq;
+        self.controls(problem, x, u);
+        forward_dynamics(
+            &problem.model,
+            &mut self.data,
+            &x[..nq],
+            &x[nq..],
+            &self.u,
+            contacts,
+            problem.stabilization,
+        )?;
+        Ok((&self.data.qdd, &self.data.contact_forces))
+    }
+
+    /// Values and Jacobians into `self.jac`. With a passive prosthesis the actuator's
+    /// control column is folded into the state columns and then zeroed.
+    pub fn jacobian(
+        &mut self,
+        problem: &GaitProblem,
+        contacts: &ContactSet,
+        x: &[f64],
+        u: &[f64],
+    ) -> Result<(), ModelError> {
+        let nq = self.nq;
+        self.controls(problem, x, u);
+        forward_dynamics_jacobian(
+            &problem.model,
+            &mut self.ws,
+            &x[..nq],
+            &x[nq..],
+            &self.u,
+            contacts,
+            problem.stabilization,
+            &mut self.jac,
+        )?;
+        if let Prosthesis::Passive { stiffness, damping } = problem.prosthesis {
+            let nm = problem.model.muscles().len();
+            let ncol = 2 * nq + self.nu;
+            for (a, act) in problem.model.actuators().iter().enumerate() {
+                let (c, cu) = (act.coordinate, 2 * nq + nm + a);
+                for m in [&mut self.jac.d_qdd, &mut self.jac.d_forces] {
+                    for row in m.chunks_mut(ncol) {
+                        let g = row[cu];
+                        row[c] -= stiffness * g;
+                        row[nq + c] -= damping * g;
+                        row[cu] = 0.0;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The controls actually applied at the last evaluation (passive torque filled in).
+    pub fn applied_controls(&self) -> &[f64] {
+        &self.u
+    }
+}

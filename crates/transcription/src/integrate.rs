@@ -1,0 +1,423 @@
+//! One shooting segment: fixed-step RK4 over the constrained dynamics, with the cost
+//! integrals as two extra quadrature states and exact forward sensitivities.
+//!
+//! A segment of phase `p` has the parameters `[x0 (nx), s0 (nu), s1 (nu), T_p]`: its
+//! initial state, the scaled controls at its start and end (piecewise linear in between)
+//! and the phase duration (the segment lasts `T_p / N`). The sensitivity matrix holds
+//! `d (x_end, C_met, C_pros) / d parameters`, propagated through every RK4 stage with the
+//! dynamics Jacobian, so first derivatives are exact for the discretised problem.
+
+use crate::dynamics::StageDynamics;
+use crate::problem::{GaitProblem, Phase};
+use crate::stage_cost::{self, StageCost};
+use gaitopt_costs::MuscleParams;
+use gaitopt_model::ModelError;
+
+/// RK4 stage offsets and weights.
+const STAGE_OFFSET: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
+const STAGE_WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
+
+/// Inputs of one segment.
+#[derive(Clone, Copy, Debug)]
+pub struct SegmentInput<'a> {
+    /// Phase the segment belongs to.
+    pub phase: &'a Phase,
+    /// Initial state.
+    pub x0: &'a [f64],
+    /// Scaled controls at the start.
+    pub s0: &'a [f64],
+    /// Scaled controls at the end.
+    pub s1: &'a [f64],
+    /// Duration of the whole phase.
+    pub phase_duration: f64,
+}
+
+/// A state sample recorded while integrating (for dense output).
+#[derive(Clone, Debug)]
+pub struct Sample {
+    /// Time from the segment start.
+    pub t: f64,
+    /// State.
+    pub x: Vec<f64>,
+    /// Physical controls.
+    pub u: Vec<f64>,
+    /// Physical control rates (constant within the segment).
+    pub udot: Vec<f64>,
+}
+
+/// Results of one segment.
+#[derive(Clone, Debug, Default)]
+pub struct SegmentResult {
+    /// State at the end.
+    pub x_end: Vec<f64>,
+    /// `[C_met, C_pros]` integrated over the segment.
+    pub cost: [f64; 2],
+    /// `(nx + 2) x np` row-major: rows `x_end`, `C_met`, `C_pros`; columns the parameters.
+    pub sens: Vec<f64>,
+    /// Contact forces at the segment start (one per contact row of the phase).
+    pub start_forces: Vec<f64>,
+    /// `nrows x np`: derivatives of the start forces.
+    pub start_forces_jac: Vec<f64>,
+}
+
+/// Workspace for integrating segments of one problem.
+pub struct Integrator {
+    dyn_: StageDynamics,
+    cost: StageCost,
+    params: Vec<MuscleParams>,
+    scales: Vec<f64>,
+    nq: usize,
+    nx: usize,
+    nu: usize,
+    // scratch
+    x: Vec<f64>,
+    xs: Vec<f64>,
+    u: Vec<f64>,
+    udot: Vec<f64>,
+    k: [Vec<f64>; 4],
+    s: Vec<f64>,
+    ds: Vec<f64>,
+    dk: [Vec<f64>; 4],
+    du: Vec<f64>,
+}
+
+impl Integrator {
+    /// Workspace sized for `problem`.
+    pub fn new(problem: &GaitProblem) -> Self {
+        let (nq, nx, nu) = (problem.model.nq(), problem.nx(), problem.nu());
+        let np = nx + 2 * nu + 1;
+        let nz = nx + 2;
+        Self {
+            dyn_: StageDynamics::new(problem),
+            cost: StageCost::new(problem),
+            params: stage_cost::muscle_params(problem),
+            scales: problem.control_scales(),
+            nq,
+            nx,
+            nu,
+            x: vec![0.0; nx],
+            xs: vec![0.0; nx],
+            u: vec![0.0; nu],
+            udot: vec![0.0; nu],
+            k: std::array::from_fn(|_| vec![0.0; nz]),
+            s: vec![0.0; nz * np],
+            ds: vec![0.0; nz * np],
+            dk: std::array::from_fn(|_| vec![0.0; nz * np]),
+            du: vec![0.0; nu * np],
+        }
+    }
+
+    /// Number of segment parameters.
+    pub fn np(&self) -> usize {
+        self.nx + 2 * self.nu + 1
+    }
+
+    /// Dynamics buffers, for single evaluations outside a segment.
+    pub fn dynamics(&mut self) -> &mut StageDynamics {
+        &mut self.dyn_
+    }
+
+    fn controls_at(&mut self, seg: &SegmentInput, theta: f64, h_seg: f64) {
+        for i in 0..self.nu {
+            let sc = self.scales[i];
+            self.u[i] = sc * ((1.0 - theta) * seg.s0[i] + theta * seg.s1[i]);
+            self.udot[i] = sc * (seg.s1[i] - seg.s0[i]) / h_seg;
+        }
+    }
+
+    /// Integrates one segment: values only, optionally recording a sample at every
+    /// sub-step boundary (including the start and the end).
+    pub fn values(
+        &mut self,
+        problem: &GaitProblem,
+        seg: &SegmentInput,
+        substeps: usize,
+        mut record: Option<&mut Vec<Sample>>,
+        out: &mut SegmentResult,
+    ) -> Result<(), ModelError> {
+        let (nq, nx) = (self.nq, self.nx);
+        let h_seg = seg.phase_duration / problem.segments as f64;
+        let h = h_seg / substeps as f64;
+        self.x.copy_from_slice(seg.x0);
+        let mut cost = [0.0; 2];
+        out.start_forces.clear();
+        for step in 0..substeps {
+            if let Some(rec) = record.as_deref_mut() {
+                self.controls_at(seg, step as f64 / substeps as f64, h_seg);
+                rec.push(Sample {
+                    t: step as f64 * h,
+                    x: self.x.clone(),
+                    u: self.u.clone(),
+                    udot: self.udot.clone(),
+                });
+            }
+            let mut acc = vec![0.0; nx + 2];
+            for st in 0..4 {
+                let theta = (step as f64 + STAGE_OFFSET[st]) / substeps as f64;
+                self.controls_at(seg, theta, h_seg);
+                for i in 0..nx {
+                    self.xs[i] = self.x[i]
+                        + if st == 0 { 0.0 } else { STAGE_OFFSET[st] * h * self.k[st - 1][i] };
+                }
+                let (qdd, forces) =
+                    self.dyn_.values(problem, &seg.phase.contacts, &self.xs, &self.u)?;
+                if step == 0 && st == 0 {
+                    out.start_forces.extend_from_slice(forces);
+                }
+                let k = &mut self.k[st];
+                k[..nq].copy_from_slice(&self.xs[nq..]);
+                k[nq..nx].copy_from_slice(qdd);
+                let qdd_copy: Vec<f64> = qdd.to_vec();
+                let applied = self.dyn_.applied_controls().to_vec();
+                stage_cost::evaluate(
+                    problem,
+                    &self.params,
+                    &self.xs,
+                    &applied,
+                    &self.udot,
+                    Some(&qdd_copy),
+                    &mut self.cost,
+                );
+                let k = &mut self.k[st];
+                k[nx] = self.cost.met;
+                k[nx + 1] = self.cost.pros;
+                for i in 0..nx + 2 {
+                    acc[i] += STAGE_WEIGHT[st] * k[i];
+                }
+            }
+            for i in 0..nx {
+                self.x[i] += h / 6.0 * acc[i];
+            }
+            cost[0] += h / 6.0 * acc[nx];
+            cost[1] += h / 6.0 * acc[nx + 1];
+            check_finite(&self.x)?;
+        }
+        if let Some(rec) = record {
+            self.controls_at(seg, 1.0, h_seg);
+            rec.push(Sample {
+                t: h_seg,
+                x: self.x.clone(),
+                u: self.u.clone(),
+                udot: self.udot.clone(),
+            });
+        }
+        out.x_end.clear();
+        out.x_end.extend_from_slice(&self.x);
+        out.cost = cost;
+        Ok(())
+    }
+
+    /// Integrates one segment with exact sensitivities.
+    pub fn with_sensitivities(
+        &mut self,
+        problem: &GaitProblem,
+        seg: &SegmentInput,
+        substeps: usize,
+        out: &mut SegmentResult,
+    ) -> Result<(), ModelError> {
+        let (nq, nx, nu) = (self.nq, self.nx, self.nu);
+        let np = self.np();
+        let nz = nx + 2;
+        let ncol_dyn = 2 * nq + nu;
+        let n_seg = problem.segments as f64;
+        let t_phase = seg.phase_duration;
+        let h_seg = t_phase / n_seg;
+        let h = h_seg / substeps as f64;
+        let dh_dt = 1.0 / (n_seg * substeps as f64);
+        let col_s0 = nx;
+        let col_s1 = nx + nu;
+        let col_t = nx + 2 * nu;
+
+        self.x.copy_from_slice(seg.x0);
+        let mut cost = [0.0; 2];
+        // S = d z / d p, z = (x, c_met, c_pros); starts as [I 0 ...] for the x rows.
+        self.s.fill(0.0);
+        for i in 0..nx {
+            self.s[i * np + i] = 1.0;
+        }
+        out.start_forces.clear();
+        out.start_forces_jac.clear();
+
+        for step in 0..substeps {
+            let mut acc = vec![0.0; nz];
+            let mut dacc = vec![0.0; nz * np];
+            for st in 0..4 {
+                let a = STAGE_OFFSET[st];
+                let theta = (step as f64 + a) / substeps as f64;
+                self.controls_at(seg, theta, h_seg);
+                // stage state and its sensitivity ds = S + a h dk_prev + a k_prev dh
+                if st == 0 {
+                    self.xs.copy_from_slice(&self.x);
+                    self.ds[..nx * np].copy_from_slice(&self.s[..nx * np]);
+                } else {
+                    let (kp, dkp) = (&self.k[st - 1], &self.dk[st - 1]);
+                    for i in 0..nx {
+                        self.xs[i] = self.x[i] + a * h * kp[i];
+                        let row = i * np;
+                        for j in 0..np {
+                            self.ds[row + j] = self.s[row + j] + a * h * dkp[row + j];
+                        }
+                        self.ds[row + col_t] += a * kp[i] * dh_dt;
+                    }
+                }
+                // du/dp: (1 - theta) scale on s0, theta scale on s1
+                self.du.fill(0.0);
+                for i in 0..nu {
+                    let sc = self.scales[i];
+                    self.du[i * np + col_s0 + i] = (1.0 - theta) * sc;
+                    self.du[i * np + col_s1 + i] = theta * sc;
+                }
+                self.dyn_.jacobian(problem, &seg.phase.contacts, &self.xs, &self.u)?;
+                let jac = &self.dyn_.jac;
+                if step == 0 && st == 0 {
+                    let nr = jac.forces.len();
+                    out.start_forces.extend_from_slice(&jac.forces);
+                    out.start_forces_jac.resize(nr * np, 0.0);
+                    chain_rows(
+                        &jac.d_forces,
+                        nr,
+                        ncol_dyn,
+                        nx,
+                        nu,
+                        &self.ds,
+                        &self.du,
+                        np,
+                        &mut out.start_forces_jac,
+                    );
+                }
+                // k = [qd; qdd; L_met; L_pros]
+                let k = &mut self.k[st];
+                k[..nq].copy_from_slice(&self.xs[nq..]);
+                k[nq..nx].copy_from_slice(&jac.qdd);
+                let dk = &mut self.dk[st];
+                // d qd rows: copy the qd rows of ds
+                dk[..nq * np].copy_from_slice(&self.ds[nq * np..nx * np]);
+                // d qdd rows
+                chain_rows(
+                    &jac.d_qdd,
+                    nq,
+                    ncol_dyn,
+                    nx,
+                    nu,
+                    &self.ds,
+                    &self.du,
+                    np,
+                    &mut dk[nq * np..nx * np],
+                );
+                let applied = self.dyn_.applied_controls().to_vec();
+                let qdd = jac.qdd.clone();
+                stage_cost::evaluate(
+                    problem,
+                    &self.params,
+                    &self.xs,
+                    &applied,
+                    &self.udot,
+                    Some(&qdd),
+                    &mut self.cost,
+                );
+                let c = &self.cost;
+                k[nx] = c.met;
+                k[nx + 1] = c.pros;
+                // cost sensitivities
+                for (row, lx, lu, ludot) in [
+                    (nx, &c.met_x, &c.met_u, &c.met_udot),
+                    (nx + 1, &c.pros_x, &c.pros_u, &c.pros_udot),
+                ] {
+                    let d = &mut dk[row * np..(row + 1) * np];
+                    d.fill(0.0);
+                    for (i, &g) in lx.iter().enumerate() {
+                        if g != 0.0 {
+                            let src = &self.ds[i * np..(i + 1) * np];
+                            for j in 0..np {
+                                d[j] += g * src[j];
+                            }
+                        }
+                    }
+                    for i in 0..nu {
+                        let sc = self.scales[i];
+                        d[col_s0 + i] += lu[i] * (1.0 - theta) * sc;
+                        d[col_s1 + i] += lu[i] * theta * sc;
+                        // udot = sc (s1 - s0) N / T
+                        let gd = ludot[i];
+                        if gd != 0.0 {
+                            d[col_s0 + i] -= gd * sc / h_seg;
+                            d[col_s1 + i] += gd * sc / h_seg;
+                            d[col_t] -= gd * self.udot[i] / t_phase;
+                        }
+                    }
+                }
+                for i in 0..nz {
+                    acc[i] += STAGE_WEIGHT[st] * k[i];
+                }
+                for (a_, d_) in dacc.iter_mut().zip(dk.iter()) {
+                    *a_ += STAGE_WEIGHT[st] * d_;
+                }
+            }
+            // z += h/6 acc; S += h/6 dacc + acc/6 dh
+            for i in 0..nz {
+                let row = i * np;
+                for j in 0..np {
+                    self.s[row + j] += h / 6.0 * dacc[row + j];
+                }
+                self.s[row + col_t] += acc[i] / 6.0 * dh_dt;
+            }
+            for i in 0..nx {
+                self.x[i] += h / 6.0 * acc[i];
+            }
+            cost[0] += h / 6.0 * acc[nx];
+            cost[1] += h / 6.0 * acc[nx + 1];
+            check_finite(&self.x)?;
+        }
+        out.x_end.clear();
+        out.x_end.extend_from_slice(&self.x);
+        out.cost = cost;
+        out.sens.clear();
+        out.sens.extend_from_slice(&self.s);
+        Ok(())
+    }
+}
+
+/// `out (nr x np) = J_x (nr x nx) ds (nx x np) + J_u (nr x nu) du (nu x np)` where `jac` is
+/// `nr x (nx + nu)` with columns `[q, qd, u]` (so `J_x` is its first `nx` columns).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn chain_rows(
+    jac: &[f64],
+    nr: usize,
+    ncol: usize,
+    nx: usize,
+    nu: usize,
+    ds: &[f64],
+    du: &[f64],
+    np: usize,
+    out: &mut [f64],
+) {
+    debug_assert_eq!(ncol, nx + nu);
+    for r in 0..nr {
+        let o = &mut out[r * np..(r + 1) * np];
+        o.fill(0.0);
+        let jr = &jac[r * ncol..(r + 1) * ncol];
+        for (i, &g) in jr[..nx].iter().enumerate() {
+            if g != 0.0 {
+                let src = &ds[i * np..(i + 1) * np];
+                for j in 0..np {
+                    o[j] += g * src[j];
+                }
+            }
+        }
+        for (i, &g) in jr[nx..].iter().enumerate() {
+            if g != 0.0 {
+                let src = &du[i * np..(i + 1) * np];
+                for j in 0..np {
+                    o[j] += g * src[j];
+                }
+            }
+        }
+    }
+}
+
+fn check_finite(x: &[f64]) -> Result<(), ModelError> {
+    match x.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(ModelError::NonFinite { argument: "integrated state", index, value: x[index] }),
+    }
+}

@@ -1,0 +1,662 @@
+//! The NLP: constraint rows, objective and their exact first derivatives, evaluated once
+//! per new point and shared between the objective, the constraints and the Jacobian.
+
+use crate::integrate::{chain_rows, Integrator, SegmentInput, SegmentResult};
+use crate::layout::{Layout, Node};
+use crate::problem::{GaitProblem, Prosthesis};
+use crate::rows::{RowKind, RowMeta, Rows};
+use gaitopt_ad::Dual;
+use gaitopt_model::{
+    impact, impact_jacobian, point_state, Axis, Data, ImpactJacobian, JacobianWorkspace,
+    ModelError,
+};
+use std::time::{Duration, Instant};
+
+/// Largest number of coordinates the point-height derivatives support.
+const MAX_NQ: usize = 16;
+
+/// Why an evaluation failed.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalFailure {
+    /// The dynamics failed (singular contact configuration, non-finite state, ...).
+    #[error("phase {phase} segment {seg}: {source}")]
+    Dynamics {
+        /// Phase index.
+        phase: usize,
+        /// Segment index.
+        seg: usize,
+        /// The model's error.
+        source: ModelError,
+    },
+}
+
+/// Cached results at one point.
+#[derive(Default)]
+struct Cache {
+    z: Vec<f64>,
+    values: bool,
+    jac: bool,
+    segs: Vec<SegmentResult>,
+    /// Per phase: forces at the phase end and `nrows x np` derivatives.
+    end_forces: Vec<Vec<f64>>,
+    end_forces_jac: Vec<Vec<f64>>,
+    /// Per phase `p`: collision into phase `p + 1` (values; derivatives in `impact_jac`).
+    impact_qd: Vec<Vec<f64>>,
+    impact_impulses: Vec<Vec<f64>>,
+    impact_jac: Vec<Option<ImpactJacobian>>,
+}
+
+/// Time spent in evaluations, for benchmarks and reports.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EvalStats {
+    /// Value-only evaluations.
+    pub value_evals: usize,
+    /// Evaluations with derivatives.
+    pub jacobian_evals: usize,
+    /// Time in value-only evaluations.
+    pub value_time: Duration,
+    /// Time in evaluations with derivatives.
+    pub jacobian_time: Duration,
+}
+
+/// The transcribed gait problem.
+pub struct GaitNlp {
+    /// The problem.
+    pub problem: GaitProblem,
+    /// Variable layout.
+    pub layout: Layout,
+    integrator: Integrator,
+    impact_data: Data<f64>,
+    impact_ws: JacobianWorkspace,
+    cache: Cache,
+    meta: RowMeta,
+    pattern: Vec<(usize, usize)>,
+    g_buf: Vec<f64>,
+    jac_buf: Vec<(usize, usize, f64)>,
+    /// Evaluation statistics.
+    pub stats: EvalStats,
+    x_lower: Vec<f64>,
+    x_upper: Vec<f64>,
+    start: Vec<f64>,
+}
+
+impl GaitNlp {
+    /// Builds the NLP and declares its sparsity at `initial` (the pattern does not
+    /// depend on the point).
+    pub fn new(problem: GaitProblem, initial: Vec<f64>) -> Result<Self, EvalFailure> {
+        let layout = Layout {
+            phases: problem.phases.len(),
+            segments: problem.segments,
+            nx: problem.nx(),
+            nu: problem.nu(),
+        };
+        assert_eq!(initial.len(), layout.len(), "initial point has the wrong length");
+        let (x_lower, x_upper) = variable_bounds(&problem, &layout);
+        let mut nlp = Self {
+            integrator: Integrator::new(&problem),
+            impact_data: Data::new(&problem.model),
+            impact_ws: JacobianWorkspace::new(&problem.model),
+            layout,
+            cache: Cache::default(),
+            meta: RowMeta::default(),
+            pattern: Vec::new(),
+            g_buf: Vec::new(),
+            jac_buf: Vec::new(),
+            stats: EvalStats::default(),
+            x_lower,
+            x_upper,
+            start: initial.clone(),
+            problem,
+        };
+        nlp.evaluate(&initial, true)?;
+        let mut g = Vec::new();
+        let mut meta = RowMeta::default();
+        let mut jac = Vec::new();
+        nlp.assemble(&mut Rows::new(&mut g, Some(&mut meta), Some(&mut jac)));
+        nlp.pattern = jac.iter().map(|&(r, c, _)| (r, c)).collect();
+        nlp.meta = meta;
+        Ok(nlp)
+    }
+
+    /// Bounds and kinds of the constraint rows.
+    pub fn rows(&self) -> &RowMeta {
+        &self.meta
+    }
+
+    /// Number of constraint rows.
+    pub fn num_rows(&self) -> usize {
+        self.meta.kind.len()
+    }
+
+    /// Variable bounds.
+    pub fn variable_bounds(&self) -> (&[f64], &[f64]) {
+        (&self.x_lower, &self.x_upper)
+    }
+
+    /// Replaces the starting point.
+    pub fn set_start(&mut self, z: Vec<f64>) {
+        assert_eq!(z.len(), self.layout.len());
+        self.start = z;
+    }
+
+    /// Columns of a segment's parameters `[x0, s0, s1, T]`.
+    fn seg_cols(&self, node: Node) -> Vec<usize> {
+        let l = &self.layout;
+        l.state(node)
+            .chain(l.controls(node))
+            .chain(l.controls(l.next(node)))
+            .chain(std::iter::once(l.duration(node.phase)))
+            .collect()
+    }
+
+    /// Evaluates every segment, collision and end-of-phase force at `z`.
+    pub fn evaluate(&mut self, z: &[f64], with_jac: bool) -> Result<(), EvalFailure> {
+        if self.cache.z == z && (self.cache.jac || (self.cache.values && !with_jac)) {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        let l = self.layout;
+        let p = &self.problem;
+        let n_nodes = l.nodes();
+        self.cache.segs.resize_with(n_nodes, SegmentResult::default);
+        self.cache.end_forces.resize_with(l.phases, Vec::new);
+        self.cache.end_forces_jac.resize_with(l.phases, Vec::new);
+        self.cache.impact_qd.resize_with(l.phases, Vec::new);
+        self.cache.impact_impulses.resize_with(l.phases, Vec::new);
+        self.cache.impact_jac.resize_with(l.phases, || None);
+        let scales = p.control_scales();
+        let (nq, nx, nu) = (p.model.nq(), l.nx, l.nu);
+        let np = self.integrator.np();
+        for node in l.all_nodes() {
+            let next = l.next(node);
+            let seg = SegmentInput {
+                phase: &p.phases[node.phase],
+                x0: &z[l.state(node)],
+                s0: &z[l.controls(node)],
+                s1: &z[l.controls(next)],
+                phase_duration: z[l.duration(node.phase)],
+            };
+            let out = &mut self.cache.segs[l.ordinal(node)];
+            let res = if with_jac {
+                self.integrator.with_sensitivities(p, &seg, p.substeps, out)
+            } else {
+                self.integrator.values(p, &seg, p.substeps, None, out)
+            };
+            res.map_err(|source| EvalFailure::Dynamics { phase: node.phase, seg: node.seg, source })?;
+            if node.seg + 1 < l.segments {
+                continue;
+            }
+            // end of phase: forces with the end controls, and the collision into `next`
+            let out = &self.cache.segs[l.ordinal(node)];
+            let x_end = out.x_end.clone();
+            let u_end: Vec<f64> = z[l.controls(next)].iter().zip(&scales).map(|(s, c)| s * c).collect();
+            let err = |source| EvalFailure::Dynamics { phase: node.phase, seg: node.seg, source };
+            let contacts = &p.phases[node.phase].contacts;
+            if with_jac {
+                let dy = self.integrator.dynamics();
+                dy.jacobian(p, contacts, &x_end, &u_end).map_err(err)?;
+                let nr = dy.jac.forces.len();
+                let mut du = vec![0.0; nu * np];
+                for i in 0..nu {
+                    du[i * np + nx + nu + i] = scales[i];
+                }
+                let mut jac = vec![0.0; nr * np];
+                chain_rows(&dy.jac.d_forces, nr, 2 * nq + nu, nx, nu, &out.sens, &du, np, &mut jac);
+                self.cache.end_forces[node.phase] = dy.jac.forces.clone();
+                self.cache.end_forces_jac[node.phase] = jac;
+            } else {
+                let (_, f) = self.integrator.dynamics().values(p, contacts, &x_end, &u_end).map_err(err)?;
+                self.cache.end_forces[node.phase] = f.to_vec();
+            }
+            let next_phase = &p.phases[next.phase];
+            if next_phase.starts_with_impact() {
+                let (q, qd) = x_end.split_at(nq);
+                if with_jac {
+                    let mut ij = self.cache.impact_jac[node.phase]
+                        .take()
+                        .unwrap_or_default();
+                    impact_jacobian(&p.model, &mut self.impact_ws, q, qd, &next_phase.contacts, &mut ij)
+                        .map_err(err)?;
+                    self.cache.impact_qd[node.phase] = ij.qd_plus.clone();
+                    self.cache.impact_impulses[node.phase] = ij.impulses.clone();
+                    self.cache.impact_jac[node.phase] = Some(ij);
+                } else {
+                    impact(&p.model, &mut self.impact_data, q, qd, &next_phase.contacts).map_err(err)?;
+                    self.cache.impact_qd[node.phase] = self.impact_data.qd_plus.clone();
+                    self.cache.impact_impulses[node.phase] = self.impact_data.impulses.clone();
+                }
+            }
+        }
+        self.cache.z.clear();
+        self.cache.z.extend_from_slice(z);
+        self.cache.values = true;
+        self.cache.jac = with_jac;
+        let dt = t0.elapsed();
+        if with_jac {
+            self.stats.jacobian_evals += 1;
+            self.stats.jacobian_time += dt;
+        } else {
+            self.stats.value_evals += 1;
+            self.stats.value_time += dt;
+        }
+        Ok(())
+    }
+
+    /// Integrated costs `(C_met, C_pros, T_stride)` at the cached point.
+    pub fn costs(&self) -> (f64, f64, f64) {
+        let (mut cm, mut cp) = (0.0, 0.0);
+        for s in &self.cache.segs {
+            cm += s.cost[0];
+            cp += s.cost[1];
+        }
+        let t: f64 = (0..self.layout.phases).map(|p| self.cache.z[p]).sum();
+        (cm, cp, t)
+    }
+
+    /// Objective weights `(w_met, w_pros)`: `(lambda, 1 - lambda)` with a robotic
+    /// prosthesis; a passive one spends no energy and a model without an actuator has no
+    /// prosthesis cost, so both weigh the human cost alone.
+    pub fn weights(&self) -> (f64, f64) {
+        match (&self.problem.prosthesis, self.problem.model.actuators().is_empty()) {
+            (Prosthesis::Robotic, false) => (self.problem.lambda, 1.0 - self.problem.lambda),
+            _ => (1.0, 0.0),
+        }
+    }
+
+    /// Objective at the cached point.
+    pub fn objective_value(&self) -> f64 {
+        let (cm, cp, t) = self.costs();
+        let (wm, wp) = self.weights();
+        (wm * cm + wp * cp) / t
+    }
+
+    /// Objective gradient at the cached point (requires derivatives).
+    pub fn objective_gradient(&self, grad: &mut [f64]) {
+        grad.fill(0.0);
+        let (wm, wp) = self.weights();
+        let (_, _, t) = self.costs();
+        let f = self.objective_value();
+        let np = self.integrator.np();
+        let nx = self.layout.nx;
+        for node in self.layout.all_nodes() {
+            let s = &self.cache.segs[self.layout.ordinal(node)];
+            let cols = self.seg_cols(node);
+            for (j, &c) in cols.iter().enumerate() {
+                grad[c] += (wm * s.sens[nx * np + j] + wp * s.sens[(nx + 1) * np + j]) / t;
+            }
+        }
+        for p in 0..self.layout.phases {
+            grad[self.layout.duration(p)] -= f / t;
+        }
+    }
+
+    /// Constraint values at the cached point.
+    pub fn constraint_values(&mut self, g: &mut [f64]) {
+        let mut buf = std::mem::take(&mut self.g_buf);
+        self.assemble(&mut Rows::new(&mut buf, None, None));
+        g.copy_from_slice(&buf);
+        self.g_buf = buf;
+    }
+
+    /// Jacobian values in pattern order at the cached point (requires derivatives).
+    pub fn jacobian_values(&mut self, values: &mut [f64]) {
+        let mut buf = std::mem::take(&mut self.g_buf);
+        let mut jac = std::mem::take(&mut self.jac_buf);
+        jac.clear();
+        self.assemble(&mut Rows::new(&mut buf, None, Some(&mut jac)));
+        debug_assert_eq!(jac.len(), self.pattern.len());
+        for (v, e) in values.iter_mut().zip(&jac) {
+            *v = e.2;
+        }
+        self.g_buf = buf;
+        self.jac_buf = jac;
+    }
+
+    /// The declared Jacobian pattern.
+    pub fn pattern(&self) -> &[(usize, usize)] {
+        &self.pattern
+    }
+
+    /// Largest violation of the constraint rows and variable bounds at the cached point,
+    /// with the kind of the worst row (`None` when a variable bound is the worst).
+    pub fn violation(&mut self) -> (f64, Option<RowKind>) {
+        let mut g = vec![0.0; self.num_rows()];
+        self.constraint_values(&mut g);
+        let mut worst = (0.0, None);
+        for (i, &v) in g.iter().enumerate() {
+            let e = (self.meta.lower[i] - v).max(v - self.meta.upper[i]).max(0.0);
+            if e > worst.0 {
+                worst = (e, Some(self.meta.kind[i]));
+            }
+        }
+        for (i, &v) in self.cache.z.iter().enumerate() {
+            let e = (self.x_lower[i] - v).max(v - self.x_upper[i]).max(0.0);
+            if e > worst.0 {
+                worst = (e, None);
+            }
+        }
+        worst
+    }
+
+    /// Per-kind largest violation at the cached point.
+    pub fn violation_by_kind(&mut self) -> Vec<(RowKind, f64)> {
+        let mut g = vec![0.0; self.num_rows()];
+        self.constraint_values(&mut g);
+        let mut out: Vec<(RowKind, f64)> = Vec::new();
+        for (i, &v) in g.iter().enumerate() {
+            let e = (self.meta.lower[i] - v).max(v - self.meta.upper[i]).max(0.0);
+            let k = self.meta.kind[i];
+            match out.iter_mut().find(|(kk, _)| *kk == k) {
+                Some(slot) => slot.1 = slot.1.max(e),
+                None => out.push((k, e)),
+            }
+        }
+        out
+    }
+
+    /// Height of `point` and its gradient with respect to `q`.
+    fn point_height(&self, q: &[f64], point: usize) -> (f64, Vec<f64>) {
+        let nq = q.len();
+        assert!(nq <= MAX_NQ, "models with more than {MAX_NQ} coordinates are not supported");
+        let qd: Vec<Dual<MAX_NQ>> = (0..nq).map(|i| Dual::variable(q[i], i)).collect();
+        let zero = vec![Dual::<MAX_NQ>::constant(0.0); nq];
+        let s = point_state(&self.problem.model, &qd, &zero, point);
+        (s[1].re, s[1].eps[..nq].to_vec())
+    }
+
+    /// Writes every row. The entry lists do not depend on values, only on structure.
+    fn assemble(&self, rows: &mut Rows) {
+        let l = self.layout;
+        let p = &self.problem;
+        let c = &self.cache;
+        let z = &c.z;
+        let (nq, nx, nu) = (p.model.nq(), l.nx, l.nu);
+        let np = nx + 2 * nu + 1;
+        let jac = rows.wants_jac();
+        let scales = p.control_scales();
+        let muscles = p.model.muscles();
+        let n_seg = p.segments as f64;
+        let elastic = p.tendon == gaitopt_costs::Tendon::Elastic;
+        let mut e: Vec<(usize, f64)> = Vec::with_capacity(4 * np);
+        let inf = f64::INFINITY;
+        // d f / d params = sum_i grad_i S[i, :], mapped to columns
+        let chain = |e: &mut Vec<(usize, f64)>, grad: &[(usize, f64)], sens: &[f64], cols: &[usize], sign: f64| {
+            for &(i, g) in grad {
+                for (j, &col) in cols.iter().enumerate() {
+                    e.push((col, sign * g * sens[i * np + j]));
+                }
+            }
+        };
+
+        for node in l.all_nodes() {
+            let phase = &p.phases[node.phase];
+            let next = l.next(node);
+            let seg = &c.segs[l.ordinal(node)];
+            let cols = self.seg_cols(node);
+            let x0 = &z[l.state(node)];
+            let s0 = &z[l.controls(node)];
+            let s1 = &z[l.controls(next)];
+            let t_phase = z[l.duration(node.phase)];
+            let h_seg = t_phase / n_seg;
+            let is_last = node.seg + 1 == l.segments;
+
+            // activation and fibre-velocity bounds at the segment start and end
+            for (i, m) in muscles.iter().enumerate() {
+                let rate_coef = if elastic { scales[i] / (h_seg * m.k_tendon * m.v_max) } else { 0.0 };
+                let rate_term = rate_coef * (s1[i] - s0[i]);
+                for at_end in [false, true] {
+                    let qd = if at_end { &seg.x_end[nq..] } else { &x0[nq..] };
+                    let force = if at_end { s1[i] } else { s0[i] };
+                    let v_mtu: f64 = m.moment_arms.iter().zip(qd).map(|(d, v)| d * v).sum();
+                    let vbar = v_mtu / m.v_max + rate_term;
+                    let value_a = force - 1.0 + vbar;
+                    for (kind, value, force_coef, hi) in [
+                        (RowKind::Activation, value_a, 1.0, 0.0),
+                        (RowKind::FibreVelocity, vbar, 0.0, p.vbar_max),
+                    ] {
+                        e.clear();
+                        if jac {
+                            let ctl = if at_end { l.controls(next).start } else { l.controls(node).start } + i;
+                            e.push((ctl, force_coef));
+                            if elastic {
+                                e.push((l.controls(next).start + i, rate_coef));
+                                e.push((l.controls(node).start + i, -rate_coef));
+                                e.push((l.duration(node.phase), -rate_term / t_phase));
+                            }
+                            let grad: Vec<(usize, f64)> = m
+                                .moment_arms
+                                .iter()
+                                .enumerate()
+                                .filter(|(_, d)| **d != 0.0)
+                                .map(|(j, d)| (nq + j, d / m.v_max))
+                                .collect();
+                            if at_end {
+                                chain(&mut e, &grad, &seg.sens, &cols, 1.0);
+                            } else {
+                                for &(j, g) in &grad {
+                                    e.push((l.state(node).start + j, g));
+                                }
+                            }
+                        }
+                        rows.push(kind, -inf, hi, value, &e);
+                    }
+                }
+            }
+
+            // contact forces at the segment start (and at the phase end)
+            let force_sets: Vec<(&[f64], &[f64])> = {
+                let mut v = vec![(seg.start_forces.as_slice(), seg.start_forces_jac.as_slice())];
+                if is_last {
+                    v.push((c.end_forces[node.phase].as_slice(), c.end_forces_jac[node.phase].as_slice()));
+                }
+                v
+            };
+            for (forces, fjac) in force_sets {
+                let crow = phase.contacts.rows();
+                for (r, row) in crow.iter().enumerate() {
+                    if row.axis != Axis::Y {
+                        continue;
+                    }
+                    e.clear();
+                    if jac {
+                        for (j, &col) in cols.iter().enumerate() {
+                            e.push((col, fjac[r * np + j]));
+                        }
+                    }
+                    rows.push(RowKind::NormalForce, 0.0, inf, forces[r], &e);
+                    if let Some(mu) = p.friction {
+                        if let Some(rx) = crow.iter().position(|o| o.point == row.point && o.axis == Axis::X) {
+                            for sign in [1.0, -1.0] {
+                                e.clear();
+                                if jac {
+                                    for (j, &col) in cols.iter().enumerate() {
+                                        e.push((col, sign * fjac[rx * np + j] - mu * fjac[r * np + j]));
+                                    }
+                                }
+                                rows.push(RowKind::Friction, -inf, 0.0, sign * forces[rx] - mu * forces[r], &e);
+                            }
+                        }
+                    }
+                }
+            }
+
+            // clearance of swing points at the node (not where a point just lifted off)
+            let prev_phase = &p.phases[(node.phase + l.phases - 1) % l.phases];
+            for leg in p.model.legs() {
+                for point in [leg.heel, leg.toe] {
+                    if phase.contacts.contains(point) {
+                        continue;
+                    }
+                    if node.seg == 0 && prev_phase.contacts.contains(point) {
+                        continue;
+                    }
+                    let (y, dy) = self.point_height(&x0[..nq], point);
+                    e.clear();
+                    if jac {
+                        for (j, &g) in dy.iter().enumerate() {
+                            e.push((l.state(node).start + j, g));
+                        }
+                    }
+                    rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                }
+            }
+
+            // continuity (with collision and periodic shift at phase ends)
+            let wrap = is_last && next.phase == 0;
+            let next_phase = &p.phases[next.phase];
+            let impact_here = is_last && next_phase.starts_with_impact();
+            let xn = &z[l.state(next)];
+            let xs = l.state(next).start;
+            let stride_t: f64 = (0..l.phases).map(|k| z[l.duration(k)]).sum();
+            if impact_here {
+                for &point in &next_phase.new_points {
+                    let (y, dy) = self.point_height(&seg.x_end[..nq], point);
+                    e.clear();
+                    if jac {
+                        let grad: Vec<(usize, f64)> = dy.iter().copied().enumerate().collect();
+                        chain(&mut e, &grad, &seg.sens, &cols, 1.0);
+                    }
+                    rows.push(RowKind::Touchdown, 0.0, 0.0, y, &e);
+                }
+            }
+            for i in 0..nx {
+                let is_vel = i >= nq;
+                let mut value = xn[i];
+                e.clear();
+                if jac {
+                    e.push((xs + i, 1.0));
+                }
+                if impact_here && is_vel {
+                    value -= c.impact_qd[node.phase][i - nq];
+                    if jac {
+                        let ij = c.impact_jac[node.phase].as_ref().expect("impact jacobian");
+                        let grad: Vec<(usize, f64)> =
+                            (0..nx).map(|k| (k, ij.d_qd_plus[(i - nq) * nx + k])).collect();
+                        chain(&mut e, &grad, &seg.sens, &cols, -1.0);
+                    }
+                } else {
+                    value -= seg.x_end[i];
+                    if jac {
+                        for (j, &col) in cols.iter().enumerate() {
+                            e.push((col, -seg.sens[i * np + j]));
+                        }
+                    }
+                }
+                if wrap && i == 0 {
+                    value += p.speed * stride_t;
+                    if jac {
+                        for k in 0..l.phases {
+                            e.push((l.duration(k), p.speed));
+                        }
+                    }
+                }
+                let kind = if impact_here && is_vel { RowKind::Impact } else { RowKind::Continuity };
+                rows.push(kind, 0.0, 0.0, value, &e);
+            }
+            if impact_here {
+                let ij = c.impact_jac[node.phase].as_ref();
+                for (r, row) in next_phase.contacts.rows().iter().enumerate() {
+                    if row.axis != Axis::Y {
+                        continue;
+                    }
+                    e.clear();
+                    if jac {
+                        let ij = ij.expect("impact jacobian");
+                        let grad: Vec<(usize, f64)> = (0..nx).map(|k| (k, ij.d_impulses[r * nx + k])).collect();
+                        chain(&mut e, &grad, &seg.sens, &cols, 1.0);
+                    }
+                    rows.push(RowKind::Impulse, 0.0, inf, c.impact_impulses[node.phase][r], &e);
+                }
+            }
+        }
+    }
+}
+
+/// Simple bounds on the unknowns.
+fn variable_bounds(p: &GaitProblem, l: &Layout) -> (Vec<f64>, Vec<f64>) {
+    let n = l.len();
+    let mut lo = vec![f64::NEG_INFINITY; n];
+    let mut hi = vec![f64::INFINITY; n];
+    for k in 0..l.phases {
+        lo[l.duration(k)] = p.duration_bounds.0;
+        hi[l.duration(k)] = p.duration_bounds.1;
+    }
+    let nq = p.model.nq();
+    let limits = p.model.coordinate_limits();
+    let nm = p.model.muscles().len();
+    for node in l.all_nodes() {
+        let xs = l.state(node).start;
+        for (j, &(a, b)) in limits.iter().enumerate() {
+            lo[xs + j] = a;
+            hi[xs + j] = b;
+        }
+        // hip height and trunk lean: generous physical bounds that keep the solver away
+        // from meaningless regions (never active at a walking optimum)
+        lo[xs + 1] = lo[xs + 1].max(0.3);
+        hi[xs + 1] = hi[xs + 1].min(1.5);
+        lo[xs + 2] = lo[xs + 2].max(-1.0);
+        hi[xs + 2] = hi[xs + 2].min(1.0);
+        for j in nq..2 * nq {
+            lo[xs + j] = -50.0;
+            hi[xs + j] = 50.0;
+        }
+        let cs = l.controls(node).start;
+        for i in 0..l.nu {
+            if i < nm {
+                lo[cs + i] = 0.0;
+                hi[cs + i] = 1.0;
+            } else if p.prosthesis == Prosthesis::Robotic {
+                lo[cs + i] = -1.0;
+                hi[cs + i] = 1.0;
+            } else {
+                lo[cs + i] = 0.0;
+                hi[cs + i] = 0.0;
+            }
+        }
+    }
+    // the stride starts with the hip at x = 0 (removes the free horizontal translation)
+    let first = l.state(Node { phase: 0, seg: 0 }).start;
+    lo[first] = 0.0;
+    hi[first] = 0.0;
+    (lo, hi)
+}
+
+impl gaitopt_ipopt::Problem for GaitNlp {
+    fn num_variables(&self) -> usize {
+        self.layout.len()
+    }
+    fn num_constraints(&self) -> usize {
+        self.num_rows()
+    }
+    fn bounds(&self, x_l: &mut [f64], x_u: &mut [f64], g_l: &mut [f64], g_u: &mut [f64]) {
+        x_l.copy_from_slice(&self.x_lower);
+        x_u.copy_from_slice(&self.x_upper);
+        g_l.copy_from_slice(&self.meta.lower);
+        g_u.copy_from_slice(&self.meta.upper);
+    }
+    fn initial_point(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.start);
+    }
+    fn jacobian_structure(&self) -> Vec<(usize, usize)> {
+        self.pattern.clone()
+    }
+    fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, gaitopt_ipopt::EvalError> {
+        self.evaluate(x, false).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+        Ok(self.objective_value())
+    }
+    fn gradient(&mut self, x: &[f64], _new_x: bool, grad: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, true).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+        self.objective_gradient(grad);
+        Ok(())
+    }
+    fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, false).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+        self.constraint_values(g);
+        Ok(())
+    }
+    fn jacobian_values(&mut self, x: &[f64], _new_x: bool, values: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, true).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+        self.jacobian_values(values);
+        Ok(())
+    }
+}

@@ -1,0 +1,209 @@
+//! The resolved, validated optimal-control problem that the transcription turns into an NLP.
+
+use gaitopt_costs::{CostModel, Smoothing, Tendon};
+use gaitopt_model::{ContactSet, Model, Stabilization};
+use thiserror::Error;
+
+/// The paper's contact sequence (Fig. 1B): biological heel, biological toe, prosthesis
+/// heel, prosthesis toe; `H`/`T` in contact, `0` not.
+pub const PAPER_PHASES: [&str; 8] = ["H00T", "HT0T", "HT00", "0T00", "0TH0", "0THT", "00HT", "000T"];
+
+/// Errors building a problem.
+#[derive(Debug, Error)]
+pub enum ProblemError {
+    /// A model-level failure (bad phase name, ...).
+    #[error(transparent)]
+    Model(#[from] gaitopt_model::ModelError),
+    /// A value outside its allowed range.
+    #[error("{field} = {value} is not allowed: {allowed}")]
+    Invalid {
+        /// Field name as configs spell it.
+        field: &'static str,
+        /// The rejected value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+}
+
+/// One contact phase of the stride.
+#[derive(Clone, Debug)]
+pub struct Phase {
+    /// Four-letter name, e.g. `HT0T`.
+    pub name: String,
+    /// Points in contact during the phase.
+    pub contacts: ContactSet,
+    /// Points that make contact at the start of the phase (an inelastic impact when
+    /// non-empty).
+    pub new_points: Vec<usize>,
+}
+
+impl Phase {
+    /// True when the phase starts with a collision.
+    pub fn starts_with_impact(&self) -> bool {
+        !self.new_points.is_empty()
+    }
+}
+
+/// Builds the phases of a periodic stride from their names.
+pub fn phase_sequence(model: &Model, names: &[&str]) -> Result<Vec<Phase>, ProblemError> {
+    if names.len() < 2 {
+        return Err(ProblemError::Invalid {
+            field: "phases",
+            value: format!("{names:?}"),
+            allowed: "at least two phases".into(),
+        });
+    }
+    let sets = names
+        .iter()
+        .map(|n| ContactSet::from_phase_name(model, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let phases = (0..names.len())
+        .map(|i| {
+            let prev = &sets[(i + names.len() - 1) % names.len()];
+            let new_points = sets[i]
+                .points()
+                .iter()
+                .copied()
+                .filter(|p| !prev.contains(*p))
+                .collect();
+            Phase { name: names[i].to_string(), contacts: sets[i].clone(), new_points }
+        })
+        .collect();
+    Ok(phases)
+}
+
+/// How the prosthetic ankle is actuated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Prosthesis {
+    /// An ideal torque motor: the torque is a control, bounded by the actuator limit.
+    Robotic,
+    /// A spring-damper: `tau = -stiffness * ankle - damping * ankle_rate` (non-dimensional).
+    Passive {
+        /// Stiffness per radian, non-dimensional (`M g l`).
+        stiffness: f64,
+        /// Damping, non-dimensional.
+        damping: f64,
+    },
+}
+
+/// Approximate left-right symmetry: joint angles and rates of the first leg during one
+/// step within a tolerance of the second leg's one step (half the phases) later.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Symmetry {
+    /// Angle tolerance, rad.
+    pub angle: f64,
+    /// Angular-rate tolerance, non-dimensional (rad per time unit).
+    pub rate: f64,
+}
+
+/// Everything that defines one gait optimisation, non-dimensional and validated.
+#[derive(Clone, Debug)]
+pub struct GaitProblem {
+    /// The biped.
+    pub model: Model,
+    /// Contact phases of one stride, in order.
+    pub phases: Vec<Phase>,
+    /// Shooting segments per phase.
+    pub segments: usize,
+    /// RK4 steps per segment.
+    pub substeps: usize,
+    /// Weight of the human cost, `0 <= lambda <= 1` (eq. 1).
+    pub lambda: f64,
+    /// Average forward speed, non-dimensional.
+    pub speed: f64,
+    /// Human cost model; the prosthesis cost is its matching one.
+    pub cost: CostModel,
+    /// Tendon model used for fibre velocities.
+    pub tendon: Tendon,
+    /// Smoothing of non-smooth cost terms.
+    pub smoothing: Smoothing,
+    /// Prosthesis-cost scale `r`, non-dimensional.
+    pub r: f64,
+    /// Torque-rate weight `eps` of the prosthesis cost (eq. 4).
+    pub eps: f64,
+    /// Prosthesis actuation.
+    pub prosthesis: Prosthesis,
+    /// Baumgarte stabilisation of the contact constraints in the integrator.
+    pub stabilization: Stabilization,
+    /// Bound on normalised fibre shortening velocity at the samples.
+    pub vbar_max: f64,
+    /// Friction coefficient; `None` = unlimited friction.
+    pub friction: Option<f64>,
+    /// Minimum height of swing points above the ground, non-dimensional.
+    pub clearance: f64,
+    /// Bounds on each phase duration, non-dimensional.
+    pub duration_bounds: (f64, f64),
+    /// Optional approximate symmetry constraint.
+    pub symmetry: Option<Symmetry>,
+}
+
+impl GaitProblem {
+    /// Checks the ranges that the transcription relies on.
+    pub fn validate(&self) -> Result<(), ProblemError> {
+        let bad = |field: &'static str, value: f64, allowed: &str| {
+            Err(ProblemError::Invalid { field, value: value.to_string(), allowed: allowed.into() })
+        };
+        if !(0.0..=1.0).contains(&self.lambda) {
+            return bad("lambda", self.lambda, "0 <= lambda <= 1");
+        }
+        if self.lambda >= 1.0 && self.prosthesis == Prosthesis::Robotic {
+            return bad(
+                "lambda",
+                self.lambda,
+                "lambda < 1 with a robotic prosthesis: lambda = 1 makes the motor cost-free and \
+                 the problem ill-posed (erratic torques, as the paper reports); use e.g. 0.95",
+            );
+        }
+        if !(self.speed > 0.0 && self.speed.is_finite()) {
+            return bad("speed", self.speed, "a positive speed");
+        }
+        if self.segments == 0 {
+            return bad("segments", 0.0, "at least 1 segment per phase");
+        }
+        if self.substeps == 0 {
+            return bad("substeps", 0.0, "at least 1 sub-step per segment");
+        }
+        if !(self.r > 0.0) {
+            return bad("prosthesis.r", self.r, "a positive length");
+        }
+        if !(self.vbar_max > 0.0 && self.vbar_max < 1.0) {
+            return bad("vbar_max", self.vbar_max, "0 < vbar_max < 1");
+        }
+        let (lo, hi) = self.duration_bounds;
+        if !(lo > 0.0 && hi > lo) {
+            return bad("duration_min", lo, "0 < duration_min < duration_max");
+        }
+        if let Some(mu) = self.friction {
+            if !(mu > 0.0) {
+                return bad("friction", mu, "a positive coefficient, or none");
+            }
+        }
+        if self.model.actuators().is_empty() && self.lambda < 1.0 {
+            // A model without a prosthesis (non-amputee) has no prosthesis cost: lambda only
+            // rescales the objective. Accept it.
+        }
+        Ok(())
+    }
+
+    /// Number of controls (muscle forces then actuator torques).
+    pub fn nu(&self) -> usize {
+        self.model.n_controls()
+    }
+
+    /// State size.
+    pub fn nx(&self) -> usize {
+        2 * self.model.nq()
+    }
+
+    /// Physical value of each scaled control: muscles by `F_iso`, actuators by their
+    /// torque limit, so every scaled control lies in `[0, 1]` or `[-1, 1]`.
+    pub fn control_scales(&self) -> Vec<f64> {
+        self.model
+            .muscles()
+            .iter()
+            .map(|m| m.f_iso)
+            .chain(self.model.actuators().iter().map(|a| a.torque_limit))
+            .collect()
+    }
+}
