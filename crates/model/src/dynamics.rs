@@ -11,7 +11,7 @@ use crate::contact::{Axis, ContactSet, Stabilization};
 use crate::error::ModelError;
 use crate::kinematics::{cross, Kinematics};
 use crate::linalg::{
-    ldl_in_place, ldl_pivoted_in_place, ldl_pivoted_solve, ldl_solve, MASS_PIVOT_TOLERANCE,
+    ldl_pivoted_in_place, ldl_pivoted_solve, ltdl_in_place, ltdl_solve, MASS_PIVOT_TOLERANCE,
     SCHUR_PIVOT_TOLERANCE,
 };
 use crate::model::Model;
@@ -342,8 +342,13 @@ pub(crate) fn factor_mass<S: Scalar>(
 ) -> Result<(), ModelError> {
     let nq = model.nq();
     data.factor.copy_from_slice(&data.mass);
-    ldl_in_place(&mut data.factor, nq, MASS_PIVOT_TOLERANCE)
-        .map_err(|r| singular("mass matrix", r, MASS_PIVOT_TOLERANCE, contacts))
+    ltdl_in_place(
+        &mut data.factor,
+        nq,
+        model.coordinate_parents(),
+        MASS_PIVOT_TOLERANCE,
+    )
+    .map_err(|r| singular("mass matrix", r, MASS_PIVOT_TOLERANCE, contacts))
 }
 
 /// Builds `J`, `X = M^-1 J^T` (stored by rows) and factorises `S = J X`; needs the
@@ -360,7 +365,12 @@ pub(crate) fn factor_contacts<S: Scalar>(
         let jr = &mut data.jac[r * nq..(r + 1) * nq];
         data.kin.point_jacobian_row(model, row.point, row.axis, jr);
         data.x[r * nq..(r + 1) * nq].copy_from_slice(jr);
-        ldl_solve(&data.factor, nq, &mut data.x[r * nq..(r + 1) * nq]);
+        ltdl_solve(
+            &data.factor,
+            nq,
+            model.coordinate_parents(),
+            &mut data.x[r * nq..(r + 1) * nq],
+        );
     }
     for r in 0..nr {
         for s in 0..=r {
@@ -445,7 +455,7 @@ pub fn forward_dynamics<S: Scalar>(
     for k in 0..nq {
         data.a0[k] = data.tau[k] - data.bias[k];
     }
-    ldl_solve(&data.factor, nq, &mut data.a0);
+    ltdl_solve(&data.factor, nq, model.coordinate_parents(), &mut data.a0);
     data.contact_forces.clear();
     if contacts.is_empty() {
         data.n_rows = 0;

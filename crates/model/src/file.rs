@@ -493,6 +493,10 @@ fn build(file: ModelFile, origin: &str) -> Result<Model, ModelError> {
     for (a, act) in actuators.iter().enumerate() {
         control_map[act.coordinate * nu + muscles.len() + a] = 1.0;
     }
+    let mut coordinate_parents = vec![crate::linalg::NO_PARENT, 0];
+    for s in &segments {
+        coordinate_parents.push(s.parent.map_or(1, |p| segments[p].coordinate));
+    }
     let file_mass_inertia = segments.iter().map(|s| (s.mass, s.inertia)).collect();
     Ok(Model {
         origin: origin.to_string(),
@@ -510,5 +514,6 @@ fn build(file: ModelFile, origin: &str) -> Result<Model, ModelError> {
         legs,
         is_ancestor,
         control_map,
+        coordinate_parents,
     })
 }

@@ -11,7 +11,7 @@
 use crate::contact::{Axis, ContactSet, Stabilization};
 use crate::dynamics::{backward_pass, forward_dynamics, impact, Data};
 use crate::error::ModelError;
-use crate::linalg::{ldl_pivoted_solve, ldl_solve};
+use crate::linalg::{ldl_pivoted_solve, ltdl_solve};
 use crate::model::Model;
 use gaitopt_ad::Dual;
 
@@ -109,6 +109,7 @@ impl JacobianWorkspace {
 
 /// Solves `[M, -J^T; J, 0] [zq; zr] = -[c1; c2]` with the factorisations in `data`.
 fn kkt_solve(
+    model: &Model,
     data: &Data<f64>,
     nq: usize,
     c1: &[f64],
@@ -120,7 +121,7 @@ fn kkt_solve(
 ) {
     let nr = data.n_rows;
     y.copy_from_slice(c1);
-    ldl_solve(&data.factor, nq, y);
+    ltdl_solve(&data.factor, nq, model.coordinate_parents(), y);
     for r in 0..nr {
         let jr = &data.jac[r * nq..(r + 1) * nq];
         zr[r] = jr.iter().zip(y.iter()).map(|(a, b)| a * b).sum::<f64>() - c2[r];
@@ -228,6 +229,7 @@ pub fn forward_dynamics_jacobian(
                 ws.c2[r] = ws.dr2[r].eps[j - start];
             }
             kkt_solve(
+                model,
                 &ws.data,
                 nq,
                 &ws.c1,
@@ -258,6 +260,7 @@ pub fn forward_dynamics_jacobian(
             ws.c1[k] = -map[k * nu + u];
         }
         kkt_solve(
+            model,
             &ws.data,
             nq,
             &ws.c1,
@@ -339,6 +342,7 @@ pub fn impact_jacobian(
                 ws.c2[r] = ws.ir2[r].eps[j - start];
             }
             kkt_solve(
+                model,
                 &ws.data,
                 nq,
                 &ws.c1,
@@ -368,6 +372,7 @@ pub fn impact_jacobian(
             ws.c1[k] = -ws.data.mass[k * nq + j];
         }
         kkt_solve(
+            model,
             &ws.data,
             nq,
             &ws.c1,

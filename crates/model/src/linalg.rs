@@ -15,37 +15,8 @@ pub const MASS_PIVOT_TOLERANCE: f64 = 1e-12;
 /// numerically dependent (a condition number beyond about `1e10`).
 pub const SCHUR_PIVOT_TOLERANCE: f64 = 1e-10;
 
-/// LDL^T of a symmetric positive-definite `n x n` matrix, without pivoting, in place.
-///
-/// Reads and writes the lower triangle only: afterwards the strict lower triangle holds
-/// the unit-lower factor `L` and the diagonal holds `D`. Returns `Err(ratio)` with the
-/// failing pivot over the largest diagonal entry when a pivot is not above `tol` times
-/// that entry (or not finite).
-pub(crate) fn ldl_in_place<S: Scalar>(a: &mut [S], n: usize, tol: f64) -> Result<(), f64> {
-    let max_diag = (0..n).map(|i| a[i * n + i].value()).fold(0.0, f64::max);
-    for k in 0..n {
-        let d = a[k * n + k];
-        let dv = d.value();
-        if !(dv.is_finite() && dv > tol * max_diag) {
-            return Err(dv / max_diag);
-        }
-        let inv = S::one() / d;
-        for i in k + 1..n {
-            let aik = a[i * n + k];
-            let lik = aik * inv;
-            for j in k + 1..=i {
-                let t = lik * a[j * n + k];
-                a[i * n + j] -= t;
-            }
-        }
-        for i in k + 1..n {
-            a[i * n + k] = a[i * n + k] * inv;
-        }
-    }
-    Ok(())
-}
-
-/// Solves `A x = b` in place with the factor of [`ldl_in_place`].
+/// Solves `A x = b` in place with an LDL^T factor (unit-lower `L` in the strict lower
+/// triangle, `D` on the diagonal).
 pub(crate) fn ldl_solve<S: Scalar>(f: &[S], n: usize, b: &mut [S]) {
     for i in 0..n {
         let mut s = b[i];
@@ -139,5 +110,149 @@ pub(crate) fn ldl_pivoted_solve<S: Scalar>(
     ldl_solve(f, n, &mut tmp[..n]);
     for k in 0..n {
         b[perm[k]] = tmp[k];
+    }
+}
+
+/// "No parent" marker in a coordinate-parent array.
+pub(crate) const NO_PARENT: usize = usize::MAX;
+
+/// `L^T D L` factorisation of a mass matrix with branch-induced sparsity, in place
+/// (Featherstone's LTDL): `parent[k] < k` is the coordinate that `k`'s segment hangs
+/// from (`NO_PARENT` for the first). Entries `(k, j)` with `j` not on `k`'s ancestor
+/// chain are structurally zero and never read; eliminating the leaves first creates no
+/// fill-in. Reads and writes the lower triangle only: afterwards `a[k][j]` (`j` an
+/// ancestor of `k`) holds `L` and `a[k][k]` holds `D`.
+///
+/// Returns `Err(ratio)` with the failing pivot over the largest diagonal entry when a
+/// pivot is not above `tol` times that entry (or not finite).
+pub(crate) fn ltdl_in_place<S: Scalar>(
+    a: &mut [S],
+    n: usize,
+    parent: &[usize],
+    tol: f64,
+) -> Result<(), f64> {
+    let max_diag = (0..n).map(|i| a[i * n + i].value()).fold(0.0, f64::max);
+    for k in (0..n).rev() {
+        let d = a[k * n + k];
+        let dv = d.value();
+        if !(dv.is_finite() && dv > tol * max_diag) {
+            return Err(dv / max_diag);
+        }
+        let inv = S::one() / d;
+        let mut i = parent[k];
+        while i != NO_PARENT {
+            let l = a[k * n + i] * inv;
+            let mut j = i;
+            while j != NO_PARENT {
+                let t = l * a[k * n + j];
+                a[i * n + j] -= t;
+                j = parent[j];
+            }
+            a[k * n + i] = l;
+            i = parent[i];
+        }
+    }
+    Ok(())
+}
+
+/// Solves `A x = b` in place with the factor of [`ltdl_in_place`].
+pub(crate) fn ltdl_solve<S: Scalar>(f: &[S], n: usize, parent: &[usize], b: &mut [S]) {
+    // L^T y = b, leaves first.
+    for i in (0..n).rev() {
+        let yi = b[i];
+        let mut j = parent[i];
+        while j != NO_PARENT {
+            let t = f[i * n + j] * yi;
+            b[j] -= t;
+            j = parent[j];
+        }
+    }
+    for i in 0..n {
+        b[i] /= f[i * n + i];
+    }
+    // L x = y, root first.
+    for i in 0..n {
+        let mut s = b[i];
+        let mut j = parent[i];
+        while j != NO_PARENT {
+            s -= f[i * n + j] * b[j];
+            j = parent[j];
+        }
+        b[i] = s;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A symmetric positive-definite matrix with the sparsity of a two-branch tree
+    /// 0 - 1 - {2, 3}, 3 - 4.
+    fn tree_matrix() -> (Vec<f64>, Vec<usize>) {
+        let parent = vec![NO_PARENT, 0, 1, 1, 3];
+        let n = 5;
+        // A = sum over chains of v v^T + diag: build from random-ish ancestor vectors.
+        let mut a = vec![0.0; n * n];
+        for k in 0..n {
+            // v: ones on k's ancestor chain, scaled.
+            let mut chain = vec![k];
+            let mut j = parent[k];
+            while j != NO_PARENT {
+                chain.push(j);
+                j = parent[j];
+            }
+            for &i in &chain {
+                for &j in &chain {
+                    a[i * n + j] +=
+                        (1.0 + 0.1 * (i + 2 * j) as f64).min(1.0 + 0.1 * (j + 2 * i) as f64);
+                }
+            }
+            a[k * n + k] += 1.0 + k as f64;
+        }
+        (a, parent)
+    }
+
+    fn mul(a: &[f64], n: usize, x: &[f64]) -> Vec<f64> {
+        (0..n)
+            .map(|i| (0..n).map(|j| a[i * n + j] * x[j]).sum())
+            .collect()
+    }
+
+    #[test]
+    fn factorisations_solve_a_tree_matrix() {
+        let (a, parent) = tree_matrix();
+        let n = 5;
+        for i in 0..n {
+            for j in 0..n {
+                assert_eq!(a[i * n + j], a[j * n + i]);
+            }
+        }
+        let x: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 0.7).collect();
+        let b = mul(&a, n, &x);
+        let mut f = a.clone();
+        ltdl_in_place(&mut f, n, &parent, 1e-12).unwrap();
+        let mut y = b.clone();
+        ltdl_solve(&f, n, &parent, &mut y);
+        let mut f3 = a.clone();
+        let mut perm = vec![0; n];
+        ldl_pivoted_in_place(&mut f3, n, &mut perm, 1e-12).unwrap();
+        let mut w = b.clone();
+        let mut tmp = vec![0.0; n];
+        ldl_pivoted_solve(&f3, n, &perm, &mut w, &mut tmp);
+        for i in 0..n {
+            assert!((y[i] - x[i]).abs() < 1e-12, "ltdl {i}");
+            assert!((w[i] - x[i]).abs() < 1e-12, "pivoted {i}");
+        }
+    }
+
+    #[test]
+    fn rank_deficiency_is_reported() {
+        // [1 1; 1 1] is singular.
+        let mut a = vec![1.0, 1.0, 1.0, 1.0];
+        let mut perm = vec![0; 2];
+        let r = ldl_pivoted_in_place(&mut a, 2, &mut perm, 1e-10).unwrap_err();
+        assert!(r.abs() < 1e-10);
+        let mut c = vec![1.0, 1.0, 1.0, 1.0];
+        assert!(ltdl_in_place(&mut c, 2, &[NO_PARENT, 0], 1e-10).is_err());
     }
 }

@@ -129,6 +129,10 @@ pub struct Model {
     pub(crate) control_map: Vec<f64>,
     /// Non-dimensional gravity (1 when the file's `g` is the base unit).
     pub(crate) gravity: f64,
+    /// Parent coordinate of each coordinate in the kinematic tree (`usize::MAX` for
+    /// `x`): `y` hangs from `x`, the base rotation from `y`, a joint from the rotation
+    /// coordinate of its parent segment.
+    pub(crate) coordinate_parents: Vec<usize>,
 }
 
 impl Model {
@@ -254,6 +258,12 @@ impl Model {
     /// muscle holds its moment arms, column of an actuator a 1 at its coordinate.
     pub fn control_map(&self) -> &[f64] {
         &self.control_map
+    }
+    /// Parent coordinate of each coordinate (`usize::MAX` for `x`), the sparsity
+    /// pattern of the mass matrix: `M[i][j]` is structurally zero unless one of `i, j`
+    /// is on the other's ancestor chain.
+    pub fn coordinate_parents(&self) -> &[usize] {
+        &self.coordinate_parents
     }
     /// True when segment `a` is `b` itself or one of its ancestors.
     pub fn is_ancestor_or_self(&self, a: usize, b: usize) -> bool {

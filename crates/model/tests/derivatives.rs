@@ -1,0 +1,202 @@
+//! Exact Jacobians of the dynamics and the impact map against central finite
+//! differences, and dual-number runs against the f64 run.
+
+mod common;
+
+use common::{amputee, non_amputee, random_controls, random_state, rng};
+use gaitopt_ad::Dual;
+use gaitopt_model::{
+    forward_dynamics, forward_dynamics_jacobian, impact, impact_jacobian, ContactSet, Data,
+    DynamicsJacobian, ImpactJacobian, JacobianWorkspace, Model, Stabilization,
+};
+
+const H: f64 = 1e-6;
+const TOL: f64 = 1e-6;
+
+/// Checks `analytic` (row-major, `rows x cols`) against central differences of `f`.
+fn check_fd(
+    what: &str,
+    x: &[f64],
+    analytic: &[f64],
+    rows: usize,
+    mut f: impl FnMut(&[f64]) -> Vec<f64>,
+) {
+    let cols = x.len();
+    assert_eq!(analytic.len(), rows * cols, "{what}: size");
+    let scale = 1.0 + analytic.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut xp = x.to_vec();
+    for j in 0..cols {
+        xp[j] = x[j] + H;
+        let fp = f(&xp);
+        xp[j] = x[j] - H;
+        let fm = f(&xp);
+        xp[j] = x[j];
+        for i in 0..rows {
+            let num = (fp[i] - fm[i]) / (2.0 * H);
+            let a = analytic[i * cols + j];
+            assert!(
+                (a - num).abs() <= TOL * scale,
+                "{what}: d[{i}]/d[{j}] analytic {a} vs finite difference {num}"
+            );
+        }
+    }
+}
+
+fn check_dynamics(model: &Model, phases: &[&str], alpha: f64, seed: u64) {
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let mut ws = JacobianWorkspace::new(model);
+    let mut out = DynamicsJacobian::default();
+    let mut data = Data::new(model);
+    let mut r = rng(seed);
+    let stab = Stabilization { alpha };
+    for phase in phases {
+        let set = ContactSet::from_phase_name(model, phase).unwrap();
+        for _ in 0..3 {
+            let (q, qd) = random_state(model, &mut r);
+            let u = random_controls(model, &mut r);
+            forward_dynamics_jacobian(model, &mut ws, &q, &qd, &u, &set, stab, &mut out).unwrap();
+            forward_dynamics(model, &mut data, &q, &qd, &u, &set, stab).unwrap();
+            assert_eq!(out.qdd, data.qdd);
+            assert_eq!(out.forces, data.contact_forces);
+            let x: Vec<f64> = q.iter().chain(&qd).chain(&u).copied().collect();
+            let mut eval = |x: &[f64], forces: bool| {
+                forward_dynamics(
+                    model,
+                    &mut data,
+                    &x[..nq],
+                    &x[nq..2 * nq],
+                    &x[2 * nq..],
+                    &set,
+                    stab,
+                )
+                .unwrap();
+                if forces {
+                    data.contact_forces.clone()
+                } else {
+                    data.qdd.clone()
+                }
+            };
+            check_fd(&format!("{phase} qdd"), &x, &out.d_qdd, nq, |x| {
+                eval(x, false)
+            });
+            check_fd(
+                &format!("{phase} forces"),
+                &x,
+                &out.d_forces,
+                set.n_rows(),
+                |x| eval(x, true),
+            );
+            assert_eq!(x.len(), 2 * nq + nu);
+        }
+    }
+}
+
+#[test]
+fn dynamics_jacobian_matches_finite_differences_amputee() {
+    check_dynamics(
+        &amputee(),
+        &["HT0T", "0T00", "H00T", "0000", "HTHT"],
+        0.0,
+        41,
+    );
+}
+
+#[test]
+fn dynamics_jacobian_with_baumgarte_matches_finite_differences() {
+    check_dynamics(&amputee(), &["HT0T", "00HT"], 5.0, 42);
+}
+
+#[test]
+fn dynamics_jacobian_matches_finite_differences_non_amputee() {
+    check_dynamics(&non_amputee(), &["0THT", "H000"], 0.0, 43);
+}
+
+#[test]
+fn impact_jacobian_matches_finite_differences() {
+    let model = amputee();
+    let nq = model.nq();
+    let mut ws = JacobianWorkspace::new(&model);
+    let mut out = ImpactJacobian::default();
+    let mut data = Data::new(&model);
+    let mut r = rng(44);
+    for phase in ["H00T", "HT0T", "0TH0", "0THT", "H000"] {
+        let set = ContactSet::from_phase_name(&model, phase).unwrap();
+        for _ in 0..3 {
+            let (q, qd) = random_state(&model, &mut r);
+            impact_jacobian(&model, &mut ws, &q, &qd, &set, &mut out).unwrap();
+            impact(&model, &mut data, &q, &qd, &set).unwrap();
+            assert_eq!(out.qd_plus, data.qd_plus);
+            assert_eq!(out.impulses, data.impulses);
+            let x: Vec<f64> = q.iter().chain(&qd).copied().collect();
+            let mut eval = |x: &[f64], imp: bool| {
+                impact(&model, &mut data, &x[..nq], &x[nq..], &set).unwrap();
+                if imp {
+                    data.impulses.clone()
+                } else {
+                    data.qd_plus.clone()
+                }
+            };
+            check_fd(&format!("{phase} qd_plus"), &x, &out.d_qd_plus, nq, |x| {
+                eval(x, false)
+            });
+            check_fd(
+                &format!("{phase} impulses"),
+                &x,
+                &out.d_impulses,
+                set.n_rows(),
+                |x| eval(x, true),
+            );
+        }
+    }
+}
+
+#[test]
+fn dual_run_equals_f64_run_and_its_derivatives_equal_the_jacobian() {
+    let model = amputee();
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let mut r = rng(45);
+    let set = ContactSet::from_phase_name(&model, "HT0T").unwrap();
+    let stab = Stabilization { alpha: 2.0 };
+    let (q, qd) = random_state(&model, &mut r);
+    let u = random_controls(&model, &mut r);
+    let mut data = Data::new(&model);
+    forward_dynamics(&model, &mut data, &q, &qd, &u, &set, stab).unwrap();
+    let mut dd = Data::<Dual<18>>::new(&model);
+    let dq: Vec<Dual<18>> = (0..nq).map(|k| Dual::variable(q[k], k)).collect();
+    let dqd: Vec<Dual<18>> = (0..nq).map(|k| Dual::variable(qd[k], nq + k)).collect();
+    let du: Vec<Dual<18>> = u.iter().map(|&v| Dual::constant(v)).collect();
+    forward_dynamics(&model, &mut dd, &dq, &dqd, &du, &set, stab).unwrap();
+    let mut ws = JacobianWorkspace::new(&model);
+    let mut jac = DynamicsJacobian::default();
+    forward_dynamics_jacobian(&model, &mut ws, &q, &qd, &u, &set, stab, &mut jac).unwrap();
+    let ncol = 2 * nq + nu;
+    for k in 0..nq {
+        assert!((dd.qdd[k].re - data.qdd[k]).abs() <= 1e-12 * (1.0 + data.qdd[k].abs()));
+        for j in 0..2 * nq {
+            let a = jac.d_qdd[k * ncol + j];
+            assert!(
+                (dd.qdd[k].eps[j] - a).abs() <= 1e-9 * (1.0 + a.abs()),
+                "qdd[{k}]/x[{j}]"
+            );
+        }
+    }
+    for (rr, f) in dd.contact_forces.iter().enumerate() {
+        assert!((f.re - data.contact_forces[rr]).abs() <= 1e-12 * (1.0 + f.re.abs()));
+        for j in 0..2 * nq {
+            let a = jac.d_forces[rr * ncol + j];
+            assert!(
+                (f.eps[j] - a).abs() <= 1e-9 * (1.0 + a.abs()),
+                "f[{rr}]/x[{j}]"
+            );
+        }
+    }
+    // The impact map in duals, too.
+    let mut di = Data::<Dual<18>>::new(&model);
+    impact(&model, &mut di, &dq, &dqd, &set).unwrap();
+    impact(&model, &mut data, &q, &qd, &set).unwrap();
+    for k in 0..nq {
+        assert!((di.qd_plus[k].re - data.qd_plus[k]).abs() <= 1e-12);
+    }
+}
