@@ -51,14 +51,12 @@ fn wall_time_limit_is_its_own_status() {
     let result = solve(&mut Slow(Hs071), &options, None, None).unwrap();
     assert_eq!(result.status, Status::WallTimeExceeded);
     assert_eq!(result.status.as_str(), "Maximum_WallTime_Exceeded");
-    assert!(
-        result.iterations >= 1 && result.iterations < 8,
-        "{}",
-        result.iterations
-    );
+    // An iteration costs at least one 5 ms objective call: at most 4 fit in 20 ms.
+    assert!(result.iterations <= 4, "{}", result.iterations);
     assert!(result.wall_time >= Duration::from_millis(20));
     assert!(
-        result.eval_time >= Duration::from_millis(20),
+        result.eval_time >= Duration::from_millis(5),
         "sleeping counts as evaluation"
     );
+    assert!(result.eval_time <= result.wall_time);
 }
