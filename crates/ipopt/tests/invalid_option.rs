@@ -66,3 +66,14 @@ fn hsl_linear_solver_is_refused_instead_of_aborting() {
     let err = solve_with_raw("linear_solver", "ma97".into());
     assert_names(&err, "raw.linear_solver", "ma97");
 }
+
+#[test]
+fn second_order_derivative_test_needs_an_exact_hessian() {
+    let options = Options {
+        hessian: gaitopt_ipopt::Hessian::LimitedMemory,
+        derivative_test: gaitopt_ipopt::DerivativeTest::SecondOrder,
+        ..Options::default()
+    };
+    let err = solve(&mut Hs071, &options, None, None).unwrap_err();
+    assert_names(&err, "derivative_test", "second-order");
+}
