@@ -175,15 +175,11 @@ pub fn generalized_forces<S: Scalar>(model: &Model, controls: &[S], out: &mut [S
     let nu = model.n_controls();
     assert_eq!(controls.len(), nu, "generalized_forces: controls length");
     assert_eq!(out.len(), model.nq(), "generalized_forces: out length");
-    let map = model.control_map();
-    for (j, o) in out.iter_mut().enumerate() {
-        let mut s = S::zero();
-        for (u, &b) in map[j * nu..(j + 1) * nu].iter().enumerate() {
-            if b != 0.0 {
-                s += controls[u] * b;
-            }
-        }
-        *o = s;
+    for o in out.iter_mut() {
+        *o = S::zero();
+    }
+    for &(j, u, b) in model.control_entries() {
+        out[j] += controls[u] * b;
     }
 }
 

@@ -493,6 +493,14 @@ fn build(file: ModelFile, origin: &str) -> Result<Model, ModelError> {
     for (a, act) in actuators.iter().enumerate() {
         control_map[act.coordinate * nu + muscles.len() + a] = 1.0;
     }
+    let mut control_entries = Vec::new();
+    for j in 0..nq {
+        for u in 0..nu {
+            if control_map[j * nu + u] != 0.0 {
+                control_entries.push((j, u, control_map[j * nu + u]));
+            }
+        }
+    }
     let mut coordinate_parents = vec![crate::linalg::NO_PARENT, 0];
     for s in &segments {
         coordinate_parents.push(s.parent.map_or(1, |p| segments[p].coordinate));
@@ -515,5 +523,6 @@ fn build(file: ModelFile, origin: &str) -> Result<Model, ModelError> {
         is_ancestor,
         control_map,
         coordinate_parents,
+        control_entries,
     })
 }

@@ -108,6 +108,7 @@ impl JacobianWorkspace {
 }
 
 /// Solves `[M, -J^T; J, 0] [zq; zr] = -[c1; c2]` with the factorisations in `data`.
+#[allow(clippy::too_many_arguments)]
 fn kkt_solve(
     model: &Model,
     data: &Data<f64>,

@@ -47,6 +47,8 @@
 //! - The prosthesis mass factor is absolute (relative to the file), not compounding.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
+// Dense small-matrix code reads best with explicit index loops.
+#![allow(clippy::needless_range_loop)]
 
 mod contact;
 mod dynamics;

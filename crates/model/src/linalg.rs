@@ -88,7 +88,7 @@ pub(crate) fn ldl_pivoted_in_place<S: Scalar>(
             }
         }
         for i in k + 1..n {
-            a[i * n + k] = a[i * n + k] * inv;
+            a[i * n + k] *= inv;
             a[k * n + i] = a[i * n + k];
         }
     }

@@ -129,6 +129,8 @@ pub struct Model {
     pub(crate) control_map: Vec<f64>,
     /// Non-dimensional gravity (1 when the file's `g` is the base unit).
     pub(crate) gravity: f64,
+    /// Non-zero entries `(coordinate, control, value)` of `control_map`.
+    pub(crate) control_entries: Vec<(usize, usize, f64)>,
     /// Parent coordinate of each coordinate in the kinematic tree (`usize::MAX` for
     /// `x`): `y` hangs from `x`, the base rotation from `y`, a joint from the rotation
     /// coordinate of its parent segment.
@@ -264,6 +266,10 @@ impl Model {
     /// is on the other's ancestor chain.
     pub fn coordinate_parents(&self) -> &[usize] {
         &self.coordinate_parents
+    }
+    /// The non-zero entries `(coordinate, control, value)` of [`Model::control_map`].
+    pub fn control_entries(&self) -> &[(usize, usize, f64)] {
+        &self.control_entries
     }
     /// True when segment `a` is `b` itself or one of its ancestors.
     pub fn is_ancestor_or_self(&self, a: usize, b: usize) -> bool {

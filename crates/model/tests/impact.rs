@@ -46,8 +46,8 @@ fn impact_stops_new_contact_rows_and_dissipates_energy() {
             assert!((p1[0] - p0[0] - lx).abs() < 1e-12 && (p1[1] - p0[1] - ly).abs() < 1e-12);
             // Applying the map again changes nothing.
             impact(&model, &mut data, &q, &qp, &set).unwrap();
-            for k in 0..model.nq() {
-                assert!((data.qd_plus[k] - qp[k]).abs() < 1e-12);
+            for (a, b) in data.qd_plus.iter().zip(&qp) {
+                assert!((a - b).abs() < 1e-12);
             }
             assert!(data.impulses.iter().all(|l| l.abs() < 1e-12));
         }

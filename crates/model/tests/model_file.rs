@@ -6,6 +6,8 @@ use common::{amputee, close, non_amputee};
 use gaitopt_model::Quantity;
 
 #[test]
+// The file holds Table S4's rounded numbers, not pi and pi / 2.
+#[allow(clippy::approx_constant)]
 fn amputee_structure() {
     let m = amputee();
     assert_eq!(m.nq(), 9);

@@ -1,5 +1,5 @@
 //! Fixtures shared by the integration tests.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use gaitopt_model::{forward_dynamics, ContactSet, Data, Model, ModelError, Stabilization};
 use rand::{Rng, SeedableRng};
@@ -59,6 +59,7 @@ pub fn random_controls(model: &Model, rng: &mut impl Rng) -> Vec<f64> {
 }
 
 /// One RK4 step of the constrained dynamics with constant controls.
+#[allow(clippy::too_many_arguments)]
 pub fn rk4_step(
     model: &Model,
     data: &mut Data<f64>,
