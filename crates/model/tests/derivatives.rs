@@ -112,14 +112,40 @@ fn dynamics_jacobian_matches_finite_differences_non_amputee() {
     check_dynamics(&non_amputee(), &["0THT", "H000"], 0.0, 43);
 }
 
+/// The amputee plus a toe segment on each foot: `nq = 11`, so the dual passes need
+/// more than one chunk of directions, and the tree is not the one of the paper.
+fn with_toes() -> Model {
+    let mut text = std::fs::read_to_string(common::model_path("amputee.toml")).unwrap();
+    for side in ["bio", "pros"] {
+        text.push_str(&format!(
+            "\n[[segment]]\nname = \"toes_{side}\"\nparent = \"foot_{side}\"\njoint = \"mtp_{side}\"\n\
+             joint_position = [0.07, 0.12]\nrest_angle_deg = 90.0\nrange = [-0.5, 0.5]\n\
+             mass = 0.2\ninertia = 0.0005\ncom = [0.02, 0.01]\nlength = 0.04\n"
+        ));
+    }
+    let m = Model::from_toml_str(&text, "with-toes").unwrap();
+    assert_eq!(m.nq(), 11);
+    m
+}
+
+#[test]
+fn dynamics_jacobian_matches_finite_differences_on_a_larger_tree() {
+    check_dynamics(&with_toes(), &["HT0T", "0000"], 1.0, 46);
+}
+
 #[test]
 fn impact_jacobian_matches_finite_differences() {
-    let model = amputee();
+    check_impact(&amputee(), 44);
+    check_impact(&with_toes(), 47);
+}
+
+fn check_impact(model: &Model, seed: u64) {
+    let model = model.clone();
     let nq = model.nq();
     let mut ws = JacobianWorkspace::new(&model);
     let mut out = ImpactJacobian::default();
     let mut data = Data::new(&model);
-    let mut r = rng(44);
+    let mut r = rng(seed);
     for phase in ["H00T", "HT0T", "0TH0", "0THT", "H000"] {
         let set = ContactSet::from_phase_name(&model, phase).unwrap();
         for _ in 0..3 {
