@@ -89,10 +89,7 @@ impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
     #[inline]
     fn mul(self, rhs: Self) -> Self {
-        let mut eps = [0.0; N];
-        for i in 0..N {
-            eps[i] = self.eps[i] * rhs.re + self.re * rhs.eps[i];
-        }
+        let eps = std::array::from_fn(|i| self.eps[i] * rhs.re + self.re * rhs.eps[i]);
         Self {
             re: self.re * rhs.re,
             eps,
@@ -113,10 +110,7 @@ impl<const N: usize> Div for Dual<N> {
     fn div(self, rhs: Self) -> Self {
         let inv = 1.0 / rhs.re;
         let re = self.re * inv;
-        let mut eps = [0.0; N];
-        for i in 0..N {
-            eps[i] = (self.eps[i] - re * rhs.eps[i]) * inv;
-        }
+        let eps = std::array::from_fn(|i| (self.eps[i] - re * rhs.eps[i]) * inv);
         Self { re, eps }
     }
 }

@@ -49,7 +49,11 @@ pub enum ConfigError {
 }
 
 fn invalid(field: &str, value: impl ToString, allowed: &str) -> ConfigError {
-    ConfigError::Invalid { field: field.into(), value: value.to_string(), allowed: allowed.into() }
+    ConfigError::Invalid {
+        field: field.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
 }
 
 /// Prosthesis settings.
@@ -117,7 +121,11 @@ pub struct StrategyConfig {
 
 impl Default for StrategyConfig {
     fn default() -> Self {
-        Self { continuation: true, coarse_max_iter: 1500, reach_tolerance: 1e-3 }
+        Self {
+            continuation: true,
+            coarse_max_iter: 1000,
+            reach_tolerance: 1e-3,
+        }
     }
 }
 
@@ -174,10 +182,13 @@ impl Default for Config {
         let solver = gaitopt_ipopt::Options {
             tol: 1e-6,
             constr_viol_tol: 1e-7,
+            acceptable_tol: 1e-4,
+            acceptable_iter: 10,
+            acceptable_constr_viol_tol: 1e-7,
             max_iter: 3000,
             hessian: gaitopt_ipopt::Hessian::LimitedMemory,
             mu_strategy: gaitopt_ipopt::MuStrategy::Adaptive,
-            limited_memory_max_history: 20,
+            limited_memory_max_history: 6,
             ..gaitopt_ipopt::Options::default()
         };
         Self {
@@ -214,7 +225,10 @@ fn parse_set(set: &str) -> Result<(Vec<String>, toml::Value), ConfigError> {
     })?;
     let path: Vec<String> = k.trim().split('.').map(str::to_string).collect();
     if path.iter().any(String::is_empty) {
-        return Err(ConfigError::Parse { origin: "--set".into(), message: format!("empty key in '{set}'") });
+        return Err(ConfigError::Parse {
+            origin: "--set".into(),
+            message: format!("empty key in '{set}'"),
+        });
     }
     let v = v.trim();
     let value = toml::from_str::<toml::Table>(&format!("v = {v}"))
@@ -227,15 +241,21 @@ fn parse_set(set: &str) -> Result<(Vec<String>, toml::Value), ConfigError> {
 /// Reads a config file, applies `--set` overrides and validates it. Relative model paths
 /// are resolved against the config file's folder.
 pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| ConfigError::Io { path: path.display().to_string(), source })?;
-    let mut table: toml::Table = toml::from_str(&text)
-        .map_err(|e| ConfigError::Parse { origin: path.display().to_string(), message: e.to_string() })?;
+    let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let mut table: toml::Table = toml::from_str(&text).map_err(|e| ConfigError::Parse {
+        origin: path.display().to_string(),
+        message: e.to_string(),
+    })?;
     for set in sets {
         let (keys, value) = parse_set(set)?;
         let mut t = &mut table;
         for k in &keys[..keys.len() - 1] {
-            let entry = t.entry(k.clone()).or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            let entry = t
+                .entry(k.clone())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
             t = entry.as_table_mut().ok_or_else(|| ConfigError::Parse {
                 origin: "--set".into(),
                 message: format!("'{k}' is not a table in '{set}'"),
@@ -243,10 +263,32 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
         }
         t.insert(keys[keys.len() - 1].clone(), value);
     }
-    let origin = if sets.is_empty() { path.display().to_string() } else { format!("{} (with --set)", path.display()) };
-    let mut config: Config = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| ConfigError::Parse { origin, message: e.to_string() })?;
+    // the solver table overrides gaitopt's solver defaults key by key (not Ipopt's own)
+    if let Some(user) = table.remove("solver") {
+        let user = user.as_table().cloned().ok_or_else(|| ConfigError::Parse {
+            origin: path.display().to_string(),
+            message: "`solver` must be a table".into(),
+        })?;
+        let mut merged =
+            toml::Table::try_from(Config::default().solver).map_err(|e| ConfigError::Parse {
+                origin: "solver defaults".into(),
+                message: e.to_string(),
+            })?;
+        merged.extend(user);
+        table.insert("solver".into(), toml::Value::Table(merged));
+    }
+    let origin = if sets.is_empty() {
+        path.display().to_string()
+    } else {
+        format!("{} (with --set)", path.display())
+    };
+    let mut config: Config =
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| ConfigError::Parse {
+                origin,
+                message: e.to_string(),
+            })?;
     if config.model.is_relative() {
         let base = path.parent().unwrap_or(Path::new("."));
         config.model = base.join(&config.model);
@@ -270,7 +312,11 @@ impl Config {
             ));
         }
         if !(self.speed > 0.0 && self.speed <= 3.0) {
-            return Err(invalid("speed", self.speed, "a walking speed in (0, 3] m/s"));
+            return Err(invalid(
+                "speed",
+                self.speed,
+                "a walking speed in (0, 3] m/s",
+            ));
         }
         if self.seeds == 0 || self.seeds > 64 {
             return Err(invalid("seeds", self.seeds, "1 ..= 64"));
@@ -291,20 +337,40 @@ impl Config {
             return Err(invalid("friction", self.friction, ">= 0 (0 = unlimited)"));
         }
         if !(self.clearance >= 0.0 && self.clearance < 0.2) {
-            return Err(invalid("clearance", self.clearance, "0 <= clearance < 0.2 m"));
+            return Err(invalid(
+                "clearance",
+                self.clearance,
+                "0 <= clearance < 0.2 m",
+            ));
         }
         if !(self.duration_min > 0.0 && self.duration_max > self.duration_min) {
-            return Err(invalid("duration_min", self.duration_min, "0 < duration_min < duration_max"));
+            return Err(invalid(
+                "duration_min",
+                self.duration_min,
+                "0 < duration_min < duration_max",
+            ));
         }
         let pc = &self.prosthesis;
         if !(pc.mass_factor > 0.0 && pc.mass_factor <= 10.0) {
-            return Err(invalid("prosthesis.mass_factor", pc.mass_factor, "0 < mass_factor <= 10"));
+            return Err(invalid(
+                "prosthesis.mass_factor",
+                pc.mass_factor,
+                "0 < mass_factor <= 10",
+            ));
         }
         if !(pc.stiffness > 0.0) {
-            return Err(invalid("prosthesis.stiffness", pc.stiffness, "a positive stiffness"));
+            return Err(invalid(
+                "prosthesis.stiffness",
+                pc.stiffness,
+                "a positive stiffness",
+            ));
         }
         if !(pc.damping_factor >= 0.0) {
-            return Err(invalid("prosthesis.damping_factor", pc.damping_factor, ">= 0"));
+            return Err(invalid(
+                "prosthesis.damping_factor",
+                pc.damping_factor,
+                ">= 0",
+            ));
         }
         if !(pc.r > 0.0 && pc.r < 2.0) {
             return Err(invalid("prosthesis.r", pc.r, "0 < r < 2 m"));
@@ -312,7 +378,9 @@ impl Config {
         if !(pc.eps >= 0.0) {
             return Err(invalid("prosthesis.eps", pc.eps, ">= 0"));
         }
-        self.smoothing.validate().map_err(|e| invalid("smoothing", format!("{:?}", self.smoothing), &e.to_string()))?;
+        self.smoothing
+            .validate()
+            .map_err(|e| invalid("smoothing", format!("{:?}", self.smoothing), &e.to_string()))?;
         self.solver
             .validate()
             .map_err(|e| invalid(&format!("solver.{}", e.name), &e.value, &e.reason))?;
@@ -322,7 +390,11 @@ impl Config {
     /// Loads the model and builds the non-dimensional problem.
     pub fn problem(&self) -> Result<GaitProblem, ConfigError> {
         if !self.model.exists() {
-            return Err(invalid("model", self.model.display(), "an existing model file (e.g. configs/models/amputee.toml)"));
+            return Err(invalid(
+                "model",
+                self.model.display(),
+                "an existing model file (e.g. configs/models/amputee.toml)",
+            ));
         }
         let model = Model::from_file(&self.model)?;
         let model = if model.actuators().is_empty() {
@@ -340,10 +412,19 @@ impl Config {
                     .iter()
                     .find(|l| l.prosthesis)
                     .map(|l| l.foot)
-                    .ok_or_else(|| invalid("prosthesis.kind", "passive", "a model with a prosthetic foot"))?;
+                    .ok_or_else(|| {
+                        invalid(
+                            "prosthesis.kind",
+                            "passive",
+                            "a model with a prosthetic foot",
+                        )
+                    })?;
                 let inertia = model.segments()[foot].inertia;
                 let k = self.prosthesis.stiffness;
-                Prosthesis::Passive { stiffness: k, damping: self.prosthesis.damping_factor * 2.0 * (inertia * k).sqrt() }
+                Prosthesis::Passive {
+                    stiffness: k,
+                    damping: self.prosthesis.damping_factor * 2.0 * (inertia * k).sqrt(),
+                }
             }
         };
         let time = units.time();
@@ -363,12 +444,17 @@ impl Config {
             r: self.prosthesis.r / length,
             eps: self.prosthesis.eps,
             prosthesis,
-            stabilization: Stabilization { alpha: self.stabilization },
+            stabilization: Stabilization {
+                alpha: self.stabilization,
+            },
             vbar_max: self.vbar_max,
             friction: (self.friction > 0.0).then_some(self.friction),
             clearance: self.clearance / length,
             duration_bounds: (self.duration_min / time, self.duration_max / time),
-            symmetry: self.symmetry.then_some(Symmetry { angle: self.symmetry_angle, rate: self.symmetry_rate * time }),
+            symmetry: self.symmetry.then_some(Symmetry {
+                angle: self.symmetry_angle,
+                rate: self.symmetry_rate * time,
+            }),
             model,
         };
         problem.validate()?;

@@ -123,7 +123,11 @@ pub fn run_stage(
 ) -> StageResult {
     let t0 = Instant::now();
     let eval0 = nlp.stats.value_time + nlp.stats.jacobian_time;
-    let mut fwd = Forward { progress, seed, stage };
+    let mut fwd = Forward {
+        progress,
+        seed,
+        stage,
+    };
     let outcome = gaitopt_ipopt::solve(nlp, options, Some(&mut fwd), warm);
     let wall = t0.elapsed();
     let eval = nlp.stats.value_time + nlp.stats.jacobian_time - eval0;
@@ -135,7 +139,10 @@ pub fn run_stage(
             };
             StageResult {
                 status: r.status.as_str().to_string(),
-                solver_success: matches!(r.status, Status::SolveSucceeded),
+                solver_success: matches!(
+                    r.status,
+                    Status::SolveSucceeded | Status::SolvedToAcceptableLevel
+                ),
                 objective,
                 violation,
                 iterations: r.iterations,
@@ -163,14 +170,26 @@ pub fn run_stage(
 
 /// The problem with a different number of sub-steps.
 fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
-    GaitProblem { substeps, ..problem.clone() }
+    GaitProblem {
+        substeps,
+        ..problem.clone()
+    }
 }
 
 /// Solves `config` from `seeds` starts (or from `init`, perturbed for seeds > 0).
-pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progress) -> Result<RunOutcome, RunError> {
+pub fn solve(
+    config: &Config,
+    init: Option<Vec<f64>>,
+    progress: &mut dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let t0 = Instant::now();
     let problem = config.problem()?;
-    let layout = Layout { phases: problem.phases.len(), segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    let layout = Layout {
+        phases: problem.phases.len(),
+        segments: problem.segments,
+        nx: problem.nx(),
+        nu: problem.nu(),
+    };
     if let Some(z) = &init {
         if z.len() != layout.len() {
             return Err(RunError::Init(format!(
@@ -185,7 +204,11 @@ pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progres
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
     let nm = problem.model.muscles().len();
     let coarse_stage = config.strategy.continuation && problem.substeps > 1 && !warm_started;
-    let mut coarse = if coarse_stage { Some(GaitNlp::new(with_substeps(&problem, 1), base.clone())?) } else { None };
+    let mut coarse = if coarse_stage {
+        Some(GaitNlp::new(with_substeps(&problem, 1), base.clone())?)
+    } else {
+        None
+    };
     let tol = config.solver.constr_viol_tol;
     let mut seeds = Vec::new();
     for seed in 0..config.seeds {
@@ -198,7 +221,10 @@ pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progres
         let mut warm: Option<Multipliers> = None;
         if let Some(c) = coarse.as_mut() {
             c.set_start(from.clone());
-            let opts = gaitopt_ipopt::Options { max_iter: config.strategy.coarse_max_iter, ..config.solver.clone() };
+            let opts = gaitopt_ipopt::Options {
+                max_iter: config.strategy.coarse_max_iter,
+                ..config.solver.clone()
+            };
             let r = run_stage(c, &opts, None, progress, seed, "coarse");
             iterations += r.iterations;
             wall += r.wall;
@@ -209,7 +235,10 @@ pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progres
         }
         full.set_start(from);
         let opts = if warm.is_some() {
-            gaitopt_ipopt::Options { warm_start: true, ..config.solver.clone() }
+            gaitopt_ipopt::Options {
+                warm_start: true,
+                ..config.solver.clone()
+            }
         } else {
             config.solver.clone()
         };
@@ -217,17 +246,31 @@ pub fn solve(config: &Config, init: Option<Vec<f64>>, progress: &mut dyn Progres
         iterations += r.iterations;
         wall += r.wall;
         let converged = r.solver_success && r.violation <= tol;
-        seeds.push(SeedResult { seed, result: r, converged, iterations, wall });
+        seeds.push(SeedResult {
+            seed,
+            result: r,
+            converged,
+            iterations,
+            wall,
+        });
     }
     let best = pick_best(&seeds);
     let best_obj = seeds[best].result.objective;
     let reach = config.strategy.reach_tolerance;
     let seeds_reaching_best = if seeds[best].converged {
-        seeds.iter().filter(|s| s.converged && s.result.objective <= best_obj + reach * best_obj.abs()).count()
+        seeds
+            .iter()
+            .filter(|s| s.converged && s.result.objective <= best_obj + reach * best_obj.abs())
+            .count()
     } else {
         0
     };
-    Ok(RunOutcome { seeds, best, seeds_reaching_best, wall: t0.elapsed() })
+    Ok(RunOutcome {
+        seeds,
+        best,
+        seeds_reaching_best,
+        wall: t0.elapsed(),
+    })
 }
 
 /// Best converged seed by objective, else the one with the smallest violation.

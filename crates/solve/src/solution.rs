@@ -43,7 +43,12 @@ pub struct DenseSample {
 /// Re-integrates the solution `z` with the problem's integrator and returns every sub-step
 /// sample of every segment.
 pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<DenseSample> {
-    let layout = Layout { phases: problem.phases.len(), segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    let layout = Layout {
+        phases: problem.phases.len(),
+        segments: problem.segments,
+        nx: problem.nx(),
+        nu: problem.nu(),
+    };
     let mut integ = Integrator::new(problem);
     let mut dy = StageDynamics::new(problem);
     let params = stage_cost::muscle_params(problem);
@@ -66,7 +71,10 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
         };
         let mut rec: Vec<Sample> = Vec::new();
         let mut res = SegmentResult::default();
-        if integ.values(problem, &seg, substeps, Some(&mut rec), &mut res).is_err() {
+        if integ
+            .values(problem, &seg, substeps, Some(&mut rec), &mut res)
+            .is_err()
+        {
             // keep what integrated; the verification reports the failure
         }
         for s in &rec {
@@ -82,18 +90,33 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
                 }
                 Err(_) => (vec![0.0; nq], s.u.clone()),
             };
-            stage_cost::evaluate(problem, &params, &s.x, &applied, &s.udot, Some(&qdd), &mut cost);
+            stage_cost::evaluate(
+                problem,
+                &params,
+                &s.x,
+                &applied,
+                &s.udot,
+                Some(&qdd),
+                &mut cost,
+            );
             let mut force = Vec::with_capacity(nm);
             let mut activation = Vec::with_capacity(nm);
             let mut vf = Vec::with_capacity(nm);
             let mut rates = Vec::with_capacity(nm);
             for (i, (m, p)) in model.muscles().iter().zip(&params).enumerate() {
-                let v_mtu: f64 = m.moment_arms.iter().zip(&s.x[nq..]).map(|(d, v)| d * v).sum();
+                let v_mtu: f64 = m
+                    .moment_arms
+                    .iter()
+                    .zip(&s.x[nq..])
+                    .map(|(d, v)| d * v)
+                    .sum();
                 let st = MuscleState::new(p, problem.tendon, applied[i], s.udot[i], v_mtu);
                 force.push(applied[i]);
                 activation.push(st.activation(p, &problem.smoothing));
                 vf.push(st.v_fibre);
-                rates.push(stage_cost::muscle_rate(problem, p, applied[i], s.udot[i], v_mtu));
+                rates.push(stage_cost::muscle_rate(
+                    problem, p, applied[i], s.udot[i], v_mtu,
+                ));
             }
             out.push(DenseSample {
                 t: t0 + node.seg as f64 * seg.phase_duration / problem.segments as f64 + s.t,
@@ -117,7 +140,10 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
 
 /// Trapezoidal integral of `f(sample)` over the samples (skipping zero-length steps).
 fn integrate(samples: &[DenseSample], f: impl Fn(&DenseSample) -> f64) -> f64 {
-    samples.windows(2).map(|w| 0.5 * (f(&w[0]) + f(&w[1])) * (w[1].t - w[0].t)).sum()
+    samples
+        .windows(2)
+        .map(|w| 0.5 * (f(&w[0]) + f(&w[1])) * (w[1].t - w[0].t))
+        .sum()
 }
 
 fn leg_suffix(model: &Model, leg: usize) -> &str {
@@ -145,7 +171,9 @@ pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
             .sum();
         duty.insert(leg_suffix(model, k).to_string(), json!(stance / t));
     }
-    let per_muscle: Vec<f64> = (0..model.muscles().len()).map(|i| integrate(samples, |s| s.muscle_rate[i])).collect();
+    let per_muscle: Vec<f64> = (0..model.muscles().len())
+        .map(|i| integrate(samples, |s| s.muscle_rate[i]))
+        .collect();
     let total_m: f64 = per_muscle.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     let mut share = Map::new();
     for (m, c) in model.muscles().iter().zip(&per_muscle) {
@@ -174,7 +202,9 @@ pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
                 "net_work": integrate(samples, power),
             })
         }
-        None => json!({"peak_torque": 0.0, "peak_power": 0.0, "positive_work": 0.0, "negative_work": 0.0, "net_work": 0.0}),
+        None => {
+            json!({"peak_torque": 0.0, "peak_power": 0.0, "positive_work": 0.0, "negative_work": 0.0, "net_work": 0.0})
+        }
     };
     let first = layout.state(Node { phase: 0, seg: 0 }).start;
     let _ = first;
@@ -203,7 +233,12 @@ fn nlp_point(nlp: &GaitNlp) -> Vec<f64> {
 pub fn write_atomic(path: &Path, value: &Value) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let tmp = dir.join(format!(".{}.tmp", path.file_name().and_then(|s| s.to_str()).unwrap_or("solution.json")));
+    let tmp = dir.join(format!(
+        ".{}.tmp",
+        path.file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("solution.json")
+    ));
     let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
     std::fs::write(&tmp, text)?;
     std::fs::rename(&tmp, path)
@@ -251,12 +286,18 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
     let point_names: Vec<String> = ["hip", "head"]
         .iter()
         .map(|s| s.to_string())
-        .chain(legs.iter().flat_map(|l| ["knee", "ankle", "heel", "toe"].map(|p| format!("{p}_{l}"))))
+        .chain(
+            legs.iter()
+                .flat_map(|l| ["knee", "ankle", "heel", "toe"].map(|p| format!("{p}_{l}"))),
+        )
         .collect();
     let mut points = Map::new();
     for name in &point_names {
         if let Some(pi) = model.point_index(name) {
-            let track: Vec<[f64; 4]> = samples.iter().map(|s| point_state(model, &s.x[..nq], &s.x[nq..], pi)).collect();
+            let track: Vec<[f64; 4]> = samples
+                .iter()
+                .map(|s| point_state(model, &s.x[..nq], &s.x[nq..], pi))
+                .collect();
             points.insert(name.clone(), json!(track));
         }
     }
@@ -336,8 +377,10 @@ pub fn sanitize(v: &mut Value) -> usize {
 
 /// Reads the decision vector of a solution file (for `--init`).
 pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let v: Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
     if v.get("format").and_then(Value::as_str) != Some(FORMAT) {
         return Err(format!("{}: not a {FORMAT} file", path.display()));
     }
@@ -346,7 +389,10 @@ pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
         .and_then(Value::as_array)
         .ok_or_else(|| format!("{}: no decision_vector", path.display()))?;
     z.iter()
-        .map(|x| x.as_f64().ok_or_else(|| format!("{}: non-numeric decision_vector entry", path.display())))
+        .map(|x| {
+            x.as_f64()
+                .ok_or_else(|| format!("{}: non-numeric decision_vector entry", path.display()))
+        })
         .collect()
 }
 

@@ -25,7 +25,13 @@ pub struct Tolerances {
 
 impl Default for Tolerances {
     fn default() -> Self {
-        Self { refine: 16, state_drift: 1e-3, constraint: 1e-6, cost: 1e-2, contact_drift: 1e-3 }
+        Self {
+            refine: 16,
+            state_drift: 1e-3,
+            constraint: 1e-6,
+            cost: 1e-2,
+            contact_drift: 1e-3,
+        }
     }
 }
 
@@ -54,20 +60,35 @@ pub struct Report {
 
 /// Verifies the solution file at `path`.
 pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let doc: Value = serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let doc: Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
     let config: Config = serde_json::from_value(doc["problem"].clone())
         .map_err(|e| format!("{}: problem section: {e}", path.display()))?;
     let z = crate::solution::read_decision_vector(path)?;
     let problem = config.problem().map_err(|e| e.to_string())?;
-    let layout = Layout { phases: problem.phases.len(), segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    let layout = Layout {
+        phases: problem.phases.len(),
+        segments: problem.segments,
+        nx: problem.nx(),
+        nu: problem.nu(),
+    };
     if z.len() != layout.len() {
-        return Err(format!("decision vector has {} entries, problem needs {}", z.len(), layout.len()));
+        return Err(format!(
+            "decision vector has {} entries, problem needs {}",
+            z.len(),
+            layout.len()
+        ));
     }
     let mut nlp = GaitNlp::new(problem.clone(), z.clone()).map_err(|e| e.to_string())?;
     nlp.evaluate(&z, false).map_err(|e| e.to_string())?;
     let (viol, worst) = nlp.violation();
-    let by_kind: Vec<(String, f64)> = nlp.violation_by_kind().into_iter().map(|(k, v)| (k.as_str().to_string(), v)).collect();
+    let by_kind: Vec<(String, f64)> = nlp
+        .violation_by_kind()
+        .into_iter()
+        .map(|(k, v)| (k.as_str().to_string(), v))
+        .collect();
     let fine = problem.substeps * tol.refine;
     let mut integ = Integrator::new(&problem);
     let mut data = Data::new(&problem.model);
@@ -94,7 +115,10 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         for s in &rec {
             for &pt in phase.contacts.points() {
                 let st = point_state(&problem.model, &s.x[..nq], &s.x[nq..], pt);
-                contact_drift = contact_drift.max(st[1].abs()).max(st[2].abs()).max(st[3].abs());
+                contact_drift = contact_drift
+                    .max(st[1].abs())
+                    .max(st[2].abs())
+                    .max(st[3].abs());
             }
         }
         // end state against the next node (through the collision map where one occurs)
@@ -102,7 +126,8 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         let next_phase = &problem.phases[next.phase];
         if node.seg + 1 == layout.segments && next_phase.starts_with_impact() {
             let (q, qd) = out.x_end.split_at(nq);
-            impact(&problem.model, &mut data, q, qd, &next_phase.contacts).map_err(|e| e.to_string())?;
+            impact(&problem.model, &mut data, q, qd, &next_phase.contacts)
+                .map_err(|e| e.to_string())?;
             target[nq..].copy_from_slice(&data.qd_plus);
         }
         if node.seg + 1 == layout.segments && next.phase == 0 {
@@ -115,23 +140,43 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         }
     }
     let t: f64 = (0..layout.phases).map(|k| z[layout.duration(k)]).sum();
-    let human = (doc["summary"]["human_cost_rate"].as_f64().unwrap_or(f64::NAN), cm / t);
-    let pros = (doc["summary"]["prosthesis_cost_rate"].as_f64().unwrap_or(f64::NAN), cp / t);
+    let human = (
+        doc["summary"]["human_cost_rate"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        cm / t,
+    );
+    let pros = (
+        doc["summary"]["prosthesis_cost_rate"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        cp / t,
+    );
     let converged = doc["status"]["converged"].as_bool().unwrap_or(false);
     let mut failures = Vec::new();
     if drift > tol.state_drift {
         failures.push(format!("state drift {drift:.3e} > {:.1e}", tol.state_drift));
     }
     if contact_drift > tol.contact_drift {
-        failures.push(format!("contact drift {contact_drift:.3e} > {:.1e}", tol.contact_drift));
+        failures.push(format!(
+            "contact drift {contact_drift:.3e} > {:.1e}",
+            tol.contact_drift
+        ));
     }
     if viol > tol.constraint {
-        failures.push(format!("constraint violation {viol:.3e} ({}) > {:.1e}", worst.map_or("bound", |k| k.as_str()), tol.constraint));
+        failures.push(format!(
+            "constraint violation {viol:.3e} ({}) > {:.1e}",
+            worst.map_or("bound", |k| k.as_str()),
+            tol.constraint
+        ));
     }
     for (name, (a, b)) in [("human cost rate", human), ("prosthesis cost rate", pros)] {
         let rel = (a - b).abs() / a.abs().max(1e-6);
         if !(rel <= tol.cost) {
-            failures.push(format!("{name}: stored {a:.6} vs recomputed {b:.6} (relative {rel:.2e} > {:.1e})", tol.cost));
+            failures.push(format!(
+                "{name}: stored {a:.6} vs recomputed {b:.6} (relative {rel:.2e} > {:.1e})",
+                tol.cost
+            ));
         }
     }
     if !converged {
@@ -140,7 +185,10 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
     Ok(Report {
         state_drift: drift,
         contact_drift,
-        constraint: (viol, worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string())),
+        constraint: (
+            viol,
+            worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string()),
+        ),
         by_kind,
         human,
         prosthesis: pros,

@@ -12,7 +12,12 @@ fn config_path() -> std::path::PathBuf {
 fn check_at(seed: u64, substeps: usize) {
     let config = gaitopt_solve::load(&config_path(), &[format!("substeps={substeps}")]).unwrap();
     let problem = config.problem().unwrap();
-    let layout = Layout { phases: 8, segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+    let layout = Layout {
+        phases: 8,
+        segments: problem.segments,
+        nx: problem.nx(),
+        nu: problem.nu(),
+    };
     assert_eq!(layout.len(), 1544);
     let z0 = initial_guess(&problem, &layout);
     let mut nlp = GaitNlp::new(problem, z0.clone()).unwrap();
@@ -60,12 +65,19 @@ fn check_at(seed: u64, substeps: usize) {
         for r in 0..m {
             let fd = (gp[r] - gm[r]) / (2.0 * h);
             let e = (fd - exact[r]).abs() / (1.0 + exact[r].abs());
-            assert!(e < 1e-4, "column {c} row {r} ({:?}): exact {} vs fd {fd}", nlp.rows().kind[r], exact[r]);
+            assert!(
+                e < 1e-4,
+                "column {c} row {r} ({:?}): exact {} vs fd {fd}",
+                nlp.rows().kind[r],
+                exact[r]
+            );
             worst = worst.max(e);
         }
     }
     assert!(worst_grad < 1e-5, "objective gradient error {worst_grad}");
-    eprintln!("seed {seed}: worst Jacobian error {worst:.2e}, worst gradient error {worst_grad:.2e}");
+    eprintln!(
+        "seed {seed}: worst Jacobian error {worst:.2e}, worst gradient error {worst_grad:.2e}"
+    );
 }
 
 #[test]

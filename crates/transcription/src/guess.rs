@@ -48,7 +48,10 @@ impl Geometry {
         let m = &problem.model;
         let leg = &m.legs()[0];
         let seg = |i: usize| m.segments()[i].length;
-        let thigh_i = m.segments()[leg.foot].parent.and_then(|s| m.segments()[s].parent).expect("leg chain");
+        let thigh_i = m.segments()[leg.foot]
+            .parent
+            .and_then(|s| m.segments()[s].parent)
+            .expect("leg chain");
         let shank_i = m.segments()[leg.foot].parent.expect("leg chain");
         Self {
             thigh: seg(thigh_i),
@@ -107,13 +110,23 @@ fn leg_ik(g: &Geometry, hip: [f64; 2], ankle: [f64; 2]) -> (f64, f64) {
     let reach = (g.thigh + g.shank) * 0.998;
     let d = (dx * dx + dy * dy).sqrt().clamp(0.2, reach);
     let line = dx.atan2(-dy);
-    let alpha = ((g.thigh.powi(2) + d * d - g.shank.powi(2)) / (2.0 * g.thigh * d)).clamp(-1.0, 1.0).acos();
-    let beta = ((g.shank.powi(2) + d * d - g.thigh.powi(2)) / (2.0 * g.shank * d)).clamp(-1.0, 1.0).acos();
+    let alpha = ((g.thigh.powi(2) + d * d - g.shank.powi(2)) / (2.0 * g.thigh * d))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let beta = ((g.shank.powi(2) + d * d - g.thigh.powi(2)) / (2.0 * g.shank * d))
+        .clamp(-1.0, 1.0)
+        .acos();
     (line + alpha, line - beta)
 }
 
 /// Generalised coordinates of the guess at time `t` of a stride of duration `period`.
-fn coordinates(problem: &GaitProblem, g: &Geometry, t: f64, period: f64, hip_height: f64) -> Vec<f64> {
+fn coordinates(
+    problem: &GaitProblem,
+    g: &Geometry,
+    t: f64,
+    period: f64,
+    hip_height: f64,
+) -> Vec<f64> {
     let model = &problem.model;
     let v = problem.speed;
     let stride_len = v * period;
@@ -167,7 +180,8 @@ pub fn initial_guess(problem: &GaitProblem, layout: &Layout) -> Vec<f64> {
     let nm = problem.model.muscles().len();
     let dt = 1e-5;
     for node in layout.all_nodes() {
-        let t = starts[node.phase] + node.seg as f64 * z[layout.duration(node.phase)] / layout.segments as f64;
+        let t = starts[node.phase]
+            + node.seg as f64 * z[layout.duration(node.phase)] / layout.segments as f64;
         let q = coordinates(problem, &g, t, period, hip_height);
         let qa = coordinates(problem, &g, t + dt, period, hip_height);
         let qb = coordinates(problem, &g, t - dt, period, hip_height);
@@ -189,7 +203,13 @@ pub fn initial_guess(problem: &GaitProblem, layout: &Layout) -> Vec<f64> {
 /// durations scaled by up to +-10%, coordinates moved by up to 0.03 (rad or leg lengths),
 /// velocities by up to 0.1, muscle forces raised by up to 0.05 `F_iso`, torque by up to
 /// 0.1 of its bound; then clipped into the variable bounds.
-pub fn perturb(base: &[f64], layout: &Layout, bounds: (&[f64], &[f64]), seed: u64, nm: usize) -> Vec<f64> {
+pub fn perturb(
+    base: &[f64],
+    layout: &Layout,
+    bounds: (&[f64], &[f64]),
+    seed: u64,
+    nm: usize,
+) -> Vec<f64> {
     let mut z = base.to_vec();
     if seed == 0 {
         return z;
@@ -207,7 +227,11 @@ pub fn perturb(base: &[f64], layout: &Layout, bounds: (&[f64], &[f64]), seed: u6
         }
         let cs = layout.controls(node).start;
         for i in 0..layout.nu {
-            z[cs + i] += if i < nm { rng.gen_range(0.0..0.05) } else { rng.gen_range(-0.1..0.1) };
+            z[cs + i] += if i < nm {
+                rng.gen_range(0.0..0.05)
+            } else {
+                rng.gen_range(-0.1..0.1)
+            };
         }
     }
     let (lo, hi) = bounds;

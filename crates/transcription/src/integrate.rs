@@ -157,10 +157,15 @@ impl Integrator {
                 self.controls_at(seg, theta, h_seg);
                 for i in 0..nx {
                     self.xs[i] = self.x[i]
-                        + if st == 0 { 0.0 } else { STAGE_OFFSET[st] * h * self.k[st - 1][i] };
+                        + if st == 0 {
+                            0.0
+                        } else {
+                            STAGE_OFFSET[st] * h * self.k[st - 1][i]
+                        };
                 }
                 let (qdd, forces) =
-                    self.dyn_.values(problem, &seg.phase.contacts, &self.xs, &self.u)?;
+                    self.dyn_
+                        .values(problem, &seg.phase.contacts, &self.xs, &self.u)?;
                 if step == 0 && st == 0 {
                     out.start_forces.extend_from_slice(forces);
                 }
@@ -267,7 +272,8 @@ impl Integrator {
                     self.du[i * np + col_s0 + i] = (1.0 - theta) * sc;
                     self.du[i * np + col_s1 + i] = theta * sc;
                 }
-                self.dyn_.jacobian(problem, &seg.phase.contacts, &self.xs, &self.u)?;
+                self.dyn_
+                    .jacobian(problem, &seg.phase.contacts, &self.xs, &self.u)?;
                 let jac = &self.dyn_.jac;
                 if step == 0 && st == 0 {
                     let nr = jac.forces.len();
@@ -418,6 +424,10 @@ pub(crate) fn chain_rows(
 fn check_finite(x: &[f64]) -> Result<(), ModelError> {
     match x.iter().position(|v| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(ModelError::NonFinite { argument: "integrated state", index, value: x[index] }),
+        Some(index) => Err(ModelError::NonFinite {
+            argument: "integrated state",
+            index,
+            value: x[index],
+        }),
     }
 }

@@ -73,9 +73,15 @@ impl Layout {
     /// The node after `node` in the stride, wrapping from the last to the first.
     pub fn next(&self, node: Node) -> Node {
         if node.seg + 1 < self.segments {
-            Node { phase: node.phase, seg: node.seg + 1 }
+            Node {
+                phase: node.phase,
+                seg: node.seg + 1,
+            }
         } else {
-            Node { phase: (node.phase + 1) % self.phases, seg: 0 }
+            Node {
+                phase: (node.phase + 1) % self.phases,
+                seg: 0,
+            }
         }
     }
 
@@ -97,13 +103,23 @@ mod tests {
 
     #[test]
     fn default_amputee_problem_has_1544_unknowns() {
-        let l = Layout { phases: 8, segments: 6, nx: 18, nu: 14 };
+        let l = Layout {
+            phases: 8,
+            segments: 6,
+            nx: 18,
+            nu: 14,
+        };
         assert_eq!(l.len(), 1544);
     }
 
     #[test]
     fn blocks_tile_the_vector_without_overlap() {
-        let l = Layout { phases: 3, segments: 2, nx: 4, nu: 2 };
+        let l = Layout {
+            phases: 3,
+            segments: 2,
+            nx: 4,
+            nu: 2,
+        };
         let mut seen = vec![false; l.len()];
         for p in 0..l.phases {
             seen[l.duration(p)] = true;
@@ -119,7 +135,12 @@ mod tests {
 
     #[test]
     fn next_wraps_to_the_first_node() {
-        let l = Layout { phases: 2, segments: 2, nx: 1, nu: 1 };
+        let l = Layout {
+            phases: 2,
+            segments: 2,
+            nx: 1,
+            nu: 1,
+        };
         assert_eq!(l.next(Node { phase: 0, seg: 1 }), Node { phase: 1, seg: 0 });
         assert_eq!(l.next(Node { phase: 1, seg: 1 }), Node { phase: 0, seg: 0 });
     }

@@ -28,5 +28,7 @@ pub mod stage_cost;
 
 pub use layout::{Layout, Node};
 pub use nlp::{EvalFailure, EvalStats, GaitNlp};
-pub use problem::{phase_sequence, GaitProblem, Phase, Prosthesis, ProblemError, Symmetry, PAPER_PHASES};
+pub use problem::{
+    phase_sequence, GaitProblem, Phase, ProblemError, Prosthesis, Symmetry, PAPER_PHASES,
+};
 pub use rows::{RowKind, RowMeta};

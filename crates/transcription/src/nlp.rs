@@ -7,8 +7,7 @@ use crate::problem::{GaitProblem, Prosthesis};
 use crate::rows::{RowKind, RowMeta, Rows};
 use gaitopt_ad::Dual;
 use gaitopt_model::{
-    impact, impact_jacobian, point_state, Axis, Data, ImpactJacobian, JacobianWorkspace,
-    ModelError,
+    impact, impact_jacobian, point_state, Axis, Data, ImpactJacobian, JacobianWorkspace, ModelError,
 };
 use std::time::{Duration, Instant};
 
@@ -90,7 +89,11 @@ impl GaitNlp {
             nx: problem.nx(),
             nu: problem.nu(),
         };
-        assert_eq!(initial.len(), layout.len(), "initial point has the wrong length");
+        assert_eq!(
+            initial.len(),
+            layout.len(),
+            "initial point has the wrong length"
+        );
         let (x_lower, x_upper) = variable_bounds(&problem, &layout);
         let mut nlp = Self {
             integrator: Integrator::new(&problem),
@@ -182,15 +185,27 @@ impl GaitNlp {
             } else {
                 self.integrator.values(p, &seg, p.substeps, None, out)
             };
-            res.map_err(|source| EvalFailure::Dynamics { phase: node.phase, seg: node.seg, source })?;
+            res.map_err(|source| EvalFailure::Dynamics {
+                phase: node.phase,
+                seg: node.seg,
+                source,
+            })?;
             if node.seg + 1 < l.segments {
                 continue;
             }
             // end of phase: forces with the end controls, and the collision into `next`
             let out = &self.cache.segs[l.ordinal(node)];
             let x_end = out.x_end.clone();
-            let u_end: Vec<f64> = z[l.controls(next)].iter().zip(&scales).map(|(s, c)| s * c).collect();
-            let err = |source| EvalFailure::Dynamics { phase: node.phase, seg: node.seg, source };
+            let u_end: Vec<f64> = z[l.controls(next)]
+                .iter()
+                .zip(&scales)
+                .map(|(s, c)| s * c)
+                .collect();
+            let err = |source| EvalFailure::Dynamics {
+                phase: node.phase,
+                seg: node.seg,
+                source,
+            };
             let contacts = &p.phases[node.phase].contacts;
             if with_jac {
                 let dy = self.integrator.dynamics();
@@ -201,27 +216,47 @@ impl GaitNlp {
                     du[i * np + nx + nu + i] = scales[i];
                 }
                 let mut jac = vec![0.0; nr * np];
-                chain_rows(&dy.jac.d_forces, nr, 2 * nq + nu, nx, nu, &out.sens, &du, np, &mut jac);
+                chain_rows(
+                    &dy.jac.d_forces,
+                    nr,
+                    2 * nq + nu,
+                    nx,
+                    nu,
+                    &out.sens,
+                    &du,
+                    np,
+                    &mut jac,
+                );
                 self.cache.end_forces[node.phase] = dy.jac.forces.clone();
                 self.cache.end_forces_jac[node.phase] = jac;
             } else {
-                let (_, f) = self.integrator.dynamics().values(p, contacts, &x_end, &u_end).map_err(err)?;
+                let (_, f) = self
+                    .integrator
+                    .dynamics()
+                    .values(p, contacts, &x_end, &u_end)
+                    .map_err(err)?;
                 self.cache.end_forces[node.phase] = f.to_vec();
             }
             let next_phase = &p.phases[next.phase];
             if next_phase.starts_with_impact() {
                 let (q, qd) = x_end.split_at(nq);
                 if with_jac {
-                    let mut ij = self.cache.impact_jac[node.phase]
-                        .take()
-                        .unwrap_or_default();
-                    impact_jacobian(&p.model, &mut self.impact_ws, q, qd, &next_phase.contacts, &mut ij)
-                        .map_err(err)?;
+                    let mut ij = self.cache.impact_jac[node.phase].take().unwrap_or_default();
+                    impact_jacobian(
+                        &p.model,
+                        &mut self.impact_ws,
+                        q,
+                        qd,
+                        &next_phase.contacts,
+                        &mut ij,
+                    )
+                    .map_err(err)?;
                     self.cache.impact_qd[node.phase] = ij.qd_plus.clone();
                     self.cache.impact_impulses[node.phase] = ij.impulses.clone();
                     self.cache.impact_jac[node.phase] = Some(ij);
                 } else {
-                    impact(&p.model, &mut self.impact_data, q, qd, &next_phase.contacts).map_err(err)?;
+                    impact(&p.model, &mut self.impact_data, q, qd, &next_phase.contacts)
+                        .map_err(err)?;
                     self.cache.impact_qd[node.phase] = self.impact_data.qd_plus.clone();
                     self.cache.impact_impulses[node.phase] = self.impact_data.impulses.clone();
                 }
@@ -257,7 +292,10 @@ impl GaitNlp {
     /// prosthesis; a passive one spends no energy and a model without an actuator has no
     /// prosthesis cost, so both weigh the human cost alone.
     pub fn weights(&self) -> (f64, f64) {
-        match (&self.problem.prosthesis, self.problem.model.actuators().is_empty()) {
+        match (
+            &self.problem.prosthesis,
+            self.problem.model.actuators().is_empty(),
+        ) {
             (Prosthesis::Robotic, false) => (self.problem.lambda, 1.0 - self.problem.lambda),
             _ => (1.0, 0.0),
         }
@@ -324,7 +362,9 @@ impl GaitNlp {
         self.constraint_values(&mut g);
         let mut worst = (0.0, None);
         for (i, &v) in g.iter().enumerate() {
-            let e = (self.meta.lower[i] - v).max(v - self.meta.upper[i]).max(0.0);
+            let e = (self.meta.lower[i] - v)
+                .max(v - self.meta.upper[i])
+                .max(0.0);
             if e > worst.0 {
                 worst = (e, Some(self.meta.kind[i]));
             }
@@ -344,7 +384,9 @@ impl GaitNlp {
         self.constraint_values(&mut g);
         let mut out: Vec<(RowKind, f64)> = Vec::new();
         for (i, &v) in g.iter().enumerate() {
-            let e = (self.meta.lower[i] - v).max(v - self.meta.upper[i]).max(0.0);
+            let e = (self.meta.lower[i] - v)
+                .max(v - self.meta.upper[i])
+                .max(0.0);
             let k = self.meta.kind[i];
             match out.iter_mut().find(|(kk, _)| *kk == k) {
                 Some(slot) => slot.1 = slot.1.max(e),
@@ -357,7 +399,10 @@ impl GaitNlp {
     /// Height of `point` and its gradient with respect to `q`.
     fn point_height(&self, q: &[f64], point: usize) -> (f64, Vec<f64>) {
         let nq = q.len();
-        assert!(nq <= MAX_NQ, "models with more than {MAX_NQ} coordinates are not supported");
+        assert!(
+            nq <= MAX_NQ,
+            "models with more than {MAX_NQ} coordinates are not supported"
+        );
         let qd: Vec<Dual<MAX_NQ>> = (0..nq).map(|i| Dual::variable(q[i], i)).collect();
         let zero = vec![Dual::<MAX_NQ>::constant(0.0); nq];
         let s = point_state(&self.problem.model, &qd, &zero, point);
@@ -380,7 +425,11 @@ impl GaitNlp {
         let mut e: Vec<(usize, f64)> = Vec::with_capacity(4 * np);
         let inf = f64::INFINITY;
         // d f / d params = sum_i grad_i S[i, :], mapped to columns
-        let chain = |e: &mut Vec<(usize, f64)>, grad: &[(usize, f64)], sens: &[f64], cols: &[usize], sign: f64| {
+        let chain = |e: &mut Vec<(usize, f64)>,
+                     grad: &[(usize, f64)],
+                     sens: &[f64],
+                     cols: &[usize],
+                     sign: f64| {
             for &(i, g) in grad {
                 for (j, &col) in cols.iter().enumerate() {
                     e.push((col, sign * g * sens[i * np + j]));
@@ -399,13 +448,27 @@ impl GaitNlp {
             let t_phase = z[l.duration(node.phase)];
             let h_seg = t_phase / n_seg;
             let is_last = node.seg + 1 == l.segments;
+            let pre_impact = is_last && p.phases[next.phase].starts_with_impact();
 
             // activation and fibre-velocity bounds at the segment start and end
             for (i, m) in muscles.iter().enumerate() {
-                let rate_coef = if elastic { scales[i] / (h_seg * m.k_tendon * m.v_max) } else { 0.0 };
+                let rate_coef = if elastic {
+                    scales[i] / (h_seg * m.k_tendon * m.v_max)
+                } else {
+                    0.0
+                };
                 let rate_term = rate_coef * (s1[i] - s0[i]);
                 for at_end in [false, true] {
-                    let qd = if at_end { &seg.x_end[nq..] } else { &x0[nq..] };
+                    // the end of a segment is the next node, except before a collision,
+                    // where the velocities jump: there the integrated end state is used
+                    let chained_end = at_end && pre_impact;
+                    let qd = if chained_end {
+                        &seg.x_end[nq..]
+                    } else if at_end {
+                        &z[l.state(next)][nq..]
+                    } else {
+                        &x0[nq..]
+                    };
                     let force = if at_end { s1[i] } else { s0[i] };
                     let v_mtu: f64 = m.moment_arms.iter().zip(qd).map(|(d, v)| d * v).sum();
                     let vbar = v_mtu / m.v_max + rate_term;
@@ -416,7 +479,11 @@ impl GaitNlp {
                     ] {
                         e.clear();
                         if jac {
-                            let ctl = if at_end { l.controls(next).start } else { l.controls(node).start } + i;
+                            let ctl = if at_end {
+                                l.controls(next).start
+                            } else {
+                                l.controls(node).start
+                            } + i;
                             e.push((ctl, force_coef));
                             if elastic {
                                 e.push((l.controls(next).start + i, rate_coef));
@@ -430,11 +497,16 @@ impl GaitNlp {
                                 .filter(|(_, d)| **d != 0.0)
                                 .map(|(j, d)| (nq + j, d / m.v_max))
                                 .collect();
-                            if at_end {
+                            if chained_end {
                                 chain(&mut e, &grad, &seg.sens, &cols, 1.0);
                             } else {
+                                let base = if at_end {
+                                    l.state(next).start
+                                } else {
+                                    l.state(node).start
+                                };
                                 for &(j, g) in &grad {
-                                    e.push((l.state(node).start + j, g));
+                                    e.push((base + j, g));
                                 }
                             }
                         }
@@ -447,7 +519,10 @@ impl GaitNlp {
             let force_sets: Vec<(&[f64], &[f64])> = {
                 let mut v = vec![(seg.start_forces.as_slice(), seg.start_forces_jac.as_slice())];
                 if is_last {
-                    v.push((c.end_forces[node.phase].as_slice(), c.end_forces_jac[node.phase].as_slice()));
+                    v.push((
+                        c.end_forces[node.phase].as_slice(),
+                        c.end_forces_jac[node.phase].as_slice(),
+                    ));
                 }
                 v
             };
@@ -465,15 +540,27 @@ impl GaitNlp {
                     }
                     rows.push(RowKind::NormalForce, 0.0, inf, forces[r], &e);
                     if let Some(mu) = p.friction {
-                        if let Some(rx) = crow.iter().position(|o| o.point == row.point && o.axis == Axis::X) {
+                        if let Some(rx) = crow
+                            .iter()
+                            .position(|o| o.point == row.point && o.axis == Axis::X)
+                        {
                             for sign in [1.0, -1.0] {
                                 e.clear();
                                 if jac {
                                     for (j, &col) in cols.iter().enumerate() {
-                                        e.push((col, sign * fjac[rx * np + j] - mu * fjac[r * np + j]));
+                                        e.push((
+                                            col,
+                                            sign * fjac[rx * np + j] - mu * fjac[r * np + j],
+                                        ));
                                     }
                                 }
-                                rows.push(RowKind::Friction, -inf, 0.0, sign * forces[rx] - mu * forces[r], &e);
+                                rows.push(
+                                    RowKind::Friction,
+                                    -inf,
+                                    0.0,
+                                    sign * forces[rx] - mu * forces[r],
+                                    &e,
+                                );
                             }
                         }
                     }
@@ -530,8 +617,9 @@ impl GaitNlp {
                     value -= c.impact_qd[node.phase][i - nq];
                     if jac {
                         let ij = c.impact_jac[node.phase].as_ref().expect("impact jacobian");
-                        let grad: Vec<(usize, f64)> =
-                            (0..nx).map(|k| (k, ij.d_qd_plus[(i - nq) * nx + k])).collect();
+                        let grad: Vec<(usize, f64)> = (0..nx)
+                            .map(|k| (k, ij.d_qd_plus[(i - nq) * nx + k]))
+                            .collect();
                         chain(&mut e, &grad, &seg.sens, &cols, -1.0);
                     }
                 } else {
@@ -550,7 +638,11 @@ impl GaitNlp {
                         }
                     }
                 }
-                let kind = if impact_here && is_vel { RowKind::Impact } else { RowKind::Continuity };
+                let kind = if impact_here && is_vel {
+                    RowKind::Impact
+                } else {
+                    RowKind::Continuity
+                };
                 rows.push(kind, 0.0, 0.0, value, &e);
             }
             if impact_here {
@@ -562,10 +654,17 @@ impl GaitNlp {
                     e.clear();
                     if jac {
                         let ij = ij.expect("impact jacobian");
-                        let grad: Vec<(usize, f64)> = (0..nx).map(|k| (k, ij.d_impulses[r * nx + k])).collect();
+                        let grad: Vec<(usize, f64)> =
+                            (0..nx).map(|k| (k, ij.d_impulses[r * nx + k])).collect();
                         chain(&mut e, &grad, &seg.sens, &cols, 1.0);
                     }
-                    rows.push(RowKind::Impulse, 0.0, inf, c.impact_impulses[node.phase][r], &e);
+                    rows.push(
+                        RowKind::Impulse,
+                        0.0,
+                        inf,
+                        c.impact_impulses[node.phase][r],
+                        &e,
+                    );
                 }
             }
         }
@@ -641,21 +740,40 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         self.pattern.clone()
     }
     fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, gaitopt_ipopt::EvalError> {
-        self.evaluate(x, false).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+        self.evaluate(x, false)
+            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
         Ok(self.objective_value())
     }
-    fn gradient(&mut self, x: &[f64], _new_x: bool, grad: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
-        self.evaluate(x, true).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+    fn gradient(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        grad: &mut [f64],
+    ) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, true)
+            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
         self.objective_gradient(grad);
         Ok(())
     }
-    fn constraints(&mut self, x: &[f64], _new_x: bool, g: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
-        self.evaluate(x, false).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+    fn constraints(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        g: &mut [f64],
+    ) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, false)
+            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
         self.constraint_values(g);
         Ok(())
     }
-    fn jacobian_values(&mut self, x: &[f64], _new_x: bool, values: &mut [f64]) -> Result<(), gaitopt_ipopt::EvalError> {
-        self.evaluate(x, true).map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+    fn jacobian_values(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        values: &mut [f64],
+    ) -> Result<(), gaitopt_ipopt::EvalError> {
+        self.evaluate(x, true)
+            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
         self.jacobian_values(values);
         Ok(())
     }

@@ -6,7 +6,9 @@ use thiserror::Error;
 
 /// The paper's contact sequence (Fig. 1B): biological heel, biological toe, prosthesis
 /// heel, prosthesis toe; `H`/`T` in contact, `0` not.
-pub const PAPER_PHASES: [&str; 8] = ["H00T", "HT0T", "HT00", "0T00", "0TH0", "0THT", "00HT", "000T"];
+pub const PAPER_PHASES: [&str; 8] = [
+    "H00T", "HT0T", "HT00", "0T00", "0TH0", "0THT", "00HT", "000T",
+];
 
 /// Errors building a problem.
 #[derive(Debug, Error)]
@@ -67,7 +69,11 @@ pub fn phase_sequence(model: &Model, names: &[&str]) -> Result<Vec<Phase>, Probl
                 .copied()
                 .filter(|p| !prev.contains(*p))
                 .collect();
-            Phase { name: names[i].to_string(), contacts: sets[i].clone(), new_points }
+            Phase {
+                name: names[i].to_string(),
+                contacts: sets[i].clone(),
+                new_points,
+            }
         })
         .collect();
     Ok(phases)
@@ -142,7 +148,11 @@ impl GaitProblem {
     /// Checks the ranges that the transcription relies on.
     pub fn validate(&self) -> Result<(), ProblemError> {
         let bad = |field: &'static str, value: f64, allowed: &str| {
-            Err(ProblemError::Invalid { field, value: value.to_string(), allowed: allowed.into() })
+            Err(ProblemError::Invalid {
+                field,
+                value: value.to_string(),
+                allowed: allowed.into(),
+            })
         };
         if !(0.0..=1.0).contains(&self.lambda) {
             return bad("lambda", self.lambda, "0 <= lambda <= 1");

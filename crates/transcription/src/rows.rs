@@ -77,7 +77,12 @@ impl<'a> Rows<'a> {
         if let Some(j) = jac.as_deref() {
             debug_assert!(j.is_empty());
         }
-        Self { g, meta, jac, buf: Vec::with_capacity(128) }
+        Self {
+            g,
+            meta,
+            jac,
+            buf: Vec::with_capacity(128),
+        }
     }
 
     /// True when Jacobian entries are collected (callers only compute them then).
@@ -86,7 +91,14 @@ impl<'a> Rows<'a> {
     }
 
     /// Appends a row; `entries` may repeat columns (they are summed).
-    pub fn push(&mut self, kind: RowKind, lower: f64, upper: f64, value: f64, entries: &[(usize, f64)]) {
+    pub fn push(
+        &mut self,
+        kind: RowKind,
+        lower: f64,
+        upper: f64,
+        value: f64,
+        entries: &[(usize, f64)],
+    ) {
         let row = self.g.len();
         self.g.push(value);
         if let Some(m) = self.meta.as_deref_mut() {

@@ -69,7 +69,11 @@ pub fn muscle_params(problem: &GaitProblem) -> Vec<costs::MuscleParams> {
         .model
         .muscles()
         .iter()
-        .map(|m| costs::MuscleParams { f_iso: m.f_iso, v_max: m.v_max, k_tendon: m.k_tendon })
+        .map(|m| costs::MuscleParams {
+            f_iso: m.f_iso,
+            v_max: m.v_max,
+            k_tendon: m.k_tendon,
+        })
         .collect()
 }
 
@@ -87,8 +91,13 @@ pub fn muscle_rate<S: Scalar>(
 
 /// Prosthesis cost rate from torque, torque rate and joint angular velocity.
 pub fn prosthesis_rate<S: Scalar>(problem: &GaitProblem, tau: S, tau_rate: S, omega: S) -> S {
-    let params = costs::ProsthesisCostParams { r: problem.r, epsilon: problem.eps };
-    problem.cost.prosthesis_rate(&params, tau, tau_rate, omega, &problem.smoothing)
+    let params = costs::ProsthesisCostParams {
+        r: problem.r,
+        epsilon: problem.eps,
+    };
+    problem
+        .cost
+        .prosthesis_rate(&params, tau, tau_rate, omega, &problem.smoothing)
 }
 
 /// Evaluates both rates and their derivatives at state `x`, physical controls `u` and

@@ -8,13 +8,19 @@ use std::process::ExitCode;
 
 use clap::Subcommand;
 
+pub mod solve;
 pub mod solver_check;
+pub mod verify;
 
 /// The subcommands of `gaitopt`.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Solve a small built-in problem (HS071) to check that Ipopt works.
     SolverCheck(solver_check::Args),
+    /// Solve a gait problem config: the energy-optimal periodic walk and prosthesis torque.
+    Solve(solve::Args),
+    /// Re-integrate a solution.json with a finer integrator and check its constraints.
+    Verify(verify::Args),
 }
 
 impl Command {
@@ -22,6 +28,8 @@ impl Command {
     pub fn exec(self) -> anyhow::Result<ExitCode> {
         match self {
             Command::SolverCheck(args) => solver_check::exec(args),
+            Command::Solve(args) => solve::exec(args),
+            Command::Verify(args) => verify::exec(args),
         }
     }
 }

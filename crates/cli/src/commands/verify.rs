@@ -1,0 +1,77 @@
+//! `gaitopt verify solution.json`: independent re-integration and constraint check.
+
+use clap::Args as ClapArgs;
+use gaitopt_solve::verify::{verify, Tolerances};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `gaitopt verify`.
+#[derive(Debug, ClapArgs)]
+pub struct Args {
+    /// A solution.json written by `gaitopt solve`.
+    pub solution: PathBuf,
+    /// Fine integrator sub-steps as a multiple of the solve's.
+    #[arg(long, default_value_t = Tolerances::default().refine)]
+    pub refine: usize,
+    /// Largest allowed end-of-segment state drift.
+    #[arg(long, default_value_t = Tolerances::default().state_drift)]
+    pub state_tol: f64,
+    /// Largest allowed constraint violation.
+    #[arg(long, default_value_t = Tolerances::default().constraint)]
+    pub constraint_tol: f64,
+    /// Largest allowed relative cost difference.
+    #[arg(long, default_value_t = Tolerances::default().cost)]
+    pub cost_tol: f64,
+    /// Largest allowed drift of stance contact points.
+    #[arg(long, default_value_t = Tolerances::default().contact_drift)]
+    pub contact_tol: f64,
+}
+
+/// Runs the command.
+pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
+    let tol = Tolerances {
+        refine: args.refine.max(1),
+        state_drift: args.state_tol,
+        constraint: args.constraint_tol,
+        cost: args.cost_tol,
+        contact_drift: args.contact_tol,
+    };
+    let r = verify(&args.solution, tol).map_err(anyhow::Error::msg)?;
+    println!(
+        "verify {} (fine integrator: {}x sub-steps)",
+        args.solution.display(),
+        tol.refine
+    );
+    println!(
+        "  state drift (fine vs nodes)   {:.3e}  (tol {:.1e})",
+        r.state_drift, tol.state_drift
+    );
+    println!(
+        "  stance contact drift          {:.3e}  (tol {:.1e})",
+        r.contact_drift, tol.contact_drift
+    );
+    println!(
+        "  constraint violation          {:.3e}  ({}; tol {:.1e})",
+        r.constraint.0, r.constraint.1, tol.constraint
+    );
+    for (k, v) in &r.by_kind {
+        println!("    {k:<26} {v:.3e}");
+    }
+    println!(
+        "  human cost rate               stored {:.6}  recomputed {:.6}",
+        r.human.0, r.human.1
+    );
+    println!(
+        "  prosthesis cost rate          stored {:.6}  recomputed {:.6}",
+        r.prosthesis.0, r.prosthesis.1
+    );
+    if r.passed {
+        println!("PASSED");
+        Ok(ExitCode::SUCCESS)
+    } else {
+        for f in &r.failures {
+            println!("FAILED: {f}");
+        }
+        Ok(ExitCode::from(3))
+    }
+}
