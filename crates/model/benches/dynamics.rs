@@ -64,7 +64,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     let mut iout = ImpactJacobian::default();
-    c.bench_function("(c') impact_jacobian HT0T", |b| {
+    c.bench_function("(c2) impact_jacobian HT0T", |b| {
         b.iter(|| {
             impact_jacobian(
                 &model,

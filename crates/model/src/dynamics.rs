@@ -394,20 +394,16 @@ pub(crate) fn factor_contacts<S: Scalar>(
     })
 }
 
-/// Solves `S y = b` in place (`b` of length `n_rows`) with the factor in `data`.
-pub(crate) fn schur_solve<S: Scalar>(data: &mut Data<S>, b_is_tmp: bool) {
+/// Solves `S y = b` in place for `b = data.rows_tmp[..n_rows]` with the factor in
+/// `data` (`rows_tmp2` is scratch).
+pub(crate) fn schur_solve<S: Scalar>(data: &mut Data<S>) {
     let nr = data.n_rows;
-    let (b, tmp) = if b_is_tmp {
-        (&mut data.rows_tmp, &mut data.rows_tmp2)
-    } else {
-        (&mut data.rows_tmp2, &mut data.rows_tmp)
-    };
     ldl_pivoted_solve(
         &data.schur[..nr * nr],
         nr,
         &data.perm[..nr],
-        &mut b[..nr],
-        &mut tmp[..nr],
+        &mut data.rows_tmp[..nr],
+        &mut data.rows_tmp2[..nr],
     );
 }
 
@@ -480,7 +476,7 @@ pub fn forward_dynamics<S: Scalar>(
         }
         data.rows_tmp[r] = -gamma - ja0;
     }
-    schur_solve(data, true);
+    schur_solve(data);
     data.qdd.copy_from_slice(&data.a0);
     for r in 0..nr {
         let f = data.rows_tmp[r];
@@ -529,7 +525,7 @@ pub fn impact<S: Scalar>(
         }
         data.rows_tmp[r] = -v;
     }
-    schur_solve(data, true);
+    schur_solve(data);
     for r in 0..nr {
         let l = data.rows_tmp[r];
         data.impulses.push(l);

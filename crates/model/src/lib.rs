@@ -41,10 +41,26 @@
 //!   [`MASS_PIVOT_TOLERANCE`], [`SCHUR_PIVOT_TOLERANCE`]), never NaN.
 //!
 //! # Decisions where the specification is silent
+//! - The file describes the tree, not equations: each segment gives its parent, joint
+//!   position in the parent's frame and `rest_angle_deg`, the angle of its frame
+//!   relative to the parent's at zero joint angle (HAT 90° from the ground `x` axis,
+//!   thigh 180° from the HAT, shank and foot 0°). Named points (joint centres, head,
+//!   heel, toe) are listed explicitly. The base's translation coordinates are always
+//!   `x` and `y`; the first segment is the floating base.
 //! - The foot's `length` is its ankle height (0.07 m, the `x` of the sole), which makes
-//!   the leg length thigh + shank + foot length.
-//! - Muscle moment-arm keys must be joints of the muscle's own leg.
-//! - The prosthesis mass factor is absolute (relative to the file), not compounding.
+//!   the leg length thigh + shank + foot length = 1.
+//! - Masses and inertias must be `> 0`, lengths `>= 0`; a joint `range` may be omitted
+//!   (unlimited) but must satisfy `lower < upper`. A muscle's moment-arm keys must be
+//!   joints of its own leg; muscle and actuator names share one namespace (they name
+//!   the controls).
+//! - The prosthesis mass factor is absolute (relative to the file), not compounding; a
+//!   factor other than 1 on a model without prosthetic segments is an error.
+//! - [`impact`] makes every row of the new contact set still (rows already at rest are
+//!   unaffected); it does not enforce compressive impulses, which the optimiser
+//!   constrains.
+//! - Non-finite inputs are errors; the Jacobians use the implicit-function theorem on
+//!   the KKT system with dual numbers only in an `O(n)` inverse-dynamics residual (see
+//!   `jacobian.rs`).
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 // Dense small-matrix code reads best with explicit index loops.
