@@ -429,6 +429,14 @@ pub fn forward_dynamics<S: Scalar>(
     check_state(model, data, ("q", q), ("qd", qd), contacts)?;
     check_len("controls", controls, model.n_controls())?;
     check_finite("controls", controls)?;
+    if !(stab.alpha.is_finite() && stab.alpha >= 0.0) {
+        return Err(ModelError::invalid(
+            "forward_dynamics",
+            "Stabilization.alpha",
+            stab.alpha,
+            "a finite number >= 0",
+        ));
+    }
     let nq = model.nq();
     data.kin.compute(model, q, Some(qd), None);
     let mut bias = std::mem::take(&mut data.bias);

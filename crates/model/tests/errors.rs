@@ -182,6 +182,17 @@ fn wrong_lengths_and_non_finite_inputs_are_errors() {
             ..
         }
     ));
+    let e = forward_dynamics(
+        &model,
+        &mut data,
+        &q,
+        &qd,
+        &u,
+        &none,
+        Stabilization { alpha: -1.0 },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("alpha"), "{e}");
     let e = impact(&model, &mut data, &q, &qd[..3], &none).unwrap_err();
     assert!(matches!(
         e,
