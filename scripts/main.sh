@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds gaitopt and runs it: for now the solver check on a built-in problem.
+# The main job: the paper's default case (amputee, robotic prosthesis, lambda 0.95,
+# 1.3 m/s) solved end to end, verified, and drawn. Outputs in results/amputee/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,4 +9,12 @@ if ! command -v cargo >/dev/null 2>&1; then
     export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
 fi
 
-cargo run --release -p gaitopt-cli -- solver-check
+cargo build --release -p gaitopt-cli
+bin=target/release/gaitopt
+out=results/amputee
+status=0
+"$bin" solve configs/paper/amputee.toml --out "$out" || status=$?
+"$bin" verify "$out/solution.json" || status=${status:-$?}
+"$bin" plot "$out/solution.json"
+echo "results: $out/solution.json, figure: $out/gait.svg"
+exit "$status"

@@ -3,7 +3,14 @@
 # pkg-config, libclang for bindgen, and a Rust toolchain. Safe to run again.
 set -euo pipefail
 
-PACKAGES=(coinor-libipopt-dev libclang-dev pkg-config)
+# libopenblas0-serial replaces the reference BLAS under MUMPS (Debian alternatives): Ipopt's
+# factorisations and solves run several times faster with it.
+PACKAGES=(coinor-libipopt-dev libclang-dev pkg-config libopenblas0-serial)
+
+have_openblas() {
+    ! command -v dpkg-query >/dev/null 2>&1 ||
+        dpkg-query -W -f='${Status}' libopenblas0-serial 2>/dev/null | grep -q "install ok installed"
+}
 
 have_ipopt() {
     command -v pkg-config >/dev/null 2>&1 && pkg-config --exists ipopt
@@ -35,7 +42,7 @@ install_packages() {
     fi
 }
 
-if ! have_ipopt || ! have_libclang; then
+if ! have_ipopt || ! have_libclang || ! have_openblas; then
     if ! command -v apt-get >/dev/null 2>&1; then
         echo "setup: no apt-get; install Debian packages ${PACKAGES[*]} (or their equivalents)" >&2
         exit 1

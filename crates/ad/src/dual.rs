@@ -88,6 +88,7 @@ impl<const N: usize> SubAssign for Dual<N> {
 impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
     #[inline]
+    #[allow(clippy::suspicious_arithmetic_impl)] // the product rule adds
     fn mul(self, rhs: Self) -> Self {
         let eps = std::array::from_fn(|i| self.eps[i] * rhs.re + self.re * rhs.eps[i]);
         Self {

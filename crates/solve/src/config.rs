@@ -189,6 +189,12 @@ impl Default for Config {
             hessian: gaitopt_ipopt::Hessian::LimitedMemory,
             mu_strategy: gaitopt_ipopt::MuStrategy::Adaptive,
             limited_memory_max_history: 6,
+            // approximate minimum fill ordering: half the time per iteration of MUMPS's
+            // automatic choice on this problem (measured, docs/solve.md)
+            raw: vec![(
+                "mumps_pivot_order".to_string(),
+                gaitopt_ipopt::RawValue::Int(2),
+            )],
             ..gaitopt_ipopt::Options::default()
         };
         Self {
@@ -203,7 +209,7 @@ impl Default for Config {
             seeds: 4,
             segments: 6,
             substeps: 4,
-            stabilization: 10.0,
+            stabilization: 4.0,
             vbar_max: 0.95,
             friction: 0.0,
             clearance: 0.0,
@@ -299,6 +305,8 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
 
 impl Config {
     /// Checks every range that does not need the model.
+    // `!(x > a)` also rejects NaN, which `x <= a` would let through
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn validate(&self) -> Result<(), ConfigError> {
         if !(0.0..=1.0).contains(&self.lambda) {
             return Err(invalid("lambda", self.lambda, "0 <= lambda <= 1"));

@@ -172,7 +172,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
     }
     for (name, (a, b)) in [("human cost rate", human), ("prosthesis cost rate", pros)] {
         let rel = (a - b).abs() / a.abs().max(1e-6);
-        if !(rel <= tol.cost) {
+        if rel.is_nan() || rel > tol.cost {
             failures.push(format!(
                 "{name}: stored {a:.6} vs recomputed {b:.6} (relative {rel:.2e} > {:.1e})",
                 tol.cost

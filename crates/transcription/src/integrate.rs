@@ -7,6 +7,8 @@
 //! `d (x_end, C_met, C_pros) / d parameters`, propagated through every RK4 stage with the
 //! dynamics Jacobian, so first derivatives are exact for the discretised problem.
 
+#![allow(clippy::needless_range_loop)] // dense index arithmetic reads best with indices
+
 use crate::dynamics::StageDynamics;
 use crate::problem::{GaitProblem, Phase};
 use crate::stage_cost::{self, StageCost};

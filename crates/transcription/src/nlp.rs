@@ -606,9 +606,9 @@ impl GaitNlp {
                     rows.push(RowKind::Touchdown, 0.0, 0.0, y, &e);
                 }
             }
-            for i in 0..nx {
+            for (i, &xn_i) in xn.iter().enumerate() {
                 let is_vel = i >= nq;
-                let mut value = xn[i];
+                let mut value = xn_i;
                 e.clear();
                 if jac {
                     e.push((xs + i, 1.0));

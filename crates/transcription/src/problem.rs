@@ -146,6 +146,8 @@ pub struct GaitProblem {
 
 impl GaitProblem {
     /// Checks the ranges that the transcription relies on.
+    // `!(x > a)` also rejects NaN, which `x <= a` would let through
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn validate(&self) -> Result<(), ProblemError> {
         let bad = |field: &'static str, value: f64, allowed: &str| {
             Err(ProblemError::Invalid {

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::Subcommand;
 
+pub mod plot;
 pub mod solve;
 pub mod solver_check;
 pub mod verify;
@@ -19,6 +20,8 @@ pub enum Command {
     SolverCheck(solver_check::Args),
     /// Solve a gait problem config: the energy-optimal periodic walk and prosthesis torque.
     Solve(solve::Args),
+    /// Draw a solution's stick figures and joint angles (SVG).
+    Plot(plot::Args),
     /// Re-integrate a solution.json with a finer integrator and check its constraints.
     Verify(verify::Args),
 }
@@ -30,6 +33,7 @@ impl Command {
             Command::SolverCheck(args) => solver_check::exec(args),
             Command::Solve(args) => solve::exec(args),
             Command::Verify(args) => verify::exec(args),
+            Command::Plot(args) => plot::exec(args),
         }
     }
 }

@@ -1,0 +1,173 @@
+//! `gaitopt solve` and `gaitopt verify` end to end on small problems, and the errors that
+//! bad configs give. Each test works in its own temporary folder.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn gaitopt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A config next to the model files of the repository.
+fn write_config(dir: &Path, body: &str) -> PathBuf {
+    let model = repo().join("configs/models/amputee.toml");
+    let path = dir.join("case.toml");
+    std::fs::write(
+        &path,
+        format!("model = {:?}\n{body}", model.to_str().unwrap()),
+    )
+    .unwrap();
+    path
+}
+
+fn run(cmd: &mut Command) -> (i32, String, String) {
+    let out = cmd.output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn unknown_key_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "lamda = 0.5\n");
+    let (code, _, err) = run(gaitopt()
+        .arg("solve")
+        .arg(&cfg)
+        .arg("-q")
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(err.contains("lamda"), "{err}");
+}
+
+#[test]
+fn lambda_out_of_range_is_refused_with_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "");
+    let (code, _, err) = run(gaitopt()
+        .args(["solve", "-q", "--set", "lambda=1.5"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("lambda = 1.5") && err.contains("0 <= lambda <= 1"),
+        "{err}"
+    );
+}
+
+#[test]
+fn lambda_one_with_a_robotic_prosthesis_explains_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "lambda = 1.0\n");
+    let (code, _, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(err.contains("ill-posed"), "{err}");
+}
+
+#[test]
+fn negative_speed_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "speed = -1.3\n");
+    let (code, _, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(err.contains("speed = -1.3"), "{err}");
+}
+
+#[test]
+fn missing_model_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, "model = \"no/such/model.toml\"\n").unwrap();
+    let (code, _, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&path)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(err.contains("model.toml"), "{err}");
+}
+
+#[test]
+fn iteration_limit_exits_non_zero_and_keeps_its_point() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 2\nsubsteps = 1\n[solver]\nmax_iter = 5\n",
+    );
+    let (code, out, _) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_ne!(code, 0, "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("solution.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["status"]["converged"], false);
+    assert_eq!(
+        doc["status"]["solver_status"],
+        "Maximum_Iterations_Exceeded"
+    );
+    assert_eq!(
+        doc["decision_vector"].as_array().unwrap().len(),
+        8 + 8 * 2 * 32
+    );
+    // verify refuses a non-converged file
+    let (vcode, vout, _) = run(gaitopt()
+        .arg("verify")
+        .arg(dir.path().join("solution.json")));
+    assert_ne!(vcode, 0, "{vout}");
+}
+
+#[test]
+#[ignore = "does not converge yet: with limited-memory BFGS the reduced problem stalls near \
+            the acceptable level or fails in restoration (issue 5 notes); run with --ignored"]
+fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 2\nsubsteps = 1\n");
+    let (code, out, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_eq!(code, 0, "{out}\n{err}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("solution.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["format"], "gaitopt-solution/1");
+    assert_eq!(doc["status"]["converged"], true);
+    assert!(doc["status"]["constraint_violation"].as_f64().unwrap() <= 1e-7);
+    let human = doc["summary"]["human_cost_rate"].as_f64().unwrap();
+    assert!(human > 0.0 && human.is_finite());
+    assert_eq!(doc["phases"].as_array().unwrap().len(), 8);
+    // the coarse integrator of this reduced case drifts more than the default; verify with
+    // tolerances that still catch a wrong dynamics or a broken file
+    let (vcode, vout, _) = run(gaitopt()
+        .arg("verify")
+        .arg(dir.path().join("solution.json"))
+        .args([
+            "--state-tol",
+            "5e-2",
+            "--contact-tol",
+            "5e-2",
+            "--cost-tol",
+            "5e-2",
+        ]));
+    assert_eq!(vcode, 0, "{vout}");
+}
