@@ -1,0 +1,51 @@
+//! Evaluation cost of the default amputee problem at the built-in guess: constraints
+//! (values only) and constraints + Jacobian + objective gradient (one derivative pass).
+//! Plain timing harness: median of repeated runs, printed per case.
+
+use gaitopt_transcription::guess::initial_guess;
+use gaitopt_transcription::{GaitNlp, Layout};
+use std::path::Path;
+use std::time::Instant;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+    for substeps in [1usize, 4] {
+        let config = gaitopt_solve::load(&cfg, &[format!("substeps={substeps}")]).unwrap();
+        let problem = config.problem().unwrap();
+        let layout = Layout { phases: 8, segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+        let z = initial_guess(&problem, &layout);
+        let mut nlp = GaitNlp::new(problem, z.clone()).unwrap();
+        let mut g = vec![0.0; nlp.num_rows()];
+        let mut jac = vec![0.0; nlp.pattern().len()];
+        let mut grad = vec![0.0; z.len()];
+        let (mut values, mut derivs) = (Vec::new(), Vec::new());
+        for k in 0..30 {
+            let mut zk = z.clone();
+            zk[8] += 1e-9 * (k as f64 + 1.0); // a new point each time
+            let t = Instant::now();
+            nlp.evaluate(&zk, false).unwrap();
+            nlp.constraint_values(&mut g);
+            values.push(t.elapsed().as_secs_f64());
+            zk[9] += 1e-9;
+            let t = Instant::now();
+            nlp.evaluate(&zk, true).unwrap();
+            nlp.constraint_values(&mut g);
+            nlp.jacobian_values(&mut jac);
+            nlp.objective_gradient(&mut grad);
+            derivs.push(t.elapsed().as_secs_f64());
+        }
+        println!(
+            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms (median of 30)",
+            z.len(),
+            nlp.num_rows(),
+            nlp.pattern().len(),
+            1e3 * median(values),
+            1e3 * median(derivs)
+        );
+    }
+}
