@@ -17,7 +17,12 @@ fn main() {
     for substeps in [1usize, 4] {
         let config = gaitopt_solve::load(&cfg, &[format!("substeps={substeps}")]).unwrap();
         let problem = config.problem().unwrap();
-        let layout = Layout { phases: 8, segments: problem.segments, nx: problem.nx(), nu: problem.nu() };
+        let layout = Layout {
+            phases: 8,
+            segments: problem.segments,
+            nx: problem.nx(),
+            nu: problem.nu(),
+        };
         let z = initial_guess(&problem, &layout);
         let mut nlp = GaitNlp::new(problem, z.clone()).unwrap();
         let mut g = vec![0.0; nlp.num_rows()];

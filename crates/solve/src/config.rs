@@ -214,7 +214,7 @@ impl Default for Config {
             friction: 0.0,
             clearance: 0.0,
             duration_min: 0.005,
-            duration_max: 1.0,
+            duration_max: 0.6,
             smoothing: Smoothing::default(),
             prosthesis: ProsthesisConfig::default(),
             strategy: StrategyConfig::default(),

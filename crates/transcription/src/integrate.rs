@@ -80,7 +80,8 @@ pub struct Integrator {
     s: Vec<f64>,
     ds: Vec<f64>,
     dk: [Vec<f64>; 4],
-    du: Vec<f64>,
+    c0: Vec<f64>,
+    c1: Vec<f64>,
 }
 
 impl Integrator {
@@ -105,7 +106,8 @@ impl Integrator {
             s: vec![0.0; nz * np],
             ds: vec![0.0; nz * np],
             dk: std::array::from_fn(|_| vec![0.0; nz * np]),
-            du: vec![0.0; nu * np],
+            c0: vec![0.0; nu],
+            c1: vec![0.0; nu],
         }
     }
 
@@ -225,7 +227,6 @@ impl Integrator {
         let (nq, nx, nu) = (self.nq, self.nx, self.nu);
         let np = self.np();
         let nz = nx + 2;
-        let ncol_dyn = 2 * nq + nu;
         let n_seg = problem.segments as f64;
         let t_phase = seg.phase_duration;
         let h_seg = t_phase / n_seg;
@@ -268,12 +269,16 @@ impl Integrator {
                     }
                 }
                 // du/dp: (1 - theta) scale on s0, theta scale on s1
-                self.du.fill(0.0);
                 for i in 0..nu {
-                    let sc = self.scales[i];
-                    self.du[i * np + col_s0 + i] = (1.0 - theta) * sc;
-                    self.du[i * np + col_s1 + i] = theta * sc;
+                    self.c0[i] = (1.0 - theta) * self.scales[i];
+                    self.c1[i] = theta * self.scales[i];
                 }
+                let controls = ControlChain {
+                    col_s0,
+                    col_s1,
+                    c0: &self.c0,
+                    c1: &self.c1,
+                };
                 self.dyn_
                     .jacobian(problem, &seg.phase.contacts, &self.xs, &self.u)?;
                 let jac = &self.dyn_.jac;
@@ -284,12 +289,11 @@ impl Integrator {
                     chain_rows(
                         &jac.d_forces,
                         nr,
-                        ncol_dyn,
                         nx,
                         nu,
                         &self.ds,
-                        &self.du,
                         np,
+                        controls,
                         &mut out.start_forces_jac,
                     );
                 }
@@ -304,12 +308,11 @@ impl Integrator {
                 chain_rows(
                     &jac.d_qdd,
                     nq,
-                    ncol_dyn,
                     nx,
                     nu,
                     &self.ds,
-                    &self.du,
                     np,
+                    controls,
                     &mut dk[nq * np..nx * np],
                 );
                 let applied = self.dyn_.applied_controls().to_vec();
@@ -385,21 +388,22 @@ impl Integrator {
     }
 }
 
-/// `out (nr x np) = J_x (nr x nx) ds (nx x np) + J_u (nr x nu) du (nu x np)` where `jac` is
-/// `nr x (nx + nu)` with columns `[q, qd, u]` (so `J_x` is its first `nx` columns).
+/// `out (nr x np) = J_x ds + J_u du` where `jac` is `nr x (nx + nu)` with columns
+/// `[q, qd, u]` (`J_x` its first `nx` columns) and `du = d u / d params` is diagonal in two
+/// blocks: `d u_i / d s0_i = c0[i]` (columns `col_s0 + i`) and `d u_i / d s1_i = c1[i]`
+/// (columns `col_s1 + i`).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn chain_rows(
     jac: &[f64],
     nr: usize,
-    ncol: usize,
     nx: usize,
     nu: usize,
     ds: &[f64],
-    du: &[f64],
     np: usize,
+    controls: ControlChain,
     out: &mut [f64],
 ) {
-    debug_assert_eq!(ncol, nx + nu);
+    let ncol = nx + nu;
     for r in 0..nr {
         let o = &mut out[r * np..(r + 1) * np];
         o.fill(0.0);
@@ -407,20 +411,25 @@ pub(crate) fn chain_rows(
         for (i, &g) in jr[..nx].iter().enumerate() {
             if g != 0.0 {
                 let src = &ds[i * np..(i + 1) * np];
-                for j in 0..np {
-                    o[j] += g * src[j];
+                for (a, b) in o.iter_mut().zip(src) {
+                    *a += g * b;
                 }
             }
         }
         for (i, &g) in jr[nx..].iter().enumerate() {
-            if g != 0.0 {
-                let src = &du[i * np..(i + 1) * np];
-                for j in 0..np {
-                    o[j] += g * src[j];
-                }
-            }
+            o[controls.col_s0 + i] += g * controls.c0[i];
+            o[controls.col_s1 + i] += g * controls.c1[i];
         }
     }
+}
+
+/// How the physical controls depend on the segment parameters (see [`chain_rows`]).
+#[derive(Clone, Copy)]
+pub(crate) struct ControlChain<'a> {
+    pub col_s0: usize,
+    pub col_s1: usize,
+    pub c0: &'a [f64],
+    pub c1: &'a [f64],
 }
 
 fn check_finite(x: &[f64]) -> Result<(), ModelError> {

@@ -1,7 +1,7 @@
 //! The NLP: constraint rows, objective and their exact first derivatives, evaluated once
 //! per new point and shared between the objective, the constraints and the Jacobian.
 
-use crate::integrate::{chain_rows, Integrator, SegmentInput, SegmentResult};
+use crate::integrate::{chain_rows, ControlChain, Integrator, SegmentInput, SegmentResult};
 use crate::layout::{Layout, Node};
 use crate::problem::{GaitProblem, Prosthesis};
 use crate::rows::{RowKind, RowMeta, Rows};
@@ -211,20 +211,22 @@ impl GaitNlp {
                 let dy = self.integrator.dynamics();
                 dy.jacobian(p, contacts, &x_end, &u_end).map_err(err)?;
                 let nr = dy.jac.forces.len();
-                let mut du = vec![0.0; nu * np];
-                for i in 0..nu {
-                    du[i * np + nx + nu + i] = scales[i];
-                }
+                let zeros = vec![0.0; nu];
+                let controls = ControlChain {
+                    col_s0: nx,
+                    col_s1: nx + nu,
+                    c0: &zeros,
+                    c1: &scales,
+                };
                 let mut jac = vec![0.0; nr * np];
                 chain_rows(
                     &dy.jac.d_forces,
                     nr,
-                    2 * nq + nu,
                     nx,
                     nu,
                     &out.sens,
-                    &du,
                     np,
+                    controls,
                     &mut jac,
                 );
                 self.cache.end_forces[node.phase] = dy.jac.forces.clone();
@@ -473,10 +475,18 @@ impl GaitNlp {
                     let v_mtu: f64 = m.moment_arms.iter().zip(qd).map(|(d, v)| d * v).sum();
                     let vbar = v_mtu / m.v_max + rate_term;
                     let value_a = force - 1.0 + vbar;
-                    for (kind, value, force_coef, hi) in [
-                        (RowKind::Activation, value_a, 1.0, 0.0),
-                        (RowKind::FibreVelocity, vbar, 0.0, p.vbar_max),
-                    ] {
+                    // the fibre-velocity bound keeps the force-velocity denominator away from
+                    // zero at the samples; at a segment end the activation row
+                    // `s <= 1 - vbar` already bounds vbar wherever the force is not zero
+                    let rows_here: &[(RowKind, f64, f64, f64)] = if at_end {
+                        &[(RowKind::Activation, value_a, 1.0, 0.0)]
+                    } else {
+                        &[
+                            (RowKind::Activation, value_a, 1.0, 0.0),
+                            (RowKind::FibreVelocity, vbar, 0.0, p.vbar_max),
+                        ]
+                    };
+                    for &(kind, value, force_coef, hi) in rows_here {
                         e.clear();
                         if jac {
                             let ctl = if at_end {
@@ -585,6 +595,31 @@ impl GaitNlp {
                         }
                     }
                     rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                }
+            }
+
+            // approximate symmetry: the first leg's joint angles and rates at this node
+            // against the second leg's half a stride (one step) of phases later
+            if let Some(sym) = p.symmetry {
+                if 2 * node.phase < l.phases && l.phases % 2 == 0 {
+                    let later = Node {
+                        phase: node.phase + l.phases / 2,
+                        seg: node.seg,
+                    };
+                    let (a, b) = (&p.model.legs()[0], &p.model.legs()[1]);
+                    let xa = l.state(node).start;
+                    let xb = l.state(later).start;
+                    for (ja, jb) in [(a.hip, b.hip), (a.knee, b.knee), (a.ankle, b.ankle)] {
+                        for (off, tol) in [(0, sym.angle), (nq, sym.rate)] {
+                            let value = z[xa + off + ja] - z[xb + off + jb];
+                            e.clear();
+                            if jac {
+                                e.push((xa + off + ja, 1.0));
+                                e.push((xb + off + jb, -1.0));
+                            }
+                            rows.push(RowKind::Symmetry, -tol, tol, value, &e);
+                        }
+                    }
                 }
             }
 

@@ -8,9 +8,14 @@ use std::process::ExitCode;
 
 use clap::Subcommand;
 
+pub mod animate;
+pub mod export;
+pub mod merge;
 pub mod plot;
+pub mod report;
 pub mod solve;
 pub mod solver_check;
+pub mod sweep;
 pub mod verify;
 
 /// The subcommands of `gaitopt`.
@@ -20,6 +25,17 @@ pub enum Command {
     SolverCheck(solver_check::Args),
     /// Solve a gait problem config: the energy-optimal periodic walk and prosthesis torque.
     Solve(solve::Args),
+    /// Run a batch of solves from a sweep file (grid of config overrides, continuation,
+    /// worker processes, resumable, shardable).
+    Sweep(sweep::Args),
+    /// Join the summaries of sweep shards.
+    Merge(merge::Args),
+    /// Export a solution for other tools (OpenSim .sto, CSV).
+    Export(export::Args),
+    /// Derived numbers of solutions (e.g. the muscle-replacement cost of a non-amputee gait).
+    Report(report::Args),
+    /// Animate a solution's walk (animated SVG).
+    Animate(animate::Args),
     /// Draw a solution's stick figures and joint angles (SVG).
     Plot(plot::Args),
     /// Re-integrate a solution.json with a finer integrator and check its constraints.
@@ -34,6 +50,11 @@ impl Command {
             Command::Solve(args) => solve::exec(args),
             Command::Verify(args) => verify::exec(args),
             Command::Plot(args) => plot::exec(args),
+            Command::Sweep(args) => sweep::exec(args),
+            Command::Merge(args) => merge::exec(args),
+            Command::Export(args) => export::exec(args),
+            Command::Report(args) => report::exec(args),
+            Command::Animate(args) => animate::exec(args),
         }
     }
 }
