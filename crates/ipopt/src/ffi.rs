@@ -77,6 +77,10 @@ pub(crate) struct Session<'p, 'o, P: ?Sized> {
     pub max_wall_time: Option<Duration>,
     /// The first failure of a callback; once set, every callback returns `FALSE`.
     pub failure: Option<SolveError>,
+    /// Recoverable evaluation failures (points Ipopt stepped back from).
+    pub recoverable_failures: usize,
+    /// The reason of the last recoverable failure.
+    pub last_recoverable: Option<String>,
     /// Time spent inside the problem's callbacks.
     pub eval_time: Duration,
     /// The last iteration number the intermediate callback saw.
@@ -104,6 +108,8 @@ impl<'p, 'o, P: Problem + ?Sized> Session<'p, 'o, P> {
             hessian: definition.hessian.clone(),
             max_wall_time,
             failure: None,
+            recoverable_failures: 0,
+            last_recoverable: None,
             eval_time: Duration::ZERO,
             iterations: 0,
             wall_time_exceeded: false,
@@ -126,6 +132,11 @@ impl<'p, 'o, P: Problem + ?Sized> Session<'p, 'o, P> {
         self.eval_time += start.elapsed();
         let failure = match outcome {
             Ok(Ok(())) => return TRUE,
+            Ok(Err(CallbackError::Eval(err))) if err.is_recoverable() => {
+                self.recoverable_failures += 1;
+                self.last_recoverable = Some(err.reason().to_owned());
+                return FALSE;
+            }
             Ok(Err(CallbackError::Eval(err))) => SolveError::Evaluation {
                 callback,
                 reason: err.reason().to_owned(),

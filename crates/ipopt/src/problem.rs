@@ -102,18 +102,37 @@ pub struct Scaling {
 }
 
 /// Why a problem callback could not produce a value (for example a model evaluated
-/// outside its domain). It stops the solve and is returned with the callback's name.
+/// outside its domain). By default it stops the solve and is returned with the callback's
+/// name; a [recoverable](EvalError::recoverable) one only tells Ipopt that this point
+/// cannot be evaluated, and Ipopt shortens its step and goes on (its own mechanism for
+/// trial points outside a function's domain).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct EvalError {
     reason: String,
+    recoverable: bool,
 }
 
 impl EvalError {
-    /// An error with the given reason.
+    /// An error with the given reason; it stops the solve.
     pub fn new(reason: impl Into<String>) -> Self {
         Self {
             reason: reason.into(),
+            recoverable: false,
         }
+    }
+
+    /// A point that cannot be evaluated, for Ipopt to step back from. The solve goes on;
+    /// the count and the last reason are reported in [`crate::SolveResult`].
+    pub fn recoverable(reason: impl Into<String>) -> Self {
+        Self {
+            reason: reason.into(),
+            recoverable: true,
+        }
+    }
+
+    /// True for [`EvalError::recoverable`] errors.
+    pub fn is_recoverable(&self) -> bool {
+        self.recoverable
     }
 
     /// The reason given when the error was made.
@@ -132,7 +151,7 @@ impl std::error::Error for EvalError {}
 
 impl From<String> for EvalError {
     fn from(reason: String) -> Self {
-        Self { reason }
+        Self::new(reason)
     }
 }
 

@@ -52,6 +52,11 @@ pub struct SolveResult {
     /// Time spent inside the problem's callbacks; `wall_time - eval_time` is Ipopt's own
     /// share (linear algebra, line search).
     pub eval_time: Duration,
+    /// Evaluations that failed recoverably ([`crate::EvalError::recoverable`]): points
+    /// Ipopt stepped back from.
+    pub recoverable_failures: usize,
+    /// The reason of the last recoverable failure.
+    pub last_recoverable_failure: Option<String>,
 }
 
 /// Solves `problem` with Ipopt.
@@ -132,6 +137,8 @@ pub fn solve<P: Problem + ?Sized>(
         iterations: session.iterations,
         wall_time: session.wall_time,
         eval_time: session.eval_time,
+        recoverable_failures: session.recoverable_failures,
+        last_recoverable_failure: session.last_recoverable.take(),
     })
 }
 

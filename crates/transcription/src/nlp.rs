@@ -776,7 +776,7 @@ impl gaitopt_ipopt::Problem for GaitNlp {
     }
     fn objective(&mut self, x: &[f64], _new_x: bool) -> Result<f64, gaitopt_ipopt::EvalError> {
         self.evaluate(x, false)
-            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+            .map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))?;
         Ok(self.objective_value())
     }
     fn gradient(
@@ -786,7 +786,7 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         grad: &mut [f64],
     ) -> Result<(), gaitopt_ipopt::EvalError> {
         self.evaluate(x, true)
-            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+            .map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))?;
         self.objective_gradient(grad);
         Ok(())
     }
@@ -797,7 +797,7 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         g: &mut [f64],
     ) -> Result<(), gaitopt_ipopt::EvalError> {
         self.evaluate(x, false)
-            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+            .map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))?;
         self.constraint_values(g);
         Ok(())
     }
@@ -808,7 +808,7 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         values: &mut [f64],
     ) -> Result<(), gaitopt_ipopt::EvalError> {
         self.evaluate(x, true)
-            .map_err(|e| gaitopt_ipopt::EvalError::new(e.to_string()))?;
+            .map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))?;
         self.jacobian_values(values);
         Ok(())
     }
