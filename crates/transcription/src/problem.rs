@@ -191,6 +191,36 @@ impl GaitProblem {
                 return bad("friction", mu, "a positive coefficient, or none");
             }
         }
+        if let Prosthesis::Passive { stiffness, damping } = self.prosthesis {
+            // the spring-damper foot is a light, stiff system: explicit RK4 is stable only
+            // for |lambda_fast| h below about 2.7, with lambda_fast its fastest eigenvalue
+            let inertia = self
+                .model
+                .segments()
+                .iter()
+                .find(|s| s.prosthesis)
+                .map_or(f64::INFINITY, |s| s.inertia);
+            let disc = damping * damping - 4.0 * inertia * stiffness;
+            let fast = if disc > 0.0 {
+                (damping + disc.sqrt()) / (2.0 * inertia)
+            } else {
+                (stiffness / inertia).sqrt()
+            };
+            let h = self.duration_bounds.1 / (self.segments * self.substeps) as f64;
+            if fast * h > 2.5 {
+                let needed = (self.duration_bounds.1 * fast / (2.5 * self.segments as f64)).ceil();
+                return bad(
+                    "substeps",
+                    self.substeps as f64,
+                    &format!(
+                        "at least {needed} sub-steps with this passive prosthesis and {} segments: \
+                         its spring-damper foot (fastest rate {fast:.0} per time unit) makes the \
+                         explicit RK4 integrator unstable with longer steps",
+                        self.segments
+                    ),
+                );
+            }
+        }
         if self.model.actuators().is_empty() && self.lambda < 1.0 {
             // A model without a prosthesis (non-amputee) has no prosthesis cost: lambda only
             // rescales the objective. Accept it.
