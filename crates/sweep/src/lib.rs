@@ -1,1 +1,26 @@
-//! placeholder
+//! Batch sweeps of gait solves: the sweep file (a base problem config, fixed overrides
+//! and a grid of varied config keys), its expansion into named jobs and continuation
+//! chains, shards of a sweep for clusters, running the jobs as child processes of the
+//! `gaitopt` binary over a pool of workers, the resumable summary table
+//! (`summary.csv`, `summary.json`) and the merge of shards' summaries.
+//!
+//! It does not solve anything itself: every job is `gaitopt solve` in its own process,
+//! because Ipopt's linear solver MUMPS is not thread-safe, and each job's config is
+//! loaded and validated by `gaitopt-solve`. It draws no progress bar either: callers
+//! receive events through [`Observer`]. The format of a sweep file is in [`spec`] and
+//! `configs/sweeps/README.md`; the columns of the summary are in [`summary`].
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod grid;
+pub mod merge;
+pub mod run;
+pub mod spec;
+pub mod summary;
+
+pub use grid::{chains, expand, Job, Shard, ShardError};
+pub use merge::{merge, MergeError};
+pub use run::{plan, run, Counts, Observer, Outcome, Plan, RunError, RunOptions, Silent};
+pub use spec::{SpecError, Sweep};
+pub use summary::{Row, Summary, SummaryError};

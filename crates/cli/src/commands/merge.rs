@@ -1,13 +1,47 @@
-//! `gaitopt merge` (being built).
+//! `gaitopt merge DIR... --out DIR`: joins the summaries of sweep shards into one
+//! `summary.csv` and `summary.json`.
 
 use clap::Args as ClapArgs;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `gaitopt merge`.
 #[derive(Debug, ClapArgs)]
-pub struct Args {}
+pub struct Args {
+    /// Output folders of the shards (each with a summary.json or summary.csv).
+    #[arg(required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Folder for the merged summary.csv and summary.json.
+    #[arg(long)]
+    pub out: PathBuf,
+}
 
 /// Runs the command.
-pub fn exec(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`gaitopt merge` is not built yet")
+pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
+    std::fs::create_dir_all(&args.out)?;
+    let merged = gaitopt_sweep::merge(&args.inputs, &args.out)?;
+    merged.write(&args.out)?;
+    let failed = merged.failed();
+    let missing: Vec<&String> = merged
+        .jobs
+        .iter()
+        .filter(|j| !merged.rows.iter().any(|r| &r.job == *j))
+        .collect();
+    println!(
+        "merged {} rows from {} folders ({} not converged)",
+        merged.rows.len(),
+        args.inputs.len(),
+        failed.len()
+    );
+    if !missing.is_empty() {
+        println!("{} jobs of the sweep have no row yet:", missing.len());
+        for job in &missing {
+            println!("  {job}");
+        }
+    }
+    println!(
+        "wrote {}",
+        args.out.join(gaitopt_sweep::summary::CSV_FILE).display()
+    );
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,483 @@
+//! Running a sweep: every job is a child process `gaitopt solve BASE --out DIR/<job>
+//! --set ... [--init DIR/<neighbour>/solution.json] -q` (Ipopt's linear solver MUMPS is
+//! not thread-safe, so solves never share a process). Worker threads only start children
+//! and wait for them; each takes a whole continuation chain, so a job can warm-start from
+//! the converged solution of the job before it.
+//!
+//! Per job, `DIR/<job>/` receives `solution.json` (written by the child), `solve.log` (its
+//! stdout and stderr), `command.txt` (the exact command, shell-quoted) and `job.json`
+//! (exit code, warm start, process wall time: what `--resume` reads back). The summary
+//! is rewritten after every finished job.
+
+use crate::grid::{chains, expand, Job, Shard};
+use crate::spec::{SpecError, Sweep};
+use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
+use serde_json::{json, Value};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Mutex};
+use std::time::Instant;
+use thiserror::Error;
+
+/// The child's result file inside a job folder.
+pub const SOLUTION_FILE: &str = "solution.json";
+/// The child's captured output inside a job folder.
+pub const LOG_FILE: &str = "solve.log";
+/// The child's command line inside a job folder.
+pub const COMMAND_FILE: &str = "command.txt";
+/// What the sweep knows of a finished child (exit code, warm start).
+pub const JOB_FILE: &str = "job.json";
+
+/// Errors that stop a sweep (a failing job does not: it is a row).
+#[derive(Debug, Error)]
+pub enum RunError {
+    /// The sweep file or a job's config is invalid.
+    #[error(transparent)]
+    Spec(#[from] SpecError),
+    /// The summary could not be written.
+    #[error("writing the summary: {0}")]
+    Summary(#[from] SummaryError),
+    /// The output folder could not be made.
+    #[error("cannot create output folder {path}: {source}")]
+    Io {
+        /// Path.
+        path: String,
+        /// Cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A worker count of zero.
+    #[error("jobs = 0 is not allowed: at least one worker process")]
+    NoWorkers,
+}
+
+/// How to run a sweep.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// The `gaitopt` binary that runs `solve` (usually `std::env::current_exe()`).
+    pub program: PathBuf,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Number of worker processes at once.
+    pub workers: usize,
+    /// Run only this shard's chains.
+    pub shard: Option<Shard>,
+    /// Skip jobs whose `solution.json` exists, reading their results back.
+    pub resume: bool,
+}
+
+/// Progress of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Jobs of this run (the shard's, with resumed ones).
+    pub total: usize,
+    /// Finished or resumed.
+    pub done: usize,
+    /// Running now.
+    pub running: usize,
+    /// Finished or resumed without converging.
+    pub failed: usize,
+    /// Resumed from an earlier run.
+    pub resumed: usize,
+}
+
+/// Receives progress on the thread that called [`run`].
+pub trait Observer {
+    /// Before the first job starts (resumed jobs are already counted).
+    fn planned(&mut self, _counts: &Counts) {}
+    /// A child started; `init` is the job it warm-starts from.
+    fn started(&mut self, _job: &Job, _init: Option<&str>, _counts: &Counts) {}
+    /// A child ended and its row is in the summary.
+    fn finished(&mut self, _row: &Row, _counts: &Counts) {}
+}
+
+/// An observer that ignores everything.
+pub struct Silent;
+
+impl Observer for Silent {}
+
+/// The result of a run.
+#[derive(Clone, Debug)]
+pub struct Outcome {
+    /// The summary as last written.
+    pub summary: Summary,
+    /// Final counts.
+    pub counts: Counts,
+}
+
+/// The jobs of a sweep and the continuation chains of one shard, every job's config
+/// checked.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Every job of the sweep, in grid order.
+    pub jobs: Vec<Job>,
+    /// The chains of this shard (all chains without a shard): indices into `jobs`.
+    pub chains: Vec<Vec<usize>>,
+}
+
+/// Expands the sweep, loads every job's config as `gaitopt solve` would (so that bad
+/// input is reported before any work starts) and selects the shard's chains.
+pub fn plan(sweep: &Sweep, shard: Option<Shard>) -> Result<Plan, SpecError> {
+    let jobs = expand(sweep)?;
+    sweep.check_jobs(&jobs)?;
+    let chains = chains(sweep, &jobs)
+        .into_iter()
+        .enumerate()
+        .filter(|(c, _)| shard.is_none_or(|s| s.holds(*c)))
+        .map(|(_, chain)| chain)
+        .collect();
+    Ok(Plan { jobs, chains })
+}
+
+struct Task<'a> {
+    job: &'a Job,
+    /// `Some(converged)` for a job resumed from an earlier run.
+    resumed: Option<bool>,
+}
+
+enum Event {
+    Started { job: usize, init: Option<String> },
+    Finished(Row),
+}
+
+/// Runs the sweep's jobs (those of `opts.shard`), writing `opts.out/summary.{csv,json}`
+/// after each. Every job's config is loaded first, so a bad one stops the sweep before
+/// any work starts.
+pub fn run(
+    sweep: &Sweep,
+    opts: &RunOptions,
+    observer: &mut dyn Observer,
+) -> Result<Outcome, RunError> {
+    if opts.workers == 0 {
+        return Err(RunError::NoWorkers);
+    }
+    let Plan { jobs, chains } = plan(sweep, opts.shard)?;
+    std::fs::create_dir_all(&opts.out).map_err(|source| RunError::Io {
+        path: opts.out.display().to_string(),
+        source,
+    })?;
+
+    let mut summary = Summary {
+        sweep: Some(sweep.file.display().to_string()),
+        shard: opts.shard.map(|s| s.to_string()),
+        varied: sweep.varied_keys(),
+        jobs: jobs.iter().map(|j| j.name.clone()).collect(),
+        ..Summary::default()
+    };
+    let mut counts = Counts::default();
+    let mut queue: VecDeque<Vec<Task>> = VecDeque::new();
+    for chain in &chains {
+        let mut tasks = Vec::new();
+        for &i in chain {
+            let job = &jobs[i];
+            let dir = opts.out.join(&job.name);
+            let resumed = if opts.resume {
+                resumed_row(job, &dir)
+            } else {
+                None
+            };
+            counts.total += 1;
+            let converged = resumed.as_ref().map(Row::converged);
+            if let Some(row) = resumed {
+                counts.done += 1;
+                counts.resumed += 1;
+                counts.failed += usize::from(!row.converged());
+                summary.dirs.insert(job.name.clone(), job.name.clone());
+                summary.insert(row);
+            }
+            tasks.push(Task {
+                job,
+                resumed: converged,
+            });
+        }
+        if tasks.iter().any(|t| t.resumed.is_none()) {
+            queue.push_back(tasks);
+        }
+    }
+    summary.write(&opts.out)?;
+    observer.planned(&counts);
+
+    let workers = opts.workers.min(queue.len());
+    let queue = Mutex::new(queue);
+    let abort = AtomicBool::new(false);
+    let (tx, rx) = mpsc::channel::<Event>();
+    let mut failure = None;
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            let tx = tx.clone();
+            let (queue, abort) = (&queue, &abort);
+            s.spawn(move || worker(sweep, opts, queue, abort, tx));
+        }
+        drop(tx);
+        for event in rx {
+            match event {
+                Event::Started { job, init } => {
+                    counts.running += 1;
+                    observer.started(&jobs[job], init.as_deref(), &counts);
+                }
+                Event::Finished(row) => {
+                    counts.running -= 1;
+                    counts.done += 1;
+                    counts.failed += usize::from(!row.converged());
+                    summary.dirs.insert(row.job.clone(), row.job.clone());
+                    summary.insert(row.clone());
+                    if let Err(e) = summary.write(&opts.out) {
+                        abort.store(true, Ordering::Relaxed);
+                        failure.get_or_insert(e);
+                    }
+                    observer.finished(&row, &counts);
+                }
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e.into());
+    }
+    Ok(Outcome { summary, counts })
+}
+
+/// Runs chains from the queue until it is empty.
+fn worker(
+    sweep: &Sweep,
+    opts: &RunOptions,
+    queue: &Mutex<VecDeque<Vec<Task>>>,
+    abort: &AtomicBool,
+    tx: mpsc::Sender<Event>,
+) {
+    loop {
+        let Some(chain) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None) else {
+            return;
+        };
+        // the previous job of the chain and whether it converged
+        let mut previous: Option<(&str, bool)> = None;
+        for task in chain {
+            if let Some(converged) = task.resumed {
+                previous = Some((&task.job.name, converged));
+                continue;
+            }
+            if abort.load(Ordering::Relaxed) {
+                return;
+            }
+            let init = previous.filter(|(_, c)| *c).map(|(name, _)| name);
+            let _ = tx.send(Event::Started {
+                job: task.job.index,
+                init: init.map(str::to_string),
+            });
+            let row = run_job(sweep, opts, task.job, init);
+            previous = Some((&task.job.name, row.converged()));
+            let _ = tx.send(Event::Finished(row));
+        }
+    }
+}
+
+/// The row of a job finished by an earlier run, if its `solution.json` is readable.
+fn resumed_row(job: &Job, dir: &Path) -> Option<Row> {
+    let text = std::fs::read_to_string(dir.join(SOLUTION_FILE)).ok()?;
+    let doc: Value = serde_json::from_str(&text).ok()?;
+    let facts: Value = std::fs::read_to_string(dir.join(JOB_FILE))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or(Value::Null);
+    // without job.json, the exit code `gaitopt solve` gives for this file
+    let exit_code = match facts["exit_code"].as_i64() {
+        Some(c) => i32::try_from(c).ok(),
+        None if facts.is_object() => None,
+        None => Some(if doc["status"]["converged"] == true {
+            0
+        } else {
+            2
+        }),
+    };
+    let init = facts["init"].as_str();
+    Some(row_from_solution(
+        &JobFacts {
+            job: &job.name,
+            values: &job.values,
+            exit_code,
+            wall_seconds: facts["process_seconds"].as_f64().unwrap_or(0.0),
+            init,
+        },
+        &doc,
+    ))
+}
+
+/// Runs one child and makes its row; every failure becomes the row's status.
+fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>) -> Row {
+    let dir = opts.out.join(&job.name);
+    let start = Instant::now();
+    let mut facts = JobFacts {
+        job: &job.name,
+        values: &job.values,
+        exit_code: None,
+        wall_seconds: 0.0,
+        init,
+    };
+    let result = launch(sweep, opts, job, init, &dir);
+    facts.wall_seconds = start.elapsed().as_secs_f64();
+    match result {
+        Err(message) => error_row(&facts, &message),
+        Ok(status) => {
+            facts.exit_code = status.code();
+            let record = json!({
+                "exit_code": facts.exit_code,
+                "init": init,
+                "process_seconds": facts.wall_seconds,
+            });
+            let _ = std::fs::write(dir.join(JOB_FILE), format!("{record:#}\n"));
+            let doc = std::fs::read_to_string(dir.join(SOLUTION_FILE))
+                .ok()
+                .and_then(|t| serde_json::from_str::<Value>(&t).ok());
+            match doc {
+                Some(doc) => row_from_solution(&facts, &doc),
+                None => error_row(&facts, &failure_message(&status, &dir.join(LOG_FILE))),
+            }
+        }
+    }
+}
+
+/// Prepares the job folder and runs the child to its end.
+fn launch(
+    sweep: &Sweep,
+    opts: &RunOptions,
+    job: &Job,
+    init: Option<&str>,
+    dir: &Path,
+) -> Result<std::process::ExitStatus, String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    // a stale result must not pass for this run's
+    for stale in [SOLUTION_FILE, JOB_FILE] {
+        let path = dir.join(stale);
+        match std::fs::remove_file(&path) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(format!("cannot remove {}: {e}", path.display())),
+        }
+    }
+    let mut args: Vec<String> = vec![
+        "solve".into(),
+        sweep.base.display().to_string(),
+        "--out".into(),
+        dir.display().to_string(),
+    ];
+    for set in &job.sets {
+        args.push("--set".into());
+        args.push(set.clone());
+    }
+    if let Some(prev) = init {
+        args.push("--init".into());
+        args.push(
+            opts.out
+                .join(prev)
+                .join(SOLUTION_FILE)
+                .display()
+                .to_string(),
+        );
+    }
+    args.push("-q".into());
+
+    let line = std::iter::once(opts.program.display().to_string())
+        .chain(args.iter().cloned())
+        .map(|a| shell_quote(&a))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let command_file = dir.join(COMMAND_FILE);
+    std::fs::write(&command_file, format!("{line}\n"))
+        .map_err(|e| format!("cannot write {}: {e}", command_file.display()))?;
+    let log_path = dir.join(LOG_FILE);
+    let log = std::fs::File::create(&log_path)
+        .map_err(|e| format!("cannot create {}: {e}", log_path.display()))?;
+    let log_err = log
+        .try_clone()
+        .map_err(|e| format!("cannot share {}: {e}", log_path.display()))?;
+    Command::new(&opts.program)
+        .args(&args)
+        .stdin(Stdio::null())
+        .stdout(log)
+        .stderr(log_err)
+        .status()
+        .map_err(|e| format!("cannot start {}: {e}", opts.program.display()))
+}
+
+/// Why a child left no solution: a signal, or the last line it printed.
+fn failure_message(status: &std::process::ExitStatus, log: &Path) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(sig) = status.signal() {
+            return format!("killed by signal {sig}");
+        }
+    }
+    let last = std::fs::read_to_string(log).ok().and_then(|t| {
+        t.lines()
+            .rev()
+            .map(str::trim)
+            .find(|l| !l.is_empty())
+            .map(|l| l.strip_prefix("error: ").unwrap_or(l).to_string())
+    });
+    let mut message = match (last, status.code()) {
+        (Some(line), _) => line,
+        (None, Some(code)) => format!("exit code {code} without a {SOLUTION_FILE}"),
+        (None, None) => format!("ended without a {SOLUTION_FILE}"),
+    };
+    if message.len() > 300 {
+        let mut cut = 300;
+        while !message.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        message.truncate(cut);
+        message.push_str("...");
+    }
+    message
+}
+
+/// Quotes a word for a POSIX shell when it needs it.
+fn shell_quote(word: &str) -> String {
+    let plain = !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-./=:,+@%".contains(c));
+    if plain {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shell_quoting() {
+        assert_eq!(shell_quote("lambda=0.1"), "lambda=0.1");
+        assert_eq!(shell_quote("cost_model=\"work\""), "'cost_model=\"work\"'");
+        assert_eq!(shell_quote("it's"), "'it'\\''s'");
+        assert_eq!(shell_quote(""), "''");
+    }
+
+    #[test]
+    fn a_missing_program_is_a_row_not_a_crash() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/sweeps/t.toml");
+        let sweep = Sweep::parse(
+            "base = \"../paper/amputee.toml\"\n[vary]\nlambda = [0.5]\n",
+            &path,
+        )
+        .unwrap();
+        let opts = RunOptions {
+            program: dir.path().join("no-such-gaitopt"),
+            out: dir.path().join("out"),
+            workers: 1,
+            shard: None,
+            resume: false,
+        };
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        let failed = outcome.summary.failed();
+        assert_eq!(failed.len(), 1);
+        assert!(failed[0].1.starts_with("error: cannot start"), "{failed:?}");
+        assert_eq!(outcome.counts.failed, 1);
+        assert!(opts.out.join("summary.csv").exists());
+    }
+}

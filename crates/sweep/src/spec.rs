@@ -1,0 +1,528 @@
+//! The sweep file: its TOML format, reading and validation.
+//!
+//! ```toml
+//! base = "../paper/amputee.toml"   # problem config, relative to the sweep file
+//! continuation = "lambda"          # optional; default: the first key of [vary]; "none"
+//! [set]                            # optional overrides applied to every job
+//! seeds = 4
+//! [vary]                           # the grid: every combination, lists in their order
+//! lambda = [0.1, 0.2, 0.95]
+//! symmetry = [false, true]
+//! ```
+//!
+//! Keys are config keys as `gaitopt solve --set` takes them; dotted keys
+//! (`prosthesis.mass_factor = [...]`) and sub-tables (`[vary.prosthesis]`) are the same
+//! thing. A `model` path in `[set]` or `[vary]` is relative to the sweep file (like
+//! `base`) and is handed to the solver as an absolute path.
+
+use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde::Deserialize;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The value of `continuation` that disables warm starts between jobs.
+pub const NO_CONTINUATION: &str = "none";
+
+/// Keys whose change alters the problem size, so a solution cannot warm-start a
+/// neighbour along them.
+const SIZE_KEYS: [&str; 2] = ["segments", "model"];
+
+/// Errors reading or validating a sweep file.
+#[derive(Debug, Error)]
+pub enum SpecError {
+    /// The file could not be read.
+    #[error("cannot read sweep file {path}: {source}")]
+    Io {
+        /// Path.
+        path: String,
+        /// Cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// TOML syntax, a missing or an unknown field.
+    #[error("{path}: {message}")]
+    Parse {
+        /// Path.
+        path: String,
+        /// The parser's message.
+        message: String,
+    },
+    /// A value that is not allowed.
+    #[error("{field} = {value} is not allowed: {allowed}")]
+    Invalid {
+        /// Field of the sweep file.
+        field: String,
+        /// Value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// A job's config does not load: the error `gaitopt solve` would give.
+    #[error("job {job}: {source}")]
+    Job {
+        /// Job name.
+        job: String,
+        /// The config error.
+        #[source]
+        source: Box<gaitopt_solve::ConfigError>,
+    },
+}
+
+fn invalid(field: &str, value: impl fmt::Display, allowed: &str) -> SpecError {
+    SpecError::Invalid {
+        field: field.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+/// One varied key and its values, in file order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    /// Config key, dotted (`prosthesis.mass_factor`).
+    pub key: String,
+    /// Values, in file order; scalars only.
+    pub values: Vec<toml::Value>,
+}
+
+/// A validated sweep file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// The sweep file as given.
+    pub file: PathBuf,
+    /// The base problem config, resolved against the sweep file's folder.
+    pub base: PathBuf,
+    /// Fixed overrides of every job, in file order.
+    pub set: Vec<(String, toml::Value)>,
+    /// The grid axes, in file order (the first varies slowest).
+    pub vary: Vec<Axis>,
+    /// The key along which jobs warm-start from their neighbour; `None` disables.
+    pub continuation: Option<String>,
+}
+
+/// The file as written, before validation.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    base: PathBuf,
+    continuation: Option<String>,
+    #[serde(default)]
+    set: Ordered,
+    #[serde(default)]
+    vary: Ordered,
+}
+
+/// A TOML table in document order (`toml::Table` sorts its keys).
+#[derive(Debug, Default)]
+struct Ordered(Vec<(String, Node)>);
+
+#[derive(Debug)]
+enum Node {
+    Table(Ordered),
+    Leaf(toml::Value),
+}
+
+impl Ordered {
+    /// Flattens sub-tables into dotted keys, in document order.
+    fn flatten(self, prefix: &str, out: &mut Vec<(String, toml::Value)>) {
+        for (k, node) in self.0 {
+            let key = if prefix.is_empty() {
+                k
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match node {
+                Node::Table(t) => t.flatten(&key, out),
+                Node::Leaf(v) => out.push((key, v)),
+            }
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Ordered {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        match Node::deserialize(d)? {
+            Node::Table(t) => Ok(t),
+            Node::Leaf(v) => Err(de::Error::custom(format!(
+                "expected a table, found {}",
+                v.type_str()
+            ))),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NodeVisitor)
+    }
+}
+
+struct NodeVisitor;
+
+impl<'de> Visitor<'de> for NodeVisitor {
+    type Value = Node;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a TOML value or table")
+    }
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Node, E> {
+        Ok(Node::Leaf(toml::Value::Boolean(v)))
+    }
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Node, E> {
+        Ok(Node::Leaf(toml::Value::Integer(v)))
+    }
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Node, E> {
+        i64::try_from(v)
+            .map(|v| Node::Leaf(toml::Value::Integer(v)))
+            .map_err(|_| E::custom(format!("integer {v} is too large")))
+    }
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Node, E> {
+        Ok(Node::Leaf(toml::Value::Float(v)))
+    }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Node, E> {
+        Ok(Node::Leaf(toml::Value::String(v.to_string())))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
+        let mut items = Vec::new();
+        while let Some(v) = seq.next_element::<toml::Value>()? {
+            items.push(v);
+        }
+        Ok(Node::Leaf(toml::Value::Array(items)))
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
+        let mut entries = Vec::new();
+        while let Some((k, v)) = map.next_entry::<String, Node>()? {
+            entries.push((k, v));
+        }
+        Ok(Node::Table(Ordered(entries)))
+    }
+}
+
+/// A value as `--set key=VALUE` takes it (TOML syntax: strings quoted).
+pub fn set_literal(value: &toml::Value) -> String {
+    value.to_string()
+}
+
+fn is_scalar(v: &toml::Value) -> bool {
+    matches!(
+        v,
+        toml::Value::String(_)
+            | toml::Value::Integer(_)
+            | toml::Value::Float(_)
+            | toml::Value::Boolean(_)
+    )
+}
+
+/// Makes a relative `model` path absolute against `dir` (the sweep file's folder).
+fn resolve_model(field: &str, value: &toml::Value, dir: &Path) -> Result<toml::Value, SpecError> {
+    let s = value.as_str().ok_or_else(|| {
+        invalid(
+            field,
+            value,
+            "a path to a model file (a string, relative to the sweep file)",
+        )
+    })?;
+    let path = Path::new(s);
+    let joined = if path.is_relative() {
+        dir.join(path)
+    } else {
+        path.to_path_buf()
+    };
+    let absolute = joined.canonicalize().map_err(|e| {
+        invalid(
+            field,
+            value,
+            &format!(
+                "an existing model file relative to the sweep file ({}: {e})",
+                joined.display()
+            ),
+        )
+    })?;
+    Ok(toml::Value::String(absolute.display().to_string()))
+}
+
+impl Sweep {
+    /// Reads and validates a sweep file (not yet the jobs' configs: see
+    /// [`Sweep::check_jobs`]).
+    pub fn load(path: &Path) -> Result<Sweep, SpecError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SpecError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Sweep::parse(&text, path)
+    }
+
+    /// Validates the text of a sweep file found at `path` (relative paths in it are
+    /// relative to `path`'s folder).
+    pub fn parse(text: &str, path: &Path) -> Result<Sweep, SpecError> {
+        let raw: RawSweep = toml::from_str(text).map_err(|e| SpecError::Parse {
+            path: path.display().to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        let base_joined = dir.join(&raw.base);
+        let base = base_joined.canonicalize().map_err(|e| {
+            invalid(
+                "base",
+                raw.base.display(),
+                &format!(
+                    "an existing problem config relative to the sweep file ({}: {e})",
+                    base_joined.display()
+                ),
+            )
+        })?;
+
+        let mut set = Vec::new();
+        raw.set.flatten("", &mut set);
+        for (key, value) in &mut set {
+            if key == "model" {
+                *value = resolve_model("set.model", value, dir)?;
+            }
+        }
+
+        let mut flat = Vec::new();
+        raw.vary.flatten("", &mut flat);
+        let mut vary = Vec::new();
+        for (key, value) in flat {
+            let field = format!("vary.{key}");
+            let toml::Value::Array(values) = value else {
+                return Err(invalid(&field, &value, "a list of values, e.g. [0.1, 0.2]"));
+            };
+            if values.is_empty() {
+                return Err(invalid(&field, "[]", "a list of at least one value"));
+            }
+            let mut resolved = Vec::with_capacity(values.len());
+            for v in &values {
+                if !is_scalar(v) {
+                    return Err(invalid(
+                        &field,
+                        v,
+                        "scalar values (numbers, strings, booleans)",
+                    ));
+                }
+                resolved.push(if key == "model" {
+                    resolve_model(&field, v, dir)?
+                } else {
+                    v.clone()
+                });
+            }
+            for (i, v) in values.iter().enumerate() {
+                if values[..i].contains(v) {
+                    return Err(invalid(&field, v, "each value once in the list"));
+                }
+            }
+            if set.iter().any(|(k, _)| *k == key) {
+                return Err(invalid(
+                    &field,
+                    toml::Value::Array(values),
+                    &format!("a key either in [set] or in [vary], not both (`{key}` is in both)"),
+                ));
+            }
+            vary.push(Axis {
+                key,
+                values: resolved,
+            });
+        }
+
+        let continuation = match raw.continuation.as_deref() {
+            Some(NO_CONTINUATION) => None,
+            Some(key) => {
+                if !vary.iter().any(|a| a.key == key) {
+                    let keys: Vec<&str> = vary.iter().map(|a| a.key.as_str()).collect();
+                    return Err(invalid(
+                        "continuation",
+                        format!("{key:?}"),
+                        &format!(
+                            "a key of [vary] ({}) or \"{NO_CONTINUATION}\"",
+                            if keys.is_empty() {
+                                "none given".to_string()
+                            } else {
+                                keys.join(", ")
+                            }
+                        ),
+                    ));
+                }
+                Some(key.to_string())
+            }
+            None => vary
+                .first()
+                .map(|a| a.key.clone())
+                .filter(|k| !SIZE_KEYS.contains(&k.as_str())),
+        };
+        if let Some(key) = &continuation {
+            if SIZE_KEYS.contains(&key.as_str()) {
+                return Err(invalid(
+                    "continuation",
+                    format!("{key:?}"),
+                    &format!(
+                        "a key that keeps the problem size (`{key}` changes it, so a neighbour's \
+                         solution cannot warm-start the next job); use \"{NO_CONTINUATION}\""
+                    ),
+                ));
+            }
+        }
+
+        Ok(Sweep {
+            file: path.to_path_buf(),
+            base,
+            set,
+            vary,
+            continuation,
+        })
+    }
+
+    /// The varied keys, in file order.
+    pub fn varied_keys(&self) -> Vec<String> {
+        self.vary.iter().map(|a| a.key.clone()).collect()
+    }
+
+    /// Loads every job's config as `gaitopt solve` would (file, overrides, model,
+    /// problem), so that bad input is reported before any work starts.
+    pub fn check_jobs(&self, jobs: &[crate::Job]) -> Result<(), SpecError> {
+        for job in jobs {
+            let job_error = |source| SpecError::Job {
+                job: job.name.clone(),
+                source: Box::new(source),
+            };
+            let config = gaitopt_solve::load(&self.base, &job.sets).map_err(job_error)?;
+            config.problem().map_err(job_error)?;
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn repo() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+    }
+
+    /// Parses `body` as if it were a file in configs/sweeps/.
+    fn parse(body: &str) -> Result<Sweep, SpecError> {
+        let path = repo().join("configs/sweeps/test.toml");
+        Sweep::parse(body, &path)
+    }
+
+    const BASE: &str = "base = \"../paper/amputee.toml\"\n";
+
+    #[test]
+    fn keys_keep_file_order_and_dotted_keys_flatten() {
+        let s = parse(&format!(
+            "{BASE}[set]\nseeds = 1\nprosthesis.kind = \"passive\"\n\
+             [vary]\nsymmetry = [true, false]\nprosthesis.stiffness = [1.5, 0.1]\nlambda = [0.9]\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            s.varied_keys(),
+            ["symmetry", "prosthesis.stiffness", "lambda"]
+        );
+        assert_eq!(
+            s.vary[1].values,
+            [toml::Value::Float(1.5), toml::Value::Float(0.1)]
+        );
+        assert_eq!(s.set[1].0, "prosthesis.kind");
+        assert_eq!(s.continuation.as_deref(), Some("symmetry"));
+        assert!(s.base.is_absolute());
+    }
+
+    #[test]
+    fn sub_tables_are_dotted_keys() {
+        let s = parse(&format!(
+            "{BASE}[vary.prosthesis]\nmass_factor = [0.5, 1.0]\n"
+        ))
+        .unwrap();
+        assert_eq!(s.varied_keys(), ["prosthesis.mass_factor"]);
+    }
+
+    #[test]
+    fn unknown_field_is_named() {
+        let err = parse(&format!("{BASE}vari = {{ lambda = [0.1] }}\n")).unwrap_err();
+        assert!(err.to_string().contains("vari"), "{err}");
+    }
+
+    #[test]
+    fn missing_base_is_named() {
+        let err = parse("[vary]\nlambda = [0.1]\n").unwrap_err();
+        assert!(err.to_string().contains("base"), "{err}");
+        let err = parse("base = \"nowhere.toml\"\n").unwrap_err();
+        assert!(err.to_string().contains("base = nowhere.toml"), "{err}");
+    }
+
+    #[test]
+    fn empty_list_is_refused() {
+        let err = parse(&format!("{BASE}[vary]\nlambda = []\n")).unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("vary.lambda = []"), "{msg}");
+        assert!(msg.contains("at least one value"), "{msg}");
+    }
+
+    #[test]
+    fn a_scalar_instead_of_a_list_is_refused() {
+        let err = parse(&format!("{BASE}[vary]\nlambda = 0.5\n")).unwrap_err();
+        assert!(err.to_string().contains("a list of values"), "{err}");
+    }
+
+    #[test]
+    fn repeated_value_is_refused() {
+        let err = parse(&format!("{BASE}[vary]\nlambda = [0.1, 0.1]\n")).unwrap_err();
+        assert!(err.to_string().contains("each value once"), "{err}");
+    }
+
+    #[test]
+    fn key_in_set_and_vary_is_refused() {
+        let err = parse(&format!(
+            "{BASE}[set]\nlambda = 0.5\n[vary]\nlambda = [0.1]\n"
+        ))
+        .unwrap_err();
+        assert!(err.to_string().contains("not both"), "{err}");
+    }
+
+    #[test]
+    fn continuation_must_be_a_varied_key_or_none() {
+        let err = parse(&format!(
+            "{BASE}continuation = \"speed\"\n[vary]\nlambda = [0.1]\n"
+        ))
+        .unwrap_err();
+        let msg = err.to_string();
+        assert!(msg.contains("continuation = \"speed\""), "{msg}");
+        assert!(msg.contains("lambda"), "{msg}");
+        let s = parse(&format!(
+            "{BASE}continuation = \"none\"\n[vary]\nlambda = [0.1]\n"
+        ))
+        .unwrap();
+        assert_eq!(s.continuation, None);
+    }
+
+    #[test]
+    fn continuation_along_a_size_key_is_refused() {
+        let err = parse(&format!(
+            "{BASE}continuation = \"segments\"\n[vary]\nsegments = [1, 2]\n"
+        ))
+        .unwrap_err();
+        assert!(err.to_string().contains("problem size"), "{err}");
+        // as the default it is simply off
+        let s = parse(&format!("{BASE}[vary]\nsegments = [1, 2]\n")).unwrap();
+        assert_eq!(s.continuation, None);
+    }
+
+    #[test]
+    fn model_paths_are_relative_to_the_sweep_file_and_made_absolute() {
+        let s = parse(&format!(
+            "{BASE}[set]\nmodel = \"../models/non-amputee.toml\"\n"
+        ))
+        .unwrap();
+        let model = s.set[0].1.as_str().unwrap();
+        assert!(Path::new(model).is_absolute(), "{model}");
+        assert!(model.ends_with("non-amputee.toml"), "{model}");
+        let err = parse(&format!("{BASE}[set]\nmodel = \"../models/none.toml\"\n")).unwrap_err();
+        assert!(err.to_string().contains("set.model"), "{err}");
+    }
+}

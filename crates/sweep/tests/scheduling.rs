@@ -1,0 +1,182 @@
+//! Scheduling with a stand-in for `gaitopt solve`: a shell script that "converges",
+//! fails or dies depending on the job's lambda, so that continuation, cold restarts after
+//! a failed neighbour, crashed jobs, resume and shards can be checked exactly and fast.
+
+#![cfg(unix)]
+
+use gaitopt_sweep::{merge, run, RunOptions, Shard, Silent, Summary, Sweep};
+use std::path::{Path, PathBuf};
+
+/// Converges (exit 0) except at lambda = 0.3 (not converged, exit 2) and lambda = 0.5
+/// (killed by a signal, no solution.json). Appends its --out folder to ../runs.txt.
+const FAKE_SOLVE: &str = r#"#!/bin/sh
+out=""; init=""; lambda=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift ;;
+    --init) init="$2"; shift ;;
+    --set) case "$2" in lambda=*) lambda="${2#lambda=}" ;; esac; shift ;;
+  esac
+  shift
+done
+echo "$out" >> "$(dirname "$out")/runs.txt"
+echo "init=$init"
+if [ "$lambda" = "0.5" ]; then kill -9 $$; fi
+status=Solve_Succeeded; converged=true; code=0
+if [ "$lambda" = "0.3" ]; then status=Maximum_Iterations_Exceeded; converged=false; code=2; fi
+cat > "$out/solution.json" <<JSON
+{"status": {"solver_status": "$status", "converged": $converged, "iterations": 7,
+  "constraint_violation": 1e-9, "seeds_tried": 1, "seeds_reaching_best": 1,
+  "wall_seconds": 0.5},
+ "summary": {"total_cost_rate": $lambda, "duty_factor": {"bio": 0.6, "pros": 0.58}}}
+JSON
+exit $code
+"#;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+struct Fixture {
+    _dir: tempfile::TempDir,
+    root: PathBuf,
+    sweep: Sweep,
+    program: PathBuf,
+}
+
+fn fixture(vary: &str) -> Fixture {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().to_path_buf();
+    let program = root.join("fake-gaitopt");
+    std::fs::write(&program, FAKE_SOLVE).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let base = repo().join("configs/paper/amputee.toml");
+    let text = format!("base = {:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}", base);
+    let sweep = Sweep::parse(&text, &root.join("sweep.toml")).unwrap();
+    Fixture {
+        _dir: dir,
+        root,
+        sweep,
+        program,
+    }
+}
+
+impl Fixture {
+    fn options(&self, out: &str) -> RunOptions {
+        RunOptions {
+            program: self.program.clone(),
+            out: self.root.join(out),
+            workers: 2,
+            shard: None,
+            resume: false,
+        }
+    }
+}
+
+fn runs(out: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_to_string(out.join("runs.txt"))
+        .unwrap_or_default()
+        .lines()
+        .map(|l| Path::new(l).file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn cell(s: &Summary, job: &str, col: &str) -> String {
+    let row = s.rows.iter().find(|r| r.job == job).unwrap();
+    match row.get(col) {
+        None => String::new(),
+        Some(serde_json::Value::String(v)) => v.clone(),
+        Some(v) => v.to_string(),
+    }
+}
+
+const LINE: &str = "lambda = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]\n";
+
+#[test]
+fn continuation_warm_starts_only_from_a_converged_neighbour() {
+    let f = fixture(LINE);
+    let opts = f.options("out");
+    let outcome = run(&f.sweep, &opts, &mut Silent).unwrap();
+    let s = &outcome.summary;
+    let inits: Vec<String> = s.rows.iter().map(|r| cell(s, &r.job, "init")).collect();
+    assert_eq!(
+        inits,
+        ["", "lambda=0.1", "lambda=0.2", "", "lambda=0.4", ""],
+        "0.4 starts cold after the failed 0.3, 0.6 after the crashed 0.5"
+    );
+    let cmd = std::fs::read_to_string(opts.out.join("lambda=0.2/command.txt")).unwrap();
+    let init = opts.out.join("lambda=0.1/solution.json");
+    assert!(
+        cmd.contains(&format!("--init {}", init.display())),
+        "{cmd}"
+    );
+    let log = std::fs::read_to_string(opts.out.join("lambda=0.2/solve.log")).unwrap();
+    assert!(log.contains("lambda=0.1/solution.json"), "{log}");
+    assert_eq!(cell(s, "lambda=0.3", "status"), "Maximum_Iterations_Exceeded");
+    assert_eq!(cell(s, "lambda=0.3", "exit_code"), "2");
+    assert_eq!(cell(s, "lambda=0.5", "status"), "error: killed by signal 9");
+    assert_eq!(cell(s, "lambda=0.5", "exit_code"), "");
+    assert_eq!(outcome.counts.failed, 2);
+    assert_eq!(outcome.counts.done, 6);
+}
+
+#[test]
+fn resume_reruns_only_missing_and_crashed_jobs() {
+    let f = fixture(LINE);
+    let mut opts = f.options("out");
+    let first = run(&f.sweep, &opts, &mut Silent).unwrap();
+    std::fs::remove_dir_all(opts.out.join("lambda=0.4")).unwrap();
+    std::fs::remove_file(opts.out.join("runs.txt")).unwrap();
+    opts.resume = true;
+    let second = run(&f.sweep, &opts, &mut Silent).unwrap();
+    assert_eq!(runs(&opts.out), ["lambda=0.4", "lambda=0.5"]);
+    assert_eq!(second.counts.resumed, 4);
+    // resumed rows read back exactly, including exit codes and warm starts
+    for job in ["lambda=0.1", "lambda=0.2", "lambda=0.3", "lambda=0.6"] {
+        let a = first.summary.rows.iter().find(|r| r.job == job).unwrap();
+        let b = second.summary.rows.iter().find(|r| r.job == job).unwrap();
+        assert_eq!(a.as_map(), b.as_map(), "{job}");
+    }
+    let on_disk = Summary::read(&opts.out).unwrap();
+    assert_eq!(on_disk.rows.len(), 6);
+}
+
+#[test]
+fn shards_hold_whole_chains_and_merge_to_the_whole() {
+    let f = fixture("symmetry = [false, true]\nlambda = [0.1, 0.2]\nspeed = [1.1, 1.3]\n");
+    let whole = run(&f.sweep, &f.options("whole"), &mut Silent).unwrap();
+    assert_eq!(whole.summary.rows.len(), 8);
+    let mut dirs = Vec::new();
+    for k in 1..=3 {
+        let mut opts = f.options(&format!("shard-{k}"));
+        opts.shard = Some(Shard { k, n: 3 });
+        let part = run(&f.sweep, &opts, &mut Silent).unwrap();
+        // every chain (a line along lambda) is inside one shard: its second job warm-starts
+        for row in &part.summary.rows {
+            if row.job.contains("lambda=0.2") {
+                assert!(row.get("init").is_some(), "{}", row.job);
+            }
+        }
+        dirs.push(opts.out);
+    }
+    let merged = merge(&dirs, &f.root.join("merged")).unwrap();
+    let strip = |s: &Summary| -> Vec<(String, Vec<(String, serde_json::Value)>)> {
+        s.rows
+            .iter()
+            .map(|r| {
+                let cells = r
+                    .cells
+                    .iter()
+                    .filter(|(c, _)| c != "wall_seconds")
+                    .cloned()
+                    .collect();
+                (r.job.clone(), cells)
+            })
+            .collect()
+    };
+    assert_eq!(strip(&merged), strip(&whole.summary));
+    assert!(merged.dirs["symmetry=true_lambda=0.1_speed=1.1"].contains("shard-"));
+}
