@@ -117,6 +117,8 @@ pub struct StrategyConfig {
     pub coarse_max_iter: u32,
     /// A seed "reaches" the best when its cost is within this relative margin.
     pub reach_tolerance: f64,
+    /// Iteration limit of the warm re-solve after an acceptable-level stop (0 = none).
+    pub polish_max_iter: u32,
 }
 
 impl Default for StrategyConfig {
@@ -125,6 +127,7 @@ impl Default for StrategyConfig {
             continuation: true,
             coarse_max_iter: 1000,
             reach_tolerance: 1e-3,
+            polish_max_iter: 500,
         }
     }
 }

@@ -51,6 +51,9 @@ pub struct StageResult {
     pub objective: f64,
     /// Largest constraint or bound violation at the returned point.
     pub violation: f64,
+    /// Largest violation of the constraint rows in the values Ipopt itself last saw
+    /// (`g` of the result); equals `violation` unless the returned point moved.
+    pub solver_violation: f64,
     /// Iterations.
     pub iterations: usize,
     /// Wall time.
@@ -137,7 +140,14 @@ pub fn run_stage(
                 Ok(()) => (nlp.objective_value(), nlp.violation().0),
                 Err(_) => (f64::INFINITY, f64::INFINITY),
             };
+            let rows = nlp.rows();
+            let solver_violation =
+                r.g.iter()
+                    .zip(rows.lower.iter().zip(&rows.upper))
+                    .map(|(g, (lo, hi))| (lo - g).max(g - hi).max(0.0))
+                    .fold(0.0, f64::max);
             StageResult {
+                solver_violation,
                 status: r.status.as_str().to_string(),
                 solver_success: matches!(
                     r.status,
@@ -157,6 +167,7 @@ pub fn run_stage(
             solver_success: false,
             objective: f64::INFINITY,
             violation: f64::INFINITY,
+            solver_violation: f64::INFINITY,
             iterations: 0,
             wall,
             eval,
@@ -242,9 +253,38 @@ pub fn solve(
         } else {
             config.solver.clone()
         };
-        let r = run_stage(&mut full, &opts, warm.as_ref(), progress, seed, "full");
+        let mut r = run_stage(&mut full, &opts, warm.as_ref(), progress, seed, "full");
         iterations += r.iterations;
         wall += r.wall;
+        // Polish: a point that stopped at Ipopt's acceptable level (or that drifted from
+        // the values Ipopt last saw) is re-solved warm, to a full Solve_Succeeded when it can.
+        let polish = config.strategy.polish_max_iter > 0
+            && !r.x.is_empty()
+            && r.violation.is_finite()
+            && (r.status != "Solve_Succeeded" || r.violation > tol);
+        if polish {
+            full.set_start(r.x.clone());
+            let opts = gaitopt_ipopt::Options {
+                warm_start: true,
+                max_iter: config.strategy.polish_max_iter,
+                ..config.solver.clone()
+            };
+            let p = run_stage(
+                &mut full,
+                &opts,
+                r.multipliers.as_ref(),
+                progress,
+                seed,
+                "polish",
+            );
+            iterations += p.iterations;
+            wall += p.wall;
+            let p_ok = p.solver_success && p.violation <= tol;
+            let r_ok = r.solver_success && r.violation <= tol;
+            if p_ok || (!r_ok && p.violation < r.violation) {
+                r = p;
+            }
+        }
         let converged = r.solver_success && r.violation <= tol;
         seeds.push(SeedResult {
             seed,

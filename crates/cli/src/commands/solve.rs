@@ -47,11 +47,12 @@ impl Progress for Terminal {
     }
     fn stage_done(&mut self, seed: u32, stage: &str, r: &StageResult) {
         eprintln!(
-            "seed {seed} {stage:>6} done: {} after {} iterations, objective {:.6}, violation {:.2e}, {:.1} s ({:.0}% in evaluations)",
+            "seed {seed} {stage:>6} done: {} after {} iterations, objective {:.6}, violation {:.2e} (solver's last {:.2e}), {:.1} s ({:.0}% in evaluations)",
             r.status,
             r.iterations,
             r.objective,
             r.violation,
+            r.solver_violation,
             r.wall.as_secs_f64(),
             100.0 * r.eval.as_secs_f64() / r.wall.as_secs_f64().max(1e-9)
         );
