@@ -52,7 +52,10 @@ fn fixture(vary: &str) -> Fixture {
     use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
     let base = repo().join("configs/paper/amputee.toml");
-    let text = format!("base = {:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}", base);
+    let text = format!(
+        "base = {:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}",
+        base
+    );
     let sweep = Sweep::parse(&text, &root.join("sweep.toml")).unwrap();
     Fixture {
         _dir: dir,
@@ -78,7 +81,13 @@ fn runs(out: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_to_string(out.join("runs.txt"))
         .unwrap_or_default()
         .lines()
-        .map(|l| Path::new(l).file_name().unwrap().to_string_lossy().into_owned())
+        .map(|l| {
+            Path::new(l)
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     v.sort();
     v
@@ -109,13 +118,13 @@ fn continuation_warm_starts_only_from_a_converged_neighbour() {
     );
     let cmd = std::fs::read_to_string(opts.out.join("lambda=0.2/command.txt")).unwrap();
     let init = opts.out.join("lambda=0.1/solution.json");
-    assert!(
-        cmd.contains(&format!("--init {}", init.display())),
-        "{cmd}"
-    );
+    assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");
     let log = std::fs::read_to_string(opts.out.join("lambda=0.2/solve.log")).unwrap();
     assert!(log.contains("lambda=0.1/solution.json"), "{log}");
-    assert_eq!(cell(s, "lambda=0.3", "status"), "Maximum_Iterations_Exceeded");
+    assert_eq!(
+        cell(s, "lambda=0.3", "status"),
+        "Maximum_Iterations_Exceeded"
+    );
     assert_eq!(cell(s, "lambda=0.3", "exit_code"), "2");
     assert_eq!(cell(s, "lambda=0.5", "status"), "error: killed by signal 9");
     assert_eq!(cell(s, "lambda=0.5", "exit_code"), "");

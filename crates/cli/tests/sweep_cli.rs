@@ -1,0 +1,395 @@
+//! `gaitopt sweep` and `gaitopt merge` end to end on a tiny problem (one seed, one
+//! segment, one sub-step, three iterations: every job ends unconverged in a fraction of
+//! a second, which is all the sweep mechanics need). Each test works in its own temporary
+//! folder.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn gaitopt() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
+}
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Overrides that make every job tiny (no polish stage: it would add its own iterations
+/// after the iteration limit).
+const TINY: &str = "[set]\nseeds = 1\nsegments = 1\nsubsteps = 1\nsolver.max_iter = 3\n\
+                    strategy.polish_max_iter = 0\n";
+
+/// A sweep file in `dir` on the paper's base config; `body` follows the `base` line.
+fn write_sweep(dir: &Path, body: &str) -> PathBuf {
+    let base = repo().join("configs/paper/amputee.toml");
+    let path = dir.join("sweep.toml");
+    std::fs::write(
+        &path,
+        format!("base = {:?}\n{body}", base.to_str().unwrap()),
+    )
+    .unwrap();
+    path
+}
+
+fn run(cmd: &mut Command) -> (i32, String, String) {
+    let out = cmd.output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn sweep(file: &Path, out: &Path, extra: &[&str]) -> (i32, String, String) {
+    run(gaitopt()
+        .arg("sweep")
+        .arg(file)
+        .arg("--out")
+        .arg(out)
+        .args(["--jobs", "2", "-q"])
+        .args(extra))
+}
+
+/// The rows of a summary.csv as (header, records).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let split = |l: &str| l.split(',').map(str::to_string).collect::<Vec<_>>();
+    let header = split(lines.next().unwrap());
+    (header, lines.map(split).collect())
+}
+
+fn column(header: &[String], rows: &[Vec<String>], name: &str) -> Vec<String> {
+    let i = header.iter().position(|h| h == name).unwrap();
+    rows.iter().map(|r| r[i].clone()).collect()
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+const GRID: &str = "[vary]\nlambda = [0.1, 0.5]\nsymmetry = [false, true]\n";
+
+#[test]
+fn two_by_two_sweep_writes_four_rows_with_a_column_per_varied_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(dir.path(), &format!("{TINY}{GRID}"));
+    let out = dir.path().join("out");
+    let (code, stdout, stderr) = sweep(&file, &out, &[]);
+    assert_eq!(
+        code, 2,
+        "unconverged jobs make the sweep fail\n{stdout}\n{stderr}"
+    );
+    assert!(stdout.contains("4 of 4 jobs did not converge"), "{stdout}");
+    assert!(
+        stdout.contains("lambda=0.5_symmetry=true   Maximum_Iterations_Exceeded"),
+        "{stdout}"
+    );
+
+    let (header, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows.len(), 4);
+    assert_eq!(
+        &header[..12],
+        [
+            "job",
+            "status",
+            "converged",
+            "exit_code",
+            "wall_seconds",
+            "seeds_tried",
+            "seeds_reaching_best",
+            "iterations",
+            "constraint_violation",
+            "init",
+            "lambda",
+            "symmetry"
+        ]
+    );
+    for col in [
+        "stride_time",
+        "total_cost_rate",
+        "duty_factor_bio",
+        "duty_factor_pros",
+        "ankle_share_bio",
+        "prosthesis_peak_torque",
+    ] {
+        assert!(header.iter().any(|h| h == col), "no {col} in {header:?}");
+    }
+    assert_eq!(
+        column(&header, &rows, "job"),
+        [
+            "lambda=0.1_symmetry=false",
+            "lambda=0.1_symmetry=true",
+            "lambda=0.5_symmetry=false",
+            "lambda=0.5_symmetry=true"
+        ]
+    );
+    assert_eq!(
+        column(&header, &rows, "lambda"),
+        ["0.1", "0.1", "0.5", "0.5"]
+    );
+    assert_eq!(
+        column(&header, &rows, "symmetry"),
+        ["false", "true", "false", "true"]
+    );
+    assert_eq!(column(&header, &rows, "exit_code"), ["2"; 4]);
+    assert_eq!(column(&header, &rows, "seeds_tried"), ["1"; 4]);
+
+    let job = out.join("lambda=0.5_symmetry=true");
+    let doc = json(&job.join("solution.json"));
+    assert_eq!(doc["problem"]["lambda"], 0.5);
+    assert_eq!(doc["problem"]["symmetry"], true);
+    let cmd = std::fs::read_to_string(job.join("command.txt")).unwrap();
+    assert!(
+        cmd.contains(" solve ")
+            && cmd.contains("--set lambda=0.5 --set symmetry=true -q")
+            && cmd.contains("--set seeds=1"),
+        "{cmd}"
+    );
+    assert!(job.join("solve.log").exists());
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["rows"].as_array().unwrap().len(), 4);
+    assert_eq!(summary["varied"], serde_json::json!(["lambda", "symmetry"]));
+}
+
+#[test]
+fn bad_sweep_files_are_refused_before_any_work_starts() {
+    // (top-level lines, the rest after the tiny [set]), expected parts of the message
+    let cases = [
+        (
+            "lamda = 1\n",
+            "[vary]\nlambda = [0.1]\n",
+            &["unknown field `lamda`"][..],
+        ),
+        (
+            "",
+            "[vary]\nlambda = []\n",
+            &["vary.lambda = []", "at least one value"],
+        ),
+        (
+            "",
+            "[vary]\nlamda = [0.1, 0.2]\n",
+            &["job lamda=0.1", "unknown field `lamda`"],
+        ),
+        (
+            "",
+            "[vary]\nlambda = [0.5, 1.5]\n",
+            &["job lambda=1.5", "lambda = 1.5", "0 <= lambda <= 1"],
+        ),
+        (
+            "continuation = \"speed\"\n",
+            "[vary]\nlambda = [0.1]\n",
+            &["continuation = \"speed\"", "a key of [vary] (lambda)"],
+        ),
+    ];
+    for (top, rest, expected) in cases {
+        let body = format!("{top}{TINY}{rest}");
+        let dir = tempfile::tempdir().unwrap();
+        let file = write_sweep(dir.path(), &body);
+        let out = dir.path().join("out");
+        let (code, _, err) = sweep(&file, &out, &[]);
+        assert_eq!(code, 1, "{body}: {err}");
+        for e in expected {
+            assert!(err.contains(e), "{body}: expected {e:?} in {err}");
+        }
+        assert!(!out.exists(), "{body}: work started before validation");
+    }
+}
+
+#[test]
+fn shard_must_be_k_of_n() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(dir.path(), &format!("{TINY}{GRID}"));
+    for bad in ["0/2", "3/2", "2"] {
+        let (code, _, err) = sweep(&file, &dir.path().join("out"), &["--shard", bad]);
+        assert_ne!(code, 0);
+        assert!(err.contains("1 <= K <= N"), "{bad}: {err}");
+    }
+}
+
+#[test]
+fn resume_after_deleting_one_job_reruns_only_that_job() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(dir.path(), &format!("{TINY}{GRID}"));
+    let out = dir.path().join("out");
+    sweep(&file, &out, &[]);
+    let log = |job: &str| out.join(job).join("solve.log");
+    let mtime = |job: &str| std::fs::metadata(log(job)).unwrap().modified().unwrap();
+    let kept = [
+        "lambda=0.1_symmetry=false",
+        "lambda=0.1_symmetry=true",
+        "lambda=0.5_symmetry=true",
+    ];
+    let before: Vec<_> = kept.iter().map(|j| mtime(j)).collect();
+    let (_, rows_before) = read_csv(&out.join("summary.csv"));
+    std::fs::remove_dir_all(out.join("lambda=0.5_symmetry=false")).unwrap();
+
+    let (code, _, err) = sweep(&file, &out, &["--resume"]);
+    assert_eq!(code, 2, "{err}");
+    let after: Vec<_> = kept.iter().map(|j| mtime(j)).collect();
+    assert_eq!(before, after, "finished jobs were rerun");
+    assert!(log("lambda=0.5_symmetry=false").exists());
+    let (_, rows_after) = read_csv(&out.join("summary.csv"));
+    assert_eq!(rows_after.len(), 4);
+    // the resumed rows are read back exactly
+    for (a, b) in rows_before.iter().zip(&rows_after) {
+        if a[0] != "lambda=0.5_symmetry=false" {
+            assert_eq!(a, b);
+        }
+    }
+}
+
+#[test]
+fn shards_merged_equal_the_unsharded_rows() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(dir.path(), &format!("{TINY}{GRID}"));
+    let whole = dir.path().join("whole");
+    sweep(&file, &whole, &[]);
+    let shards: Vec<PathBuf> = (1..=2)
+        .map(|k| {
+            let out = dir.path().join(format!("shard-{k}"));
+            sweep(&file, &out, &["--shard", &format!("{k}/2")]);
+            let (_, rows) = read_csv(&out.join("summary.csv"));
+            assert_eq!(rows.len(), 2, "shard {k}/2 holds one chain of two jobs");
+            out
+        })
+        .collect();
+    let merged = dir.path().join("merged");
+    let (code, stdout, err) = run(gaitopt()
+        .arg("merge")
+        .args(&shards)
+        .arg("--out")
+        .arg(&merged));
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("merged 4 rows from 2 folders"), "{stdout}");
+
+    let key = |dir: &Path| {
+        let (h, rows) = read_csv(&dir.join("summary.csv"));
+        let cols = ["job", "lambda", "symmetry", "status", "iterations"];
+        let picked: Vec<Vec<String>> = cols.iter().map(|c| column(&h, &rows, c)).collect();
+        (h, picked)
+    };
+    let (h_whole, rows_whole) = key(&whole);
+    let (h_merged, rows_merged) = key(&merged);
+    assert_eq!(h_whole, h_merged);
+    assert_eq!(rows_whole, rows_merged);
+    let doc = json(&merged.join("summary.json"));
+    let job_dir = doc["dirs"]["lambda=0.5_symmetry=true"].as_str().unwrap();
+    assert!(
+        Path::new(job_dir).join("solution.json").exists(),
+        "{job_dir}"
+    );
+
+    // the same shard twice is no conflict; a changed row is
+    let (code, _, _) = run(gaitopt()
+        .arg("merge")
+        .args([&shards[0], &shards[0], &shards[1]])
+        .arg("--out")
+        .arg(dir.path().join("twice")));
+    assert_eq!(code, 0);
+    let csv = shards[1].join("summary.csv");
+    let json_file = shards[1].join("summary.json");
+    std::fs::remove_file(&json_file).unwrap();
+    let text = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, text.replace("Maximum_Iterations_Exceeded", "Other")).unwrap();
+    let (code, _, err) = run(gaitopt()
+        .arg("merge")
+        .args([&whole, &shards[1]])
+        .arg("--out")
+        .arg(dir.path().join("conflict")));
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("different rows") && err.contains("status"),
+        "{err}"
+    );
+}
+
+#[test]
+fn continuation_passes_init_to_the_next_job_of_a_chain() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(
+        dir.path(),
+        &format!("continuation = \"lambda\"\n{TINY}[vary]\nlambda = [0.1, 0.2]\n"),
+    );
+    let out = dir.path().join("out");
+    sweep(&file, &out, &[]);
+    let first = out.join("lambda=0.1");
+    let second = out.join("lambda=0.2");
+    let cmd = std::fs::read_to_string(second.join("command.txt")).unwrap();
+    assert!(
+        !cmd.contains("--init"),
+        "an unconverged neighbour: cold start\n{cmd}"
+    );
+
+    // let the first job count as converged, then rerun the second
+    let mut doc = json(&first.join("solution.json"));
+    doc["status"]["converged"] = true.into();
+    std::fs::write(first.join("solution.json"), doc.to_string()).unwrap();
+    std::fs::write(first.join("job.json"), r#"{"exit_code": 0}"#).unwrap();
+    std::fs::remove_dir_all(&second).unwrap();
+    let (_, _, err) = sweep(&file, &out, &["--resume"]);
+
+    let cmd = std::fs::read_to_string(second.join("command.txt")).unwrap();
+    let init = first.join("solution.json");
+    assert!(
+        cmd.contains(&format!("--init {}", init.display())),
+        "{cmd}\n{err}"
+    );
+    let (h, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(column(&h, &rows, "init"), ["", "lambda=0.1"]);
+    assert_eq!(column(&h, &rows, "converged"), ["true", "false"]);
+    // the child accepted the warm start (a rejected one exits 1 without a solution)
+    assert_eq!(column(&h, &rows, "exit_code"), ["0", "2"]);
+    assert!(second.join("solution.json").exists());
+}
+
+#[test]
+fn a_model_override_is_relative_to_the_sweep_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("models")).unwrap();
+    std::fs::copy(
+        repo().join("configs/models/non-amputee.toml"),
+        dir.path().join("models/legs.toml"),
+    )
+    .unwrap();
+    let file = write_sweep(dir.path(), &format!("{TINY}model = \"models/legs.toml\"\n"));
+    let out = dir.path().join("out");
+    let (code, stdout, err) = sweep(&file, &out, &[]);
+    assert_eq!(code, 2, "{stdout}{err}");
+    let doc = json(&out.join("base/solution.json"));
+    assert_eq!(doc["legs"], serde_json::json!(["right", "left"]));
+    let cmd = std::fs::read_to_string(out.join("base/command.txt")).unwrap();
+    let model = dir.path().join("models/legs.toml").canonicalize().unwrap();
+    assert!(cmd.contains(model.to_str().unwrap()), "{cmd}");
+}
+
+#[test]
+fn every_shipped_sweep_file_checks_out() {
+    let expected = [
+        ("fig3a.toml", 20, 2),
+        ("fig3a-passive.toml", 4, 1),
+        ("fig3a-non-amputee.toml", 1, 1),
+        ("fig4a.toml", 50, 5),
+        ("fig4b.toml", 45, 5),
+        ("figS3.toml", 30, 3),
+        ("figS3-non-amputee.toml", 3, 3),
+    ];
+    let mut files: Vec<String> = std::fs::read_dir(repo().join("configs/sweeps"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    files.sort();
+    let mut listed: Vec<&str> = expected.iter().map(|e| e.0).collect();
+    listed.sort();
+    assert_eq!(files, listed, "a sweep file without an expectation here");
+    for (name, jobs, chains) in expected {
+        let (code, stdout, err) = run(gaitopt()
+            .arg("sweep")
+            .arg(repo().join("configs/sweeps").join(name))
+            .arg("--dry-run"));
+        assert_eq!(code, 0, "{name}: {err}");
+        let head = format!("{jobs} jobs in {chains} chains");
+        assert!(stdout.starts_with(&head), "{name}: {stdout}");
+    }
+}
