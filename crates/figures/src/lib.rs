@@ -1,1 +1,52 @@
-//! placeholder
+//! Figures, tables, animations and exports made from finished results: one
+//! `solution.json` (see `SOLUTION_FORMAT.md`) or the `summary.csv` and per-job solution
+//! files of one or more sweeps. This crate reads those files and draws the paper's
+//! figures (Fig. 2, 3A, 3B, 4A, 4B, S3, S4, S5) as SVG and PNG with `plotters`, writes
+//! Table S5 (Markdown and CSV), an animated SVG of a walk (Video V1), OpenSim `.sto`
+//! and CSV exports and a text report of derived numbers. It owns only presentation: it
+//! never builds, solves or re-integrates a problem (that is `gaitopt-solve`), never writes
+//! a sweep (that is `gaitopt-sweep`) and depends on no other gaitopt crate, so it works on
+//! any file that follows the format, from this program or another.
+//!
+//! Units: every number in the inputs is non-dimensional (mass `M`, leg length `l`,
+//! gravity `g`); [`Units`] converts with time `sqrt(l/g)`, force `M g`, torque `M g l`
+//! and power `M g^1.5 l^0.5` (a cost rate per body mass: `g^1.5 l^0.5` W/kg, about 30 W/kg
+//! per unit).
+//!
+//! PNG text is drawn with the DejaVu Sans font compiled into the crate
+//! (`assets/DejaVuSans.ttf`, Bitstream Vera licence in `assets/DejaVuSans-LICENSE.txt`),
+//! so PNGs come out the same on a machine with no fonts installed.
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod canvas;
+mod duty;
+pub mod export;
+mod gait;
+mod keys;
+mod legend;
+mod mass;
+mod pareto;
+pub mod report;
+mod select;
+mod solution;
+pub mod stats;
+pub mod sweep;
+pub mod table;
+mod torque;
+mod units;
+
+pub mod animate;
+
+pub use canvas::{save, to_png, to_svg, DrawError, DrawResult, Figure, Format};
+pub use select::{load_references, make, FigureKind, Inputs, MakeError, Output};
+pub use solution::{Solution, SolutionError, TIME_EPS};
+pub use sweep::{Row, SweepError, Sweeps};
+pub use units::Units;
+
+pub use duty::DutyFigure;
+pub use gait::GaitFigure;
+pub use mass::MassFigure;
+pub use pareto::{ParetoFigure, ParetoOptions};
+pub use torque::TorqueFigure;

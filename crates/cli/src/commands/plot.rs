@@ -1,36 +1,168 @@
-//! `gaitopt plot solution.json`: figures of one solution (stick figures and joint angles).
+//! `gaitopt plot`: the paper's figures as SVG and PNG, from solution files (Fig. 2 style)
+//! or sweep folders (Fig. 3A, 3B, 4A, 4B, S3, S4, S5, Table S5).
 
 use anyhow::Context;
-use clap::Args as ClapArgs;
+use clap::{Args as ClapArgs, ValueEnum};
+use gaitopt_figures::{FigureKind, Format, Inputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `gaitopt plot`.
+///
+/// One command per paper figure (sweep folders as written by `gaitopt sweep` with the
+/// files in `configs/sweeps/`):
+///
+/// ```text
+/// gaitopt plot RUN/solution.json                        # gait.svg, gait.png
+/// gaitopt plot ASYM.json SYM.json NONAMP.json --figure fig2 --label asymmetric --label symmetric --label non-amputee
+/// gaitopt plot --figure fig3a --sweep out/fig3a --passive out/fig3a-passive --non-amputee out/fig3a-non-amputee
+/// gaitopt plot --figure fig3b --sweep out/fig3a
+/// gaitopt plot --figure fig4a --sweep out/fig4a
+/// gaitopt plot --figure fig4b --sweep out/fig4b
+/// gaitopt plot --figure s3 --sweep out/figS3 --non-amputee out/figS3-non-amputee
+/// gaitopt plot --figure s4 --sweep out/fig4a
+/// gaitopt plot --figure s5 --sweep out/fig3a
+/// gaitopt plot --figure table-s5 --sweep out/figS3 --non-amputee out/figS3-non-amputee
+/// ```
+///
+/// Only converged jobs are drawn; the others are listed in a note under the figure.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// A solution.json written by `gaitopt solve`.
-    pub solution: PathBuf,
-    /// Output folder (default: the solution's folder).
-    #[arg(long)]
+    /// Solution files (solution.json) for the gait figure: one gives gait.svg/.png
+    /// (stick figures and joint angles), several give fig2.svg/.png with one row each.
+    pub solutions: Vec<PathBuf>,
+    /// The paper figure to draw; without it, solution files give the gait figure.
+    #[arg(long, value_enum)]
+    pub figure: Option<FigureName>,
+    /// A sweep folder (holding summary.csv); repeat to draw rows of several sweeps
+    /// together (e.g. separate asymmetric and symmetric sweeps).
+    #[arg(long = "sweep", value_name = "DIR")]
+    pub sweeps: Vec<PathBuf>,
+    /// A sweep of passive prostheses (fig3a: a grey dashed line through their optima,
+    /// labelled by stiffness). Rows of --sweep with prosthesis.kind = passive count too.
+    #[arg(long, value_name = "DIR")]
+    pub passive: Vec<PathBuf>,
+    /// Non-amputee optimum: a solution.json, or a sweep folder whose converged jobs are
+    /// used (fig3a, s3: non-amputee and replacement-strategy levels per cost model;
+    /// table-s5: the non-amputee and replacement columns). Repeatable.
+    #[arg(long = "non-amputee", value_name = "PATH")]
+    pub non_amputee: Vec<PathBuf>,
+    /// Key whose values get one line each (defaults: fig3a `symmetry`, fig4a
+    /// `prosthesis.mass_factor`, fig4b `speed`; s3 none).
+    #[arg(long, value_name = "KEY")]
+    pub group: Option<String>,
+    /// Key whose values get one panel each (defaults: s3 `cost_model`, fig3b `symmetry`).
+    #[arg(long, value_name = "KEY")]
+    pub panel: Option<String>,
+    /// Label of each solution of the gait figure, in order (default: from its config,
+    /// e.g. "amputee, asymmetric, λ = 0.95").
+    #[arg(long = "label", value_name = "TEXT")]
+    pub labels: Vec<String>,
+    /// The lambda of the amputee column of table-s5.
+    #[arg(long, default_value_t = 0.95)]
+    pub lambda: f64,
+    /// Image formats to write.
+    #[arg(long, value_enum, default_value = "both")]
+    pub format: ImageFormat,
+    /// Output folder (default: the first solution's or the first sweep's folder).
+    #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+}
+
+/// The figures `--figure` accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FigureName {
+    /// Stick figures and joint angles of the given solutions (Fig. 2).
+    Fig2,
+    /// Pareto fronts without and with symmetry, passive prostheses, non-amputee levels.
+    Fig3a,
+    /// Prosthesis torque over a stride per lambda, a panel per symmetry setting.
+    Fig3b,
+    /// Pareto fronts per prosthesis mass factor.
+    Fig4a,
+    /// Pareto fronts per walking speed.
+    Fig4b,
+    /// Pareto fronts per cost model, with non-amputee and replacement levels.
+    S3,
+    /// Human and prosthesis cost rate against prosthesis mass, linear fit per lambda.
+    S4,
+    /// Duty factor of each leg against lambda.
+    S5,
+    /// Table S5 (Markdown and CSV): non-amputee, replacement and amputee costs.
+    TableS5,
+}
+
+impl FigureName {
+    fn kind(self) -> FigureKind {
+        match self {
+            FigureName::Fig2 => FigureKind::Fig2,
+            FigureName::Fig3a => FigureKind::Fig3a,
+            FigureName::Fig3b => FigureKind::Fig3b,
+            FigureName::Fig4a => FigureKind::Fig4a,
+            FigureName::Fig4b => FigureKind::Fig4b,
+            FigureName::S3 => FigureKind::S3,
+            FigureName::S4 => FigureKind::S4,
+            FigureName::S5 => FigureKind::S5,
+            FigureName::TableS5 => FigureKind::TableS5,
+        }
+    }
+}
+
+/// Image formats of `--format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ImageFormat {
+    /// SVG only.
+    Svg,
+    /// PNG only.
+    Png,
+    /// SVG and PNG.
+    Both,
 }
 
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
-    let text = std::fs::read_to_string(&args.solution)
-        .with_context(|| format!("reading {}", args.solution.display()))?;
-    let doc: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("parsing {}", args.solution.display()))?;
-    let svg = gaitopt_solve::figure::gait_svg(&doc).map_err(anyhow::Error::msg)?;
-    let dir = args.out.unwrap_or_else(|| {
-        args.solution
-            .parent()
-            .map(PathBuf::from)
-            .unwrap_or_default()
+    let kind = args
+        .figure
+        .map(FigureName::kind)
+        .unwrap_or(FigureKind::Fig2);
+    if kind != FigureKind::Fig2 && !args.solutions.is_empty() {
+        anyhow::bail!(
+            "--figure {} is drawn from sweeps (--sweep DIR), not from solution files ({})",
+            kind.name(),
+            args.solutions[0].display()
+        );
+    }
+    let out = args.out.clone().unwrap_or_else(|| {
+        let first = args.solutions.first().or(args.sweeps.first());
+        match first {
+            Some(p) if p.is_dir() => p.clone(),
+            Some(p) => p.parent().map(PathBuf::from).unwrap_or_default(),
+            None => PathBuf::from("."),
+        }
     });
-    std::fs::create_dir_all(&dir)?;
-    let path = dir.join("gait.svg");
-    std::fs::write(&path, svg).with_context(|| format!("writing {}", path.display()))?;
-    println!("wrote {}", path.display());
+    let formats = match args.format {
+        ImageFormat::Svg => vec![Format::Svg],
+        ImageFormat::Png => vec![Format::Png],
+        ImageFormat::Both => vec![Format::Svg, Format::Png],
+    };
+    let inputs = Inputs {
+        solutions: args.solutions,
+        labels: args.labels,
+        sweeps: args.sweeps,
+        passive: args.passive,
+        non_amputee: args.non_amputee,
+        group: args.group,
+        panel: args.panel,
+        lambda: args.lambda,
+        formats,
+    };
+    let made = gaitopt_figures::make(Some(kind), &inputs, &out)
+        .with_context(|| format!("plotting {}", kind.name()))?;
+    if kind == FigureKind::TableS5 {
+        print!("{}", made.text);
+    }
+    for p in &made.written {
+        println!("wrote {}", p.display());
+    }
     Ok(ExitCode::SUCCESS)
 }

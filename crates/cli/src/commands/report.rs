@@ -1,13 +1,29 @@
-//! `gaitopt report` (being built).
+//! `gaitopt report solution.json...`: derived numbers of solutions: costs in
+//! non-dimensional units and W/kg, muscle and ankle-muscle cost shares, prosthesis
+//! torque, power and work, and for a non-amputee gait the muscle-replacement cost
+//! `C_human (1 - ankle share of one leg)` with its reduction.
 
 use clap::Args as ClapArgs;
+use gaitopt_figures::Solution;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `gaitopt report`.
 #[derive(Debug, ClapArgs)]
-pub struct Args {}
+pub struct Args {
+    /// Solution files written by `gaitopt solve` or `gaitopt sweep`.
+    #[arg(required = true)]
+    pub solutions: Vec<PathBuf>,
+}
 
 /// Runs the command.
-pub fn exec(_args: Args) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`gaitopt report` is not built yet")
+pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
+    for (k, path) in args.solutions.iter().enumerate() {
+        let sol = Solution::load(path)?;
+        if k > 0 {
+            println!();
+        }
+        print!("{}", gaitopt_figures::report::text(&sol));
+    }
+    Ok(ExitCode::SUCCESS)
 }

@@ -1,0 +1,461 @@
+//! Pareto fronts (Fig. 3A, 4A, 4B, S3): human cost rate (y) against prosthesis cost rate
+//! (x), one line per value of a grouping key, one marker shape per lambda, optional panels
+//! (one per value of a second key), the non-amputee and muscle-replacement levels as
+//! horizontal lines and passive prostheses as a grey dashed line through their optima
+//! (labelled by stiffness K).
+
+use crate::canvas::{DrawResult, Figure};
+use crate::keys::{
+    cost_model_label, human_cost_is_energy, same_value, sorted_distinct, value_label,
+};
+use crate::legend::{
+    chart, draw_legend, line, markers, note, palette, range, sequential, text_at, title_font, wrap,
+    Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
+};
+use crate::solution::{fmt_num, Solution};
+use crate::sweep::{SweepError, Sweeps};
+use crate::units::Units;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// What to draw and how to group it.
+#[derive(Clone, Debug)]
+pub struct ParetoOptions {
+    /// File stem (`fig3a`).
+    pub name: String,
+    /// Figure title.
+    pub title: String,
+    /// One line per value of this key (`symmetry`, `prosthesis.mass_factor`, `speed`,
+    /// `cost_model`); `None`: one line.
+    pub group: Option<String>,
+    /// One panel per value of this key (Fig. S3: `cost_model`); `None`: one panel.
+    pub panel: Option<String>,
+    /// Non-amputee solutions: each gives a non-amputee level and a replacement level, in
+    /// the panel of its cost model.
+    pub references: Vec<Solution>,
+}
+
+#[derive(Clone, Debug)]
+struct Series {
+    label: String,
+    color: RGBColor,
+    /// `(lambda, prosthesis cost rate, human cost rate)`, by lambda.
+    points: Vec<(f64, f64, f64)>,
+}
+
+#[derive(Clone, Debug)]
+struct Level {
+    label: String,
+    value: f64,
+    dash: Dash,
+    color: RGBColor,
+}
+
+#[derive(Clone, Debug)]
+struct Panel {
+    caption: String,
+    energy: bool,
+    series: Vec<Series>,
+    /// `(stiffness label, prosthesis cost rate, human cost rate)`, by stiffness.
+    passive: Vec<(String, f64, f64)>,
+    levels: Vec<Level>,
+}
+
+/// A Pareto-front figure built from sweeps.
+#[derive(Clone, Debug)]
+pub struct ParetoFigure {
+    opts: ParetoOptions,
+    panels: Vec<Panel>,
+    lambdas: Vec<f64>,
+    not_converged: Vec<String>,
+    units: Option<Units>,
+}
+
+const PANEL_W: u32 = 680;
+const PANEL_H: u32 = 600;
+const LEGEND_W: u32 = 290;
+const TITLE_H: u32 = 50;
+const NOTE_H: u32 = 80;
+
+fn is_passive(row: &crate::sweep::Row) -> bool {
+    row.get("prosthesis.kind") == Some("passive")
+}
+
+impl ParetoFigure {
+    /// Builds the figure from `sweeps` (robotic rows are fronts; rows whose
+    /// `prosthesis.kind` is `passive` are passive levels) and `passive` (every row a
+    /// passive prosthesis). Only converged rows are drawn; the others are listed in a note.
+    pub fn new(
+        sweeps: &Sweeps,
+        passive: Option<&Sweeps>,
+        opts: ParetoOptions,
+    ) -> Result<Self, SweepError> {
+        let purpose = opts.name.clone();
+        let mut all = sweeps.clone();
+        all.fill("prosthesis.kind");
+        let (mut pas, mut rob) = all.split(is_passive);
+        if let Some(p) = passive {
+            pas.merge(p);
+        }
+        let mut keys = vec!["lambda", "human_cost_rate", "prosthesis_cost_rate"];
+        keys.extend(opts.group.as_deref());
+        keys.extend(opts.panel.as_deref());
+        rob.require(&keys, &purpose)?;
+        rob.fill("cost_model");
+        let mut pkeys = vec!["human_cost_rate", "prosthesis.stiffness"];
+        pkeys.extend(opts.panel.as_deref());
+        if pas.converged().next().is_some() {
+            pas.fill("prosthesis_cost_rate");
+            pas.fill("cost_model");
+            pas.require(&pkeys, &format!("{purpose} (passive prostheses)"))?;
+        }
+
+        let mut lambdas: Vec<f64> = Vec::new();
+        for r in rob.converged() {
+            let l = rob.num(r, "lambda")?;
+            if !lambdas
+                .iter()
+                .any(|x| same_value(&x.to_string(), &l.to_string()))
+            {
+                lambdas.push(l);
+            }
+        }
+        lambdas.sort_by(f64::total_cmp);
+
+        let panel_values: Vec<Option<String>> = match &opts.panel {
+            Some(key) => {
+                sorted_distinct(rob.converged().filter_map(|r| r.get(key).map(String::from)))
+                    .into_iter()
+                    .map(Some)
+                    .collect()
+            }
+            None => vec![None],
+        };
+        let group_values: Vec<String> = match &opts.group {
+            Some(key) => {
+                sorted_distinct(rob.converged().filter_map(|r| r.get(key).map(String::from)))
+            }
+            None => vec![String::new()],
+        };
+        let numeric_groups = group_values.iter().all(|v| v.parse::<f64>().is_ok());
+
+        let in_panel = |r: &crate::sweep::Row, pv: &Option<String>| match (&opts.panel, pv) {
+            (Some(key), Some(v)) => r.get(key).is_some_and(|x| same_value(x, v)),
+            _ => true,
+        };
+
+        let mut panels = Vec::new();
+        for pv in &panel_values {
+            let mut series = Vec::new();
+            for (gi, gv) in group_values.iter().enumerate() {
+                let mut points = Vec::new();
+                for r in rob.converged().filter(|r| in_panel(r, pv)) {
+                    if let Some(key) = &opts.group {
+                        if !r.get(key).is_some_and(|x| same_value(x, gv)) {
+                            continue;
+                        }
+                    }
+                    points.push((
+                        rob.num(r, "lambda")?,
+                        rob.num(r, "prosthesis_cost_rate")?,
+                        rob.num(r, "human_cost_rate")?,
+                    ));
+                }
+                if points.is_empty() {
+                    continue;
+                }
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let (label, color) = match &opts.group {
+                    Some(key) => {
+                        let color = if key == "symmetry" {
+                            if crate::sweep::parse_bool(gv) == Some(true) {
+                                SYM
+                            } else {
+                                ASYM
+                            }
+                        } else if numeric_groups && group_values.len() > 1 {
+                            sequential(0.1 + 0.9 * gi as f64 / (group_values.len() - 1) as f64)
+                        } else {
+                            palette(gi)
+                        };
+                        (value_label(key, gv), color)
+                    }
+                    None => ("robotic prosthesis, λ varied".into(), ASYM),
+                };
+                series.push(Series {
+                    label,
+                    color,
+                    points,
+                });
+            }
+            // the panel's cost model: its value when panelling by cost model, otherwise the
+            // one model of its rows (if they agree)
+            let models = sorted_distinct(
+                rob.converged()
+                    .filter(|r| in_panel(r, pv))
+                    .filter_map(|r| r.get("cost_model").map(String::from)),
+            );
+            let model = match (&opts.panel, pv) {
+                (Some(k), Some(v)) if k == "cost_model" => Some(v.clone()),
+                _ if models.len() == 1 => Some(models[0].clone()),
+                _ => None,
+            };
+            let mut passive_pts = Vec::new();
+            for r in pas.converged().filter(|r| in_panel(r, pv)) {
+                passive_pts.push((
+                    value_label(
+                        "prosthesis.stiffness",
+                        r.get("prosthesis.stiffness").unwrap_or("?"),
+                    ),
+                    r.num("prosthesis_cost_rate").unwrap_or(0.0),
+                    pas.num(r, "human_cost_rate")?,
+                ));
+            }
+            passive_pts.sort_by(|a, b| stiffness(&a.0).total_cmp(&stiffness(&b.0)));
+            let refs: Vec<&Solution> = opts
+                .references
+                .iter()
+                .filter(|s| model.as_ref().is_none_or(|m| *m == s.cost_model()))
+                .collect();
+            let mut levels = Vec::new();
+            for s in &refs {
+                let tag = if refs.len() > 1 {
+                    format!(
+                        " ({}, {} m/s)",
+                        cost_model_label(&s.cost_model()),
+                        speed_text(s)
+                    )
+                } else {
+                    String::new()
+                };
+                levels.push(Level {
+                    label: format!("non-amputee{tag}: {}", fmt_num(s.summary.human_cost_rate)),
+                    value: s.summary.human_cost_rate,
+                    dash: Dash::Solid,
+                    color: GREEN,
+                });
+                if let Some(c) = s.replacement_cost() {
+                    levels.push(Level {
+                        label: format!(
+                            "replacement strategy{tag}: {} (−{:.0}%)",
+                            fmt_num(c),
+                            100.0 * (1.0 - c / s.summary.human_cost_rate)
+                        ),
+                        value: c,
+                        dash: Dash::Dotted,
+                        color: GREEN,
+                    });
+                }
+            }
+            let caption = match (&opts.panel, pv) {
+                (Some(k), Some(v)) => value_label(k, v),
+                _ => match &model {
+                    Some(m) => format!("{} cost", cost_model_label(m)),
+                    None => String::new(),
+                },
+            };
+            panels.push(Panel {
+                caption,
+                energy: model.as_deref().is_some_and(human_cost_is_energy),
+                series,
+                passive: passive_pts,
+                levels,
+            });
+        }
+        let mut not_converged = rob.not_converged();
+        not_converged.extend(pas.not_converged());
+        let units = sweeps.units();
+        Ok(Self {
+            opts,
+            panels,
+            lambdas,
+            not_converged,
+            units,
+        })
+    }
+
+    /// The figure title.
+    pub fn title(&self) -> &str {
+        &self.opts.title
+    }
+
+    fn marker_of(&self, lambda: f64) -> usize {
+        self.lambdas
+            .iter()
+            .position(|l| (l - lambda).abs() <= 1e-9)
+            .unwrap_or(0)
+    }
+}
+
+/// The number in a `K = 0.5` label (for ordering).
+fn stiffness(label: &str) -> f64 {
+    label
+        .rsplit(' ')
+        .next()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::INFINITY)
+}
+
+fn speed_text(s: &Solution) -> String {
+    s.problem_value("speed")
+        .and_then(|v| v.as_f64())
+        .map(fmt_num)
+        .unwrap_or_else(|| "?".into())
+}
+
+impl Figure for ParetoFigure {
+    fn name(&self) -> &str {
+        &self.opts.name
+    }
+
+    fn size(&self) -> (u32, u32) {
+        let n = self.panels.len().max(1) as u32;
+        let legend_rows = self.legend().len() as u32;
+        let h = PANEL_H.max(legend_rows * crate::legend::LEGEND_ROW as u32 + 20);
+        (n * PANEL_W + LEGEND_W, TITLE_H + h + NOTE_H)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let (w, h) = self.size();
+        let (title, rest) = root.split_vertically(TITLE_H);
+        title.draw(&Text::new(self.opts.title.clone(), (15, 15), title_font()))?;
+        let (body, foot) = rest.split_vertically(h - TITLE_H - NOTE_H);
+        let (plots, legend) = body.split_horizontally(w - LEGEND_W);
+        let (plots, _) = plots.split_vertically(PANEL_H.min(h - TITLE_H - NOTE_H));
+        let areas = plots.split_evenly((1, self.panels.len().max(1)));
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            self.draw_panel(area, panel)?;
+        }
+        draw_legend(&legend, 20, &self.legend())?;
+        let mut lines = vec![
+            "Cost rates are non-dimensional (per M g^1.5 l^0.5); only converged optima are drawn."
+                .to_string(),
+        ];
+        if self.not_converged.is_empty() {
+            lines.push("Every job converged.".into());
+        } else {
+            lines.extend(wrap(
+                &format!(
+                    "Not drawn ({} did not converge): ",
+                    self.not_converged.len()
+                ),
+                &self.not_converged,
+                150,
+            ));
+        }
+        note(&foot, (15, 10), &lines)?;
+        Ok(())
+    }
+}
+
+impl ParetoFigure {
+    fn legend(&self) -> Vec<Entry> {
+        let mut e = Vec::new();
+        let mut seen: Vec<String> = Vec::new();
+        for p in &self.panels {
+            for s in &p.series {
+                if !seen.contains(&s.label) {
+                    seen.push(s.label.clone());
+                    e.push(Entry::line(s.color, Dash::Solid, s.label.clone()));
+                }
+            }
+        }
+        if !self.lambdas.is_empty() {
+            e.push(Entry::heading("weight λ of the human cost"));
+            for (k, l) in self.lambdas.iter().enumerate() {
+                e.push(Entry::marker(k, BLACK, format!("λ = {}", fmt_num(*l))));
+            }
+        }
+        let has_levels = self.panels.iter().any(|p| !p.levels.is_empty());
+        let has_passive = self.panels.iter().any(|p| !p.passive.is_empty());
+        if has_levels || has_passive {
+            e.push(Entry::heading("references"));
+        }
+        if self.panels.len() == 1 {
+            for l in &self.panels[0].levels {
+                e.push(Entry::line(l.color, l.dash, l.label.clone()));
+            }
+        } else if has_levels {
+            e.push(Entry::line(GREEN, Dash::Solid, "non-amputee"));
+            e.push(Entry::line(GREEN, Dash::Dotted, "replacement strategy"));
+        }
+        if has_passive {
+            e.push(Entry::line_marker(
+                GREY,
+                Dash::Dashed,
+                8,
+                "passive prosthesis (stiffness K)",
+            ));
+        }
+        e
+    }
+
+    fn draw_panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let xs = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|q| q.1))
+            .chain(p.passive.iter().map(|q| q.1));
+        let ys = p
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|q| q.2))
+            .chain(p.passive.iter().map(|q| q.2))
+            .chain(p.levels.iter().map(|l| l.value));
+        let (x0, x1) = range(xs, 0.08, true);
+        let (y0, y1) = range(ys, 0.08, false);
+        let right = match (self.units, p.energy) {
+            (Some(u), true) => Some((u.power_w_per_kg(), "human cost rate (W/kg)".to_string())),
+            _ => None,
+        };
+        let mut c = chart(
+            area,
+            &Axes {
+                caption: p.caption.clone(),
+                x_desc: "prosthesis cost rate (non-dimensional)".into(),
+                y_desc: "human cost rate (non-dimensional)".into(),
+                x: (x0, x1),
+                y: (y0, y1),
+                right,
+            },
+        )?;
+        for l in &p.levels {
+            line(
+                &mut c,
+                vec![(x0, l.value), (x1, l.value)],
+                l.color,
+                2,
+                l.dash,
+            )?;
+        }
+        if !p.passive.is_empty() {
+            let pts: Vec<(f64, f64)> = p.passive.iter().map(|q| (q.1, q.2)).collect();
+            line(&mut c, pts.clone(), GREY, 2, Dash::Dashed)?;
+            markers(&mut c, &pts, 8, GREY)?;
+            for (label, x, y) in &p.passive {
+                text_at(
+                    &mut c,
+                    (*x, *y),
+                    &format!("  {label}"),
+                    GREY,
+                    Pos::new(HPos::Left, VPos::Center),
+                )?;
+            }
+        }
+        for s in &p.series {
+            let pts: Vec<(f64, f64)> = s.points.iter().map(|q| (q.1, q.2)).collect();
+            line(&mut c, pts, s.color, 2, Dash::Solid)?;
+            for q in &s.points {
+                markers(&mut c, &[(q.1, q.2)], self.marker_of(q.0), s.color)?;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,116 @@
+//! A plain-text report of a solution's derived numbers: costs in non-dimensional units and
+//! W/kg, muscle and ankle-muscle shares, prosthesis torque, power and work, and for a
+//! non-amputee gait the muscle-replacement cost.
+
+use crate::keys::{cost_model_label, human_cost_is_energy};
+use crate::solution::{fmt_num, Solution};
+use std::fmt::Write;
+
+/// The report of one solution.
+pub fn text(s: &Solution) -> String {
+    let u = s.units;
+    let wkg = u.power_w_per_kg();
+    let sm = &s.summary;
+    let mut o = String::new();
+    let _ = writeln!(o, "{}", s.path.display());
+    let _ = writeln!(
+        o,
+        "  {}; {} human cost; {}",
+        s.label(),
+        cost_model_label(&s.cost_model()),
+        if s.status.converged {
+            "converged".to_string()
+        } else {
+            format!("NOT converged ({})", s.status.solver_status)
+        }
+    );
+    let _ = writeln!(
+        o,
+        "  stride time {} ({:.3} s), stride length {} ({:.3} m), speed {} ({:.3} m/s)",
+        fmt_num(sm.stride_time),
+        sm.stride_time * u.time_s(),
+        fmt_num(sm.stride_length),
+        sm.stride_length * u.length_m,
+        fmt_num(sm.speed),
+        sm.speed * u.speed_m_s()
+    );
+    let _ = writeln!(o, "  {:<24}{:>12}{:>12}", "cost rate", "non-dim", "W/kg");
+    for (name, v) in [
+        ("human", sm.human_cost_rate),
+        ("prosthesis", sm.prosthesis_cost_rate),
+        ("total (weighted)", sm.total_cost_rate),
+    ] {
+        let _ = writeln!(o, "  {name:<24}{v:>12.5}{:>12.3}", v * wkg);
+    }
+    let energy = human_cost_is_energy(&s.cost_model());
+    let _ = writeln!(
+        o,
+        "  (W/kg = non-dim x g^1.5 l^0.5 = {wkg:.2}; {})",
+        if energy {
+            "the human cost is an energy rate, the prosthesis cost of this model is not unless it is work-based"
+        } else {
+            "this human cost is not an energy, so its W/kg is only a scaled number"
+        }
+    );
+    if !sm.duty_factor.is_empty() {
+        let d: Vec<String> = s
+            .legs
+            .iter()
+            .filter_map(|l| sm.duty_factor.get(l).map(|v| format!("{l} {v:.3}")))
+            .collect();
+        let _ = writeln!(o, "  duty factor: {}", d.join(", "));
+    }
+    if !sm.muscle_cost_share.is_empty() {
+        let mut shares: Vec<(&String, &f64)> = sm.muscle_cost_share.iter().collect();
+        shares.sort_by(|a, b| b.1.total_cmp(a.1));
+        let _ = writeln!(o, "  muscle cost shares:");
+        for (m, v) in shares {
+            let _ = writeln!(o, "    {m:<24}{:>7.1}%", 100.0 * v);
+        }
+    }
+    if !sm.ankle_muscle_cost_share.is_empty() {
+        let a: Vec<String> = s
+            .legs
+            .iter()
+            .filter_map(|l| {
+                sm.ankle_muscle_cost_share
+                    .get(l)
+                    .map(|v| format!("{l} {:.1}%", 100.0 * v))
+            })
+            .collect();
+        let _ = writeln!(
+            o,
+            "  share of muscles crossing each ankle: {}",
+            a.join(", ")
+        );
+    }
+    if s.is_amputee() {
+        let p = &sm.prosthesis;
+        let _ = writeln!(
+            o,
+            "  prosthesis: peak torque {} ({:.1} N m), peak power {} ({:.1} W), work +{} / -{} / net {} ({:.2} / {:.2} / {:.2} J per stride)",
+            fmt_num(p.peak_torque),
+            p.peak_torque * u.torque_nm(),
+            fmt_num(p.peak_power),
+            p.peak_power * u.power_w(),
+            fmt_num(p.positive_work),
+            fmt_num(p.negative_work),
+            fmt_num(p.net_work),
+            p.positive_work * u.energy_j(),
+            p.negative_work * u.energy_j(),
+            p.net_work * u.energy_j()
+        );
+    } else if let (Some(share), Some(c)) = (s.first_ankle_share(), s.replacement_cost()) {
+        let leg = s.legs.first().map(String::as_str).unwrap_or("first");
+        let _ = writeln!(
+            o,
+            "  muscle replacement (muscles crossing the {leg} ankle cost-free): {:.5} = {:.5} x (1 - {:.4}), {:.3} W/kg, a {:.1}% reduction",
+            c,
+            sm.human_cost_rate,
+            share,
+            c * wkg,
+            100.0 * share
+        );
+    }
+    o
+}
