@@ -240,6 +240,40 @@ fn resume_after_deleting_one_job_reruns_only_that_job() {
 }
 
 #[test]
+fn resume_reruns_a_job_whose_config_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let file = write_sweep(dir.path(), &format!("{TINY}[vary]\nlambda = [0.1, 0.5]\n"));
+    sweep(&file, &out, &[]);
+    let mtime = |job: &str| {
+        std::fs::metadata(out.join(job).join("solve.log"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let before = (mtime("lambda=0.1"), mtime("lambda=0.5"));
+    // the same jobs with one more iteration each: the old results are not theirs
+    let file = write_sweep(
+        dir.path(),
+        &format!(
+            "{}[vary]\nlambda = [0.1, 0.5]\n",
+            TINY.replace("max_iter = 3", "max_iter = 4")
+        ),
+    );
+    let (_, _, err) = run(gaitopt()
+        .arg("sweep")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .args(["--jobs", "2", "--resume"]));
+    assert!(err.contains("rerunning 2 jobs"), "{err}");
+    assert_ne!(before.0, mtime("lambda=0.1"));
+    assert_ne!(before.1, mtime("lambda=0.5"));
+    let (h, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(column(&h, &rows, "iterations"), ["4", "4"]);
+}
+
+#[test]
 fn shards_merged_equal_the_unsharded_rows() {
     let dir = tempfile::tempdir().unwrap();
     let file = write_sweep(dir.path(), &format!("{TINY}{GRID}"));

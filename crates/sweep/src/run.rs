@@ -81,6 +81,9 @@ pub struct Counts {
     pub failed: usize,
     /// Resumed from an earlier run.
     pub resumed: usize,
+    /// Found with a `solution.json` of a different config (the sweep or the base config
+    /// changed since): run again.
+    pub stale: usize,
 }
 
 /// Receives progress on the thread that called [`run`].
@@ -115,20 +118,30 @@ pub struct Plan {
     pub jobs: Vec<Job>,
     /// The chains of this shard (all chains without a shard): indices into `jobs`.
     pub chains: Vec<Vec<usize>>,
+    /// Each job's resolved config as `solution.json` records it (its `problem`).
+    pub problems: Vec<Value>,
 }
 
 /// Expands the sweep, loads every job's config as `gaitopt solve` would (so that bad
 /// input is reported before any work starts) and selects the shard's chains.
 pub fn plan(sweep: &Sweep, shard: Option<Shard>) -> Result<Plan, SpecError> {
     let jobs = expand(sweep)?;
-    sweep.check_jobs(&jobs)?;
+    let problems = sweep
+        .check_jobs(&jobs)?
+        .iter()
+        .map(|c| serde_json::to_value(c).unwrap_or(Value::Null))
+        .collect();
     let chains = chains(sweep, &jobs)
         .into_iter()
         .enumerate()
         .filter(|(c, _)| shard.is_none_or(|s| s.holds(*c)))
         .map(|(_, chain)| chain)
         .collect();
-    Ok(Plan { jobs, chains })
+    Ok(Plan {
+        jobs,
+        chains,
+        problems,
+    })
 }
 
 struct Task<'a> {
@@ -153,7 +166,11 @@ pub fn run(
     if opts.workers == 0 {
         return Err(RunError::NoWorkers);
     }
-    let Plan { jobs, chains } = plan(sweep, opts.shard)?;
+    let Plan {
+        jobs,
+        chains,
+        problems,
+    } = plan(sweep, opts.shard)?;
     std::fs::create_dir_all(&opts.out).map_err(|source| RunError::Io {
         path: opts.out.display().to_string(),
         source,
@@ -174,7 +191,14 @@ pub fn run(
             let job = &jobs[i];
             let dir = opts.out.join(&job.name);
             let resumed = if opts.resume {
-                resumed_row(job, &dir)
+                match resumed_row(job, &dir, &problems[i]) {
+                    Resumed::Row(row) => Some(row),
+                    Resumed::Stale => {
+                        counts.stale += 1;
+                        None
+                    }
+                    Resumed::Missing => None,
+                }
             } else {
                 None
             };
@@ -272,10 +296,45 @@ fn worker(
     }
 }
 
-/// The row of a job finished by an earlier run, if its `solution.json` is readable.
-fn resumed_row(job: &Job, dir: &Path) -> Option<Row> {
-    let text = std::fs::read_to_string(dir.join(SOLUTION_FILE)).ok()?;
-    let doc: Value = serde_json::from_str(&text).ok()?;
+/// What `--resume` finds in a job folder.
+enum Resumed {
+    /// No readable `solution.json`.
+    Missing,
+    /// A `solution.json` of another config.
+    Stale,
+    /// The row read back.
+    Row(Row),
+}
+
+/// Whether a solution's recorded `problem` is `expected`. The model is compared by file
+/// name, so that a result folder still resumes after the repository moved.
+fn same_problem(recorded: &Value, expected: &Value) -> bool {
+    let strip = |v: &Value| {
+        let mut v = v.clone();
+        if let Some(m) = v.get_mut("model") {
+            let name = m
+                .as_str()
+                .and_then(|s| Path::new(s).file_name())
+                .map(|n| n.to_string_lossy().into_owned());
+            *m = name.map(Value::String).unwrap_or(Value::Null);
+        }
+        v
+    };
+    strip(recorded) == strip(expected)
+}
+
+/// The row of a job finished by an earlier run, if its `solution.json` is readable and
+/// was made with the job's config (a file without `problem` is taken as it is).
+fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
+    let doc: Option<Value> = std::fs::read_to_string(dir.join(SOLUTION_FILE))
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    let Some(doc) = doc else {
+        return Resumed::Missing;
+    };
+    if doc.get("problem").is_some() && !same_problem(&doc["problem"], problem) {
+        return Resumed::Stale;
+    }
     let facts: Value = std::fs::read_to_string(dir.join(JOB_FILE))
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok())
@@ -291,7 +350,7 @@ fn resumed_row(job: &Job, dir: &Path) -> Option<Row> {
         }),
     };
     let init = facts["init"].as_str();
-    Some(row_from_solution(
+    Resumed::Row(row_from_solution(
         &JobFacts {
             job: &job.name,
             values: &job.values,

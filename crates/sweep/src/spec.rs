@@ -384,7 +384,8 @@ impl Sweep {
 
     /// Loads every job's config as `gaitopt solve` would (file, overrides, model,
     /// problem), so that bad input is reported before any work starts.
-    pub fn check_jobs(&self, jobs: &[crate::Job]) -> Result<(), SpecError> {
+    pub fn check_jobs(&self, jobs: &[crate::Job]) -> Result<Vec<gaitopt_solve::Config>, SpecError> {
+        let mut configs = Vec::with_capacity(jobs.len());
         for job in jobs {
             let job_error = |source| SpecError::Job {
                 job: job.name.clone(),
@@ -392,8 +393,9 @@ impl Sweep {
             };
             let config = gaitopt_solve::load(&self.base, &job.sets).map_err(job_error)?;
             config.problem().map_err(job_error)?;
+            configs.push(config);
         }
-        Ok(())
+        Ok(configs)
     }
 }
 

@@ -1,6 +1,7 @@
 //! `gaitopt merge DIR... --out DIR`: joins the summaries of sweep shards into one
 //! `summary.csv` and `summary.json`.
 
+use anyhow::Context;
 use clap::Args as ClapArgs;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,7 +19,8 @@ pub struct Args {
 
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
-    std::fs::create_dir_all(&args.out)?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let merged = gaitopt_sweep::merge(&args.inputs, &args.out)?;
     merged.write(&args.out)?;
     let failed = merged.failed();

@@ -79,9 +79,17 @@ impl Observer for Bar {
         self.bar.set_length(c.total as u64);
         self.bar.set_position(c.done as u64);
         self.bar.reset_eta();
+        self.bar
+            .enable_steady_tick(std::time::Duration::from_secs(1));
         self.message(c);
         if c.resumed > 0 {
             self.line(format!("resumed {} finished jobs", c.resumed));
+        }
+        if c.stale > 0 {
+            self.line(format!(
+                "rerunning {} jobs whose solution.json was made with a different config",
+                c.stale
+            ));
         }
     }
     fn started(&mut self, _job: &Job, _init: Option<&str>, c: &Counts) {
@@ -148,6 +156,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         for (job, status) in &failed {
             println!("  {job:<width$}  {status}");
         }
+    } else if outcome.counts.total == 0 {
+        println!("no jobs in this shard");
     } else if !args.quiet {
         println!("all {} jobs converged", outcome.counts.total);
     }
