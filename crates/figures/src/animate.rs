@@ -19,6 +19,8 @@ pub const STRIDES: usize = 2;
 const WIDTH: f64 = 960.0;
 const PAD: f64 = 30.0;
 const TOP: f64 = 60.0;
+/// Head radius (leg lengths).
+const HEAD_R: f64 = 0.055;
 
 /// One animated segment: colour, width, endpoint names.
 struct Segment {
@@ -77,6 +79,8 @@ pub fn animated_svg(s: &Solution, title: Option<&str>) -> String {
     let segs = segments(s);
     // positions[f][segment] = (a, b)
     let mut positions: Vec<Vec<([f64; 2], [f64; 2])>> = Vec::with_capacity(frames);
+    let has_head = s.samples.points.contains_key("hip") && s.samples.points.contains_key("head");
+    let mut heads: Vec<[f64; 2]> = Vec::new();
     for f in 0..frames {
         let tau = STRIDES as f64 * period * f as f64 / (frames - 1) as f64;
         let k = ((tau / period).floor() as usize).min(STRIDES - 1);
@@ -88,8 +92,22 @@ pub fn animated_svg(s: &Solution, title: Option<&str>) -> String {
                 .unwrap_or([0.0, 0.0])
         };
         positions.push(segs.iter().map(|g| (at(&g.a), at(&g.b))).collect());
+        if has_head {
+            let (h, d) = (at("hip"), at("head"));
+            let len = ((d[0] - h[0]).powi(2) + (d[1] - h[1]).powi(2))
+                .sqrt()
+                .max(1e-9);
+            heads.push([
+                d[0] + HEAD_R * (d[0] - h[0]) / len,
+                d[1] + HEAD_R * (d[1] - h[1]) / len,
+            ]);
+        }
     }
-    let all = positions.iter().flatten().flat_map(|(a, b)| [*a, *b]);
+    let all = positions
+        .iter()
+        .flatten()
+        .flat_map(|(a, b)| [*a, *b])
+        .chain(heads.iter().map(|c| [c[0], c[1] + HEAD_R]));
     let (mut x0, mut x1, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64);
     for p in all {
         x0 = x0.min(p[0]);
@@ -177,6 +195,27 @@ pub fn animated_svg(s: &Solution, title: Option<&str>) -> String {
             );
         }
         let _ = writeln!(o, "</line>");
+    }
+    if let Some(first) = heads.first() {
+        let _ = writeln!(
+            o,
+            r##"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="white" stroke="#111111" stroke-width="4">"##,
+            px(first[0]),
+            py(first[1]),
+            HEAD_R * scale
+        );
+        for (attr, k) in [("cx", 0usize), ("cy", 1)] {
+            let values: Vec<String> = heads
+                .iter()
+                .map(|c| format!("{:.1}", if k == 0 { px(c[0]) } else { py(c[1]) }))
+                .collect();
+            let _ = writeln!(
+                o,
+                r#"  <animate attributeName="{attr}" dur="{dur}" repeatCount="indefinite" values="{}"/>"#,
+                values.join(";")
+            );
+        }
+        let _ = writeln!(o, "</circle>");
     }
     let _ = writeln!(o, "</svg>");
     o

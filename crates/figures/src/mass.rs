@@ -50,7 +50,7 @@ pub struct MassFigure {
 
 const PANEL_W: u32 = 640;
 const PANEL_H: u32 = 560;
-const LEGEND_W: u32 = 380;
+const LEGEND_W: u32 = 400;
 const TITLE_H: u32 = 50;
 const NOTE_H: u32 = 80;
 
@@ -123,10 +123,16 @@ impl MassFigure {
     fn legend(&self) -> Vec<Entry> {
         let mut e = Vec::new();
         for (c, (_, panel, _)) in COSTS.iter().enumerate() {
-            e.push(Entry::heading(format!("{panel}: fit per λ")));
+            e.push(Entry::heading(format!("{panel}: fit a + b m per λ")));
             for (k, g) in self.groups.iter().enumerate() {
                 let fit = match g.data[c].1 {
-                    Some(f) => format!("slope {:.4}, R² = {:.3}", f.slope, f.r2),
+                    Some(f) => format!(
+                        "{:.4} {} {:.4} m, R² = {:.3}",
+                        f.intercept,
+                        if f.slope < 0.0 { "−" } else { "+" },
+                        f.slope.abs(),
+                        f.r2
+                    ),
                     None => "too few masses to fit".into(),
                 };
                 e.push(Entry::line_marker(

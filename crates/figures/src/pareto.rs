@@ -74,7 +74,7 @@ pub struct ParetoFigure {
 
 const PANEL_W: u32 = 680;
 const PANEL_H: u32 = 600;
-const LEGEND_W: u32 = 290;
+const LEGEND_W: u32 = 350;
 const TITLE_H: u32 = 50;
 const NOTE_H: u32 = 80;
 
@@ -443,9 +443,9 @@ impl ParetoFigure {
                 text_at(
                     &mut c,
                     (*x, *y),
-                    &format!("  {label}"),
+                    &format!("{label}    "),
                     GREY,
-                    Pos::new(HPos::Left, VPos::Center),
+                    Pos::new(HPos::Right, VPos::Center),
                 )?;
             }
         }

@@ -6,6 +6,16 @@ use crate::keys::{cost_model_label, human_cost_is_energy};
 use crate::solution::{fmt_num, Solution};
 use std::fmt::Write;
 
+/// A share as a percentage with one decimal, without a negative zero.
+fn pct(share: f64) -> String {
+    let s = format!("{:.1}", 100.0 * share);
+    if s == "-0.0" {
+        "0.0".into()
+    } else {
+        s
+    }
+}
+
 /// The report of one solution.
 pub fn text(s: &Solution) -> String {
     let u = s.units;
@@ -42,14 +52,15 @@ pub fn text(s: &Solution) -> String {
     ] {
         let _ = writeln!(o, "  {name:<24}{v:>12.5}{:>12.3}", v * wkg);
     }
-    let energy = human_cost_is_energy(&s.cost_model());
+    let model = s.cost_model();
     let _ = writeln!(
         o,
         "  (W/kg = non-dim x g^1.5 l^0.5 = {wkg:.2}; {})",
-        if energy {
-            "the human cost is an energy rate, the prosthesis cost of this model is not unless it is work-based"
-        } else {
-            "this human cost is not an energy, so its W/kg is only a scaled number"
+        match (human_cost_is_energy(&model), model == "work") {
+            (true, true) => "both costs are energy rates",
+            (true, false) =>
+                "the human cost is an energy rate; the prosthesis cost (torque squared) is not, its W/kg only scales it",
+            _ => "neither cost is an energy rate; W/kg only scales them",
         }
     );
     if !sm.duty_factor.is_empty() {
@@ -65,7 +76,7 @@ pub fn text(s: &Solution) -> String {
         shares.sort_by(|a, b| b.1.total_cmp(a.1));
         let _ = writeln!(o, "  muscle cost shares:");
         for (m, v) in shares {
-            let _ = writeln!(o, "    {m:<24}{:>7.1}%", 100.0 * v);
+            let _ = writeln!(o, "    {m:<24}{:>7}%", pct(*v));
         }
     }
     if !sm.ankle_muscle_cost_share.is_empty() {
@@ -75,7 +86,7 @@ pub fn text(s: &Solution) -> String {
             .filter_map(|l| {
                 sm.ankle_muscle_cost_share
                     .get(l)
-                    .map(|v| format!("{l} {:.1}%", 100.0 * v))
+                    .map(|v| format!("{l} {}%", pct(*v)))
             })
             .collect();
         let _ = writeln!(

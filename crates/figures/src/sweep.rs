@@ -5,6 +5,11 @@
 //! each job's `solution.json`: first in `problem` by dotted key (`prosthesis.kind`), then
 //! in `summary` flattened with `_` (`duty_factor_bio`) or `.`. Only when neither gives a
 //! value for a converged row is it an error, naming the column and the file.
+//!
+//! When `gaitopt sweep` has written `summary.json` beside the CSV, its `dirs` (job name to
+//! solution folder) locate the solutions, and its `varied` list tells whether a `speed`
+//! column is the swept speed (m/s) or the solution's summary speed (then read as
+//! `summary_speed`).
 
 use crate::solution::{Solution, SolutionError};
 use crate::units::Units;
@@ -47,7 +52,7 @@ pub enum SweepError {
         hint: String,
     },
     /// A value that should be a number is not.
-    #[error("{path}: job `{job}`: column `{column}` = `{value}` is not a number")]
+    #[error("{path}: job `{job}`: column `{column}` = `{value}` is not {expected}")]
     BadValue {
         /// The summary.csv.
         path: PathBuf,
@@ -57,6 +62,8 @@ pub enum SweepError {
         column: String,
         /// Text found.
         value: String,
+        /// What was expected (`a number`, `true or false`).
+        expected: &'static str,
     },
     /// No converged row to draw.
     #[error("no converged job in {} to draw for {purpose}", paths(sources))]
@@ -189,13 +196,15 @@ impl Sweeps {
             });
         }
         let meta = read_meta(&path);
-        // `speed` is the swept key (m/s) only when the sweep varies it; otherwise the
-        // column is the solution's non-dimensional summary speed
+        // in a summary written by `gaitopt sweep` (with summary.json), `speed` is the
+        // swept key (m/s) only when the sweep varies it; otherwise the column is the
+        // solution's non-dimensional summary speed. Without summary.json, a `speed`
+        // column is taken as the key.
         let speed_is_summary = header.iter().any(|h| h == "speed")
-            && match &meta.varied {
-                Some(v) => !v.iter().any(|k| k == "speed"),
-                None => !header.iter().any(|h| h == "summary_speed"),
-            };
+            && meta
+                .varied
+                .as_ref()
+                .is_some_and(|v| !v.iter().any(|k| k == "speed"));
         let source = self.sources.len();
         for record in reader.records() {
             let record = record.map_err(csv_err)?;
@@ -216,6 +225,7 @@ impl Sweeps {
                 job: job.clone(),
                 column: "converged".into(),
                 value: text.clone(),
+                expected: "true or false",
             })?;
             self.rows.push(Row {
                 source,
@@ -379,6 +389,7 @@ impl Sweeps {
             job: row.job.clone(),
             column: key.into(),
             value: text.into(),
+            expected: "a number",
         })
     }
 }
