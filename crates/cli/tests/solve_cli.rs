@@ -135,12 +135,14 @@ fn iteration_limit_exits_non_zero_and_keeps_its_point() {
     assert_ne!(vcode, 0, "{vout}");
 }
 
+/// 3 segments per phase and 2 RK4 steps each (776 unknowns), solved cold from the guess.
 #[test]
-#[ignore = "does not converge yet: with limited-memory BFGS the reduced problem stalls near \
-            the acceptable level or fails in restoration (issue 5 notes); run with --ignored"]
 fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 2\nsubsteps = 1\n");
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 3\nsubsteps = 2\n[strategy]\ncontinuation = false\n",
+    );
     let (code, out, err) = run(gaitopt()
         .args(["solve", "-q"])
         .arg(&cfg)
@@ -156,18 +158,13 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let human = doc["summary"]["human_cost_rate"].as_f64().unwrap();
     assert!(human > 0.0 && human.is_finite());
     assert_eq!(doc["phases"].as_array().unwrap().len(), 8);
-    // the coarse integrator of this reduced case drifts more than the default; verify with
-    // tolerances that still catch a wrong dynamics or a broken file
+    // 2 RK4 steps per segment are a coarse integrator: against the 16x finer one the end
+    // states differ by about 2.5e-2 here (the default problem's 4 steps: about 1e-3), so the
+    // state-drift tolerance is set for this discretisation; contact drift, constraints and
+    // costs keep their defaults
     let (vcode, vout, _) = run(gaitopt()
         .arg("verify")
         .arg(dir.path().join("solution.json"))
-        .args([
-            "--state-tol",
-            "5e-2",
-            "--contact-tol",
-            "5e-2",
-            "--cost-tol",
-            "5e-2",
-        ]));
+        .args(["--state-tol", "5e-2"]));
     assert_eq!(vcode, 0, "{vout}");
 }

@@ -183,7 +183,7 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Self {
         let solver = gaitopt_ipopt::Options {
-            tol: 1e-6,
+            tol: 1e-5,
             constr_viol_tol: 1e-7,
             acceptable_tol: 1e-4,
             acceptable_iter: 10,

@@ -193,6 +193,18 @@ pub fn solve(
     init: Option<Vec<f64>>,
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
+    let all: Vec<u32> = (0..config.seeds).collect();
+    solve_seeds(config, init, &all, progress)
+}
+
+/// Solves `config` from the listed seeds only (a worker process of a parallel solve runs
+/// one seed; the parent combines the results with [`summarize`]).
+pub fn solve_seeds(
+    config: &Config,
+    init: Option<Vec<f64>>,
+    seed_list: &[u32],
+    progress: &mut dyn Progress,
+) -> Result<RunOutcome, RunError> {
     let t0 = Instant::now();
     let problem = config.problem()?;
     let layout = Layout {
@@ -213,87 +225,111 @@ pub fn solve(
     let warm_started = init.is_some();
     let base = init.unwrap_or_else(|| initial_guess(&problem, &layout));
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
-    let nm = problem.model.muscles().len();
-    let coarse_stage = config.strategy.continuation && problem.substeps > 1 && !warm_started;
+    // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
+    // passive prosthesis's stiff foot needs short steps)
+    let coarse_problem = with_substeps(&problem, 1);
+    let coarse_stage = config.strategy.continuation
+        && problem.substeps > 1
+        && !warm_started
+        && coarse_problem.validate().is_ok();
     let mut coarse = if coarse_stage {
-        Some(GaitNlp::new(with_substeps(&problem, 1), base.clone())?)
+        Some(GaitNlp::new(coarse_problem, base.clone())?)
     } else {
         None
     };
+    let seeds = seed_list
+        .iter()
+        .map(|&seed| solve_seed(config, seed, &base, &mut full, coarse.as_mut(), progress))
+        .collect();
+    Ok(summarize(config, seeds, t0.elapsed()))
+}
+
+/// One seed: optional one-sub-step stage, the full problem, and a polish stage after an
+/// acceptable-level stop.
+fn solve_seed(
+    config: &Config,
+    seed: u32,
+    base: &[f64],
+    full: &mut GaitNlp,
+    coarse: Option<&mut GaitNlp>,
+    progress: &mut dyn Progress,
+) -> SeedResult {
+    let layout = full.layout;
+    let nm = full.problem.model.muscles().len();
     let tol = config.solver.constr_viol_tol;
-    let mut seeds = Vec::new();
-    for seed in 0..config.seeds {
-        let start = {
-            let (lo, hi) = full.variable_bounds();
-            perturb(&base, &layout, (lo, hi), u64::from(seed), nm)
+    let start = {
+        let (lo, hi) = full.variable_bounds();
+        perturb(base, &layout, (lo, hi), u64::from(seed), nm)
+    };
+    let (mut iterations, mut wall) = (0, Duration::ZERO);
+    let mut from = start;
+    let mut warm: Option<Multipliers> = None;
+    if let Some(c) = coarse {
+        c.set_start(from.clone());
+        let opts = gaitopt_ipopt::Options {
+            max_iter: config.strategy.coarse_max_iter,
+            ..config.solver.clone()
         };
-        let (mut iterations, mut wall) = (0, Duration::ZERO);
-        let mut from = start;
-        let mut warm: Option<Multipliers> = None;
-        if let Some(c) = coarse.as_mut() {
-            c.set_start(from.clone());
-            let opts = gaitopt_ipopt::Options {
-                max_iter: config.strategy.coarse_max_iter,
-                ..config.solver.clone()
-            };
-            let r = run_stage(c, &opts, None, progress, seed, "coarse");
-            iterations += r.iterations;
-            wall += r.wall;
-            if !r.x.is_empty() && r.violation.is_finite() {
-                from = r.x.clone();
-                warm = r.multipliers.clone();
-            }
-        }
-        full.set_start(from);
-        let opts = if warm.is_some() {
-            gaitopt_ipopt::Options {
-                warm_start: true,
-                ..config.solver.clone()
-            }
-        } else {
-            config.solver.clone()
-        };
-        let mut r = run_stage(&mut full, &opts, warm.as_ref(), progress, seed, "full");
+        let r = run_stage(c, &opts, None, progress, seed, "coarse");
         iterations += r.iterations;
         wall += r.wall;
-        // Polish: a point that stopped at Ipopt's acceptable level (or that drifted from
-        // the values Ipopt last saw) is re-solved warm, to a full Solve_Succeeded when it can.
-        let polish = config.strategy.polish_max_iter > 0
-            && !r.x.is_empty()
-            && r.violation.is_finite()
-            && (r.status != "Solve_Succeeded" || r.violation > tol);
-        if polish {
-            full.set_start(r.x.clone());
-            let opts = gaitopt_ipopt::Options {
-                warm_start: true,
-                max_iter: config.strategy.polish_max_iter,
-                ..config.solver.clone()
-            };
-            let p = run_stage(
-                &mut full,
-                &opts,
-                r.multipliers.as_ref(),
-                progress,
-                seed,
-                "polish",
-            );
-            iterations += p.iterations;
-            wall += p.wall;
-            let p_ok = p.solver_success && p.violation <= tol;
-            let r_ok = r.solver_success && r.violation <= tol;
-            if p_ok || (!r_ok && p.violation < r.violation) {
-                r = p;
-            }
+        if !r.x.is_empty() && r.violation.is_finite() {
+            from = r.x.clone();
+            warm = r.multipliers.clone();
         }
-        let converged = r.solver_success && r.violation <= tol;
-        seeds.push(SeedResult {
-            seed,
-            result: r,
-            converged,
-            iterations,
-            wall,
-        });
     }
+    full.set_start(from);
+    let opts = gaitopt_ipopt::Options {
+        warm_start: warm.is_some(),
+        ..config.solver.clone()
+    };
+    let mut r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
+    iterations += r.iterations;
+    wall += r.wall;
+    // Polish: a point that stopped at Ipopt's acceptable level (or that drifted from the
+    // values Ipopt last saw) is re-solved warm, to a full Solve_Succeeded when it can.
+    let stopped_early = r.status == "Solved_To_Acceptable_Level"
+        || (r.status == "Solve_Succeeded" && r.violation > tol);
+    let polish = config.strategy.polish_max_iter > 0
+        && !r.x.is_empty()
+        && r.violation.is_finite()
+        && stopped_early;
+    if polish {
+        full.set_start(r.x.clone());
+        let opts = gaitopt_ipopt::Options {
+            warm_start: true,
+            max_iter: config.strategy.polish_max_iter,
+            ..config.solver.clone()
+        };
+        let p = run_stage(
+            full,
+            &opts,
+            r.multipliers.as_ref(),
+            progress,
+            seed,
+            "polish",
+        );
+        iterations += p.iterations;
+        wall += p.wall;
+        let p_ok = p.solver_success && p.violation <= tol;
+        let r_ok = r.solver_success && r.violation <= tol;
+        if p_ok || (!r_ok && p.violation < r.violation) {
+            r = p;
+        }
+    }
+    let converged = r.solver_success && r.violation <= tol;
+    SeedResult {
+        seed,
+        result: r,
+        converged,
+        iterations,
+        wall,
+    }
+}
+
+/// Combines seed results: the best converged seed and how many reach it.
+pub fn summarize(config: &Config, seeds: Vec<SeedResult>, wall: Duration) -> RunOutcome {
+    assert!(!seeds.is_empty(), "at least one seed");
     let best = pick_best(&seeds);
     let best_obj = seeds[best].result.objective;
     let reach = config.strategy.reach_tolerance;
@@ -305,12 +341,12 @@ pub fn solve(
     } else {
         0
     };
-    Ok(RunOutcome {
+    RunOutcome {
         seeds,
         best,
         seeds_reaching_best,
-        wall: t0.elapsed(),
-    })
+        wall,
+    }
 }
 
 /// Best converged seed by objective, else the one with the smallest violation.

@@ -400,3 +400,39 @@ pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
 pub fn muscle_params(problem: &GaitProblem) -> Vec<MuscleParams> {
     stage_cost::muscle_params(problem)
 }
+
+/// Reads the result of a one-seed worker's solution file back as a seed result.
+pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let v: Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    let x = read_decision_vector(path)?;
+    let s = &v["status"]["seeds"][0];
+    let num = |key: &str| s[key].as_f64().unwrap_or(f64::INFINITY);
+    let status = s["status"].as_str().unwrap_or("unknown").to_string();
+    let wall = std::time::Duration::from_secs_f64(s["wall_seconds"].as_f64().unwrap_or(0.0));
+    let iterations = s["iterations"].as_u64().unwrap_or(0) as usize;
+    let result = crate::run::StageResult {
+        solver_success: matches!(
+            status.as_str(),
+            "Solve_Succeeded" | "Solved_To_Acceptable_Level"
+        ),
+        status,
+        objective: num("objective"),
+        violation: num("constraint_violation"),
+        solver_violation: num("constraint_violation"),
+        iterations,
+        wall,
+        eval: std::time::Duration::ZERO,
+        x,
+        multipliers: None,
+    };
+    Ok(crate::run::SeedResult {
+        seed,
+        converged: s["converged"].as_bool().unwrap_or(false),
+        result,
+        iterations,
+        wall,
+    })
+}

@@ -730,9 +730,12 @@ fn variable_bounds(p: &GaitProblem, l: &Layout) -> (Vec<f64>, Vec<f64>) {
         hi[xs + 1] = hi[xs + 1].min(1.5);
         lo[xs + 2] = lo[xs + 2].max(-1.0);
         hi[xs + 2] = hi[xs + 2].min(1.0);
+        // generalised velocities: 20 units is 61 m/s or 64 rad/s, far above walking (and
+        // never active at a walking optimum), but it keeps trial points away from states
+        // the explicit integrator cannot follow
         for j in nq..2 * nq {
-            lo[xs + j] = -50.0;
-            hi[xs + j] = 50.0;
+            lo[xs + j] = -20.0;
+            hi[xs + j] = 20.0;
         }
         let cs = l.controls(node).start;
         for i in 0..l.nu {

@@ -25,6 +25,13 @@ pub struct Args {
     /// No progress output.
     #[arg(short, long)]
     pub quiet: bool,
+    /// Worker processes for the seeds (Ipopt's MUMPS is not thread-safe, so parallel
+    /// seeds run as separate processes). Each writes DIR/seeds/seed-K/.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Run only this seed (used by the worker processes of `--jobs`).
+    #[arg(long, hide = true)]
+    pub only_seed: Option<u32>,
 }
 
 /// Prints seed, stage, iteration, objective and infeasibilities.
@@ -90,7 +97,16 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let mut quiet = gaitopt_solve::Quiet;
     let mut term = Terminal { every: 25 };
     let progress: &mut dyn Progress = if args.quiet { &mut quiet } else { &mut term };
-    let outcome = gaitopt_solve::solve(&config, init.clone(), progress)?;
+    let outcome = if let Some(k) = args.only_seed {
+        if k >= config.seeds {
+            anyhow::bail!("--only-seed {k}: the config has seeds 0..{}", config.seeds);
+        }
+        gaitopt_solve::run::solve_seeds(&config, init.clone(), &[k], progress)?
+    } else if args.jobs > 1 && config.seeds > 1 {
+        parallel_seeds(&args, &config)?
+    } else {
+        gaitopt_solve::solve(&config, init.clone(), progress)?
+    };
     let best = outcome.best();
     let z = if best.result.x.is_empty() {
         init.unwrap_or_else(|| {
@@ -116,6 +132,82 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(2)
     })
+}
+
+/// Runs every seed in its own worker process (`--only-seed K`), at most `--jobs` at a
+/// time, and combines their results.
+fn parallel_seeds(
+    args: &Args,
+    config: &gaitopt_solve::Config,
+) -> anyhow::Result<gaitopt_solve::RunOutcome> {
+    use std::process::{Command, Stdio};
+    let t0 = std::time::Instant::now();
+    let exe = std::env::current_exe().context("locating the gaitopt executable")?;
+    let mut pending: Vec<u32> = (0..config.seeds).rev().collect();
+    let mut running: Vec<(u32, std::process::Child)> = Vec::new();
+    let mut results = Vec::new();
+    while !pending.is_empty() || !running.is_empty() {
+        while running.len() < args.jobs {
+            let Some(k) = pending.pop() else { break };
+            let dir = args.out.join("seeds").join(format!("seed-{k}"));
+            std::fs::create_dir_all(&dir)?;
+            let log = std::fs::File::create(dir.join("solve.log"))?;
+            let mut cmd = Command::new(&exe);
+            cmd.arg("solve")
+                .arg(&args.config)
+                .arg("--out")
+                .arg(&dir)
+                .arg("-q");
+            cmd.arg("--only-seed").arg(k.to_string());
+            for set in &args.sets {
+                cmd.arg("--set").arg(set);
+            }
+            if let Some(init) = &args.init {
+                cmd.arg("--init").arg(init);
+            }
+            cmd.stdout(Stdio::from(log.try_clone()?))
+                .stderr(Stdio::from(log));
+            running.push((k, cmd.spawn().context("starting a seed worker")?));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let mut i = 0;
+        while i < running.len() {
+            if let Some(status) = running[i].1.try_wait()? {
+                let (k, _) = running.swap_remove(i);
+                let dir = args.out.join("seeds").join(format!("seed-{k}"));
+                let seed = gaitopt_solve::solution::read_seed_result(&dir.join("solution.json"), k);
+                match seed {
+                    Ok(s) => {
+                        if !args.quiet {
+                            eprintln!(
+                                "seed {k} done: {} after {} iterations, objective {:.6}, violation {:.2e}, {:.1} s",
+                                s.result.status,
+                                s.iterations,
+                                s.result.objective,
+                                s.result.violation,
+                                s.wall.as_secs_f64()
+                            );
+                        }
+                        results.push(s);
+                    }
+                    Err(e) => eprintln!(
+                        "seed {k} failed ({status}): {e}; see {}",
+                        dir.join("solve.log").display()
+                    ),
+                }
+            } else {
+                i += 1;
+            }
+        }
+    }
+    if results.is_empty() {
+        anyhow::bail!(
+            "no seed produced a solution; see {}",
+            args.out.join("seeds").display()
+        );
+    }
+    results.sort_by_key(|s| s.seed);
+    Ok(gaitopt_solve::run::summarize(config, results, t0.elapsed()))
 }
 
 fn print_summary(doc: &serde_json::Value, problem: &gaitopt_transcription::GaitProblem) {
