@@ -120,7 +120,7 @@ pub enum MakeError {
     )]
     UnknownFigure(String),
     /// The figure needs solution files and none was given.
-    #[error("{0} needs one or more solution.json files")]
+    #[error("{0} needs one or more solution.json files (or choose a sweep figure: --figure NAME --sweep DIR)")]
     NeedsSolutions(&'static str),
     /// The figure needs a sweep and none was given.
     #[error("{0} needs a sweep folder (--sweep DIR)")]

@@ -40,7 +40,7 @@ pub enum SweepError {
         source: csv::Error,
     },
     /// Required columns are missing (and, where that is tried, no job's solution gives them).
-    #[error("{path} has no column {} (needed for {purpose}){hint}", list(columns))]
+    #[error("{path} has no {} (needed for {purpose}){hint}", list(columns))]
     MissingColumns {
         /// The summary.csv.
         path: PathBuf,
@@ -79,11 +79,16 @@ pub enum SweepError {
 }
 
 fn list(columns: &[String]) -> String {
-    columns
+    let names = columns
         .iter()
         .map(|c| format!("`{c}`"))
         .collect::<Vec<_>>()
-        .join(", ")
+        .join(", ");
+    if columns.len() == 1 {
+        format!("column {names}")
+    } else {
+        format!("columns {names}")
+    }
 }
 
 fn paths(p: &[PathBuf]) -> String {
@@ -369,7 +374,7 @@ impl Sweeps {
                 path: self.sources[source].clone(),
                 columns,
                 purpose: purpose.into(),
-                hint: ", and the jobs' solution.json files do not give it either".into(),
+                hint: ", nor do the jobs' solution.json files give a value".into(),
             });
         }
         if self.converged().next().is_none() {
