@@ -22,7 +22,7 @@ pub enum DrawError {
         message: String,
     },
     /// The output could not be written.
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Io {
         /// Path.
         path: PathBuf,

@@ -138,7 +138,7 @@ pub enum MakeError {
     #[error(transparent)]
     Draw(#[from] DrawError),
     /// A table file could not be written.
-    #[error("writing {path}: {source}")]
+    #[error("writing {path}")]
     Io {
         /// Path.
         path: PathBuf,

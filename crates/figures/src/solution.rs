@@ -15,7 +15,7 @@ pub const TIME_EPS: f64 = 1e-9;
 #[derive(Debug, Error)]
 pub enum SolutionError {
     /// The file could not be read.
-    #[error("cannot read solution {path}: {source}")]
+    #[error("cannot read solution {path}")]
     Io {
         /// Path.
         path: PathBuf,
@@ -24,7 +24,7 @@ pub enum SolutionError {
         source: std::io::Error,
     },
     /// Not JSON, or a required field is missing or has the wrong type.
-    #[error("{path} is not a valid solution file: {source}")]
+    #[error("{path} is not a valid solution file")]
     Parse {
         /// Path.
         path: PathBuf,
@@ -162,8 +162,15 @@ pub struct Solution {
 }
 
 impl Solution {
-    /// Reads and checks a solution file.
+    /// Reads and checks a solution file (or the `solution.json` in a folder, such as the
+    /// output folder of `gaitopt solve` or a sweep job's folder).
     pub fn load(path: &Path) -> Result<Self, SolutionError> {
+        let inner = path.join("solution.json");
+        let path = if path.is_dir() && inner.is_file() {
+            inner.as_path()
+        } else {
+            path
+        };
         let text = std::fs::read_to_string(path).map_err(|source| SolutionError::Io {
             path: path.to_path_buf(),
             source,

@@ -31,7 +31,7 @@ pub enum SweepError {
         path: PathBuf,
     },
     /// The CSV could not be read or parsed.
-    #[error("reading {path}: {source}")]
+    #[error("reading {path}")]
     Csv {
         /// Path.
         path: PathBuf,
@@ -491,6 +491,39 @@ mod tests {
         assert_eq!(lookup(&doc, "duty_factor_bio").as_deref(), Some("0.61"));
         assert_eq!(lookup(&doc, "stride_time").as_deref(), Some("2.9"));
         assert_eq!(lookup(&doc, "speed"), None);
+    }
+
+    /// A sweep written by `gaitopt sweep`: summary.json names the job folders and the
+    /// varied keys; an unvaried `speed` column is the summary's non-dimensional speed.
+    #[test]
+    fn summary_json_gives_job_folders_and_the_meaning_of_speed() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("summary.csv"),
+            "job,status,converged,lambda,speed,human_cost_rate\na,ok,true,0.5,0.425,0.1\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.path().join("summary.json"),
+            r#"{"varied": ["lambda"], "dirs": {"a": "elsewhere/a"}}"#,
+        )
+        .unwrap();
+        let s = Sweeps::load(&[dir.path().to_path_buf()]).unwrap();
+        let row = &s.rows[0];
+        assert_eq!(row.get("speed"), None);
+        assert_eq!(row.num("summary_speed"), Some(0.425));
+        assert_eq!(
+            s.solution_path(row),
+            dir.path().join("elsewhere/a/solution.json")
+        );
+        // without summary.json the column is the swept key and jobs are in <dir>/<job>
+        std::fs::remove_file(dir.path().join("summary.json")).unwrap();
+        let s = Sweeps::load(&[dir.path().to_path_buf()]).unwrap();
+        assert_eq!(s.rows[0].num("speed"), Some(0.425));
+        assert_eq!(
+            s.solution_path(&s.rows[0]),
+            dir.path().join("a/solution.json")
+        );
     }
 
     #[test]

@@ -10,7 +10,7 @@ use std::process::ExitCode;
 /// Arguments of `gaitopt animate`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// A solution.json written by `gaitopt solve`.
+    /// A solution.json written by `gaitopt solve` (or a folder holding one).
     pub solution: PathBuf,
     /// Output file (default: `walk.svg` beside the solution).
     #[arg(long, value_name = "FILE.svg")]

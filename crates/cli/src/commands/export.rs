@@ -15,7 +15,7 @@ use std::process::ExitCode;
 /// Arguments of `gaitopt export`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// A solution.json written by `gaitopt solve`.
+    /// A solution.json written by `gaitopt solve` (or a folder holding one).
     pub solution: PathBuf,
     /// `sto`: OpenSim Storage (header, `endheader`, tab-separated, angles in degrees);
     /// `csv`: the same columns comma-separated with one header line.

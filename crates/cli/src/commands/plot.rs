@@ -28,7 +28,7 @@ use std::process::ExitCode;
 /// Only converged jobs are drawn; the others are listed in a note under the figure.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// Solution files (solution.json) for the gait figure: one gives gait.svg/.png
+    /// Solution files (solution.json, or folders holding one) for the gait figure: one gives gait.svg/.png
     /// (stick figures and joint angles), several give fig2.svg/.png with one row each.
     pub solutions: Vec<PathBuf>,
     /// The paper figure to draw; without it, solution files give the gait figure.

@@ -11,7 +11,7 @@ use std::process::ExitCode;
 /// Arguments of `gaitopt report`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// Solution files written by `gaitopt solve` or `gaitopt sweep`.
+    /// Solution files written by `gaitopt solve` or `gaitopt sweep` (or folders holding one).
     #[arg(required = true)]
     pub solutions: Vec<PathBuf>,
 }
