@@ -18,7 +18,7 @@ pub const STRIDES: usize = 2;
 
 const WIDTH: f64 = 960.0;
 const PAD: f64 = 30.0;
-const TOP: f64 = 60.0;
+const TOP: f64 = 80.0;
 /// Head radius (leg lengths).
 const HEAD_R: f64 = 0.055;
 
@@ -136,11 +136,15 @@ pub fn animated_svg(s: &Solution, title: Option<&str>) -> String {
     );
     let _ = writeln!(
         o,
-        r##"<text x="{PAD}" y="48" fill="#555">{STRIDES} strides, real time: stride period {} ({:.3} s), speed {:.2} m/s; loops every {:.3} s. Blue: prosthetic leg; grey: biological.</text>"##,
+        r##"<text x="{PAD}" y="48" fill="#555">{STRIDES} strides in real time: stride period {} ({:.3} s), speed {:.2} m/s, looping every {:.3} s</text>"##,
         fmt_num(period),
         period * s.units.time_s(),
         s.summary.speed * s.units.speed_m_s(),
         real
+    );
+    let _ = writeln!(
+        o,
+        r##"<text x="{PAD}" y="68" fill="#555">blue: prosthetic leg; grey: biological legs; black: trunk and head</text>"##
     );
     // ground with ticks every 0.5 m
     let _ = writeln!(

@@ -47,6 +47,8 @@ struct Series {
 #[derive(Clone, Debug)]
 struct Level {
     label: String,
+    /// Text on the line, e.g. `non-amputee 0.1054`.
+    short: String,
     value: f64,
     dash: Dash,
     color: RGBColor,
@@ -230,6 +232,7 @@ impl ParetoFigure {
                     String::new()
                 };
                 levels.push(Level {
+                    short: format!("non-amputee {}", fmt_num(s.summary.human_cost_rate)),
                     label: format!("non-amputee{tag}: {}", fmt_num(s.summary.human_cost_rate)),
                     value: s.summary.human_cost_rate,
                     dash: Dash::Solid,
@@ -237,6 +240,7 @@ impl ParetoFigure {
                 });
                 if let Some(c) = s.replacement_cost() {
                     levels.push(Level {
+                        short: format!("replacement {}", fmt_num(c)),
                         label: format!(
                             "replacement strategy{tag}: {} (−{:.0}%)",
                             fmt_num(c),
@@ -433,6 +437,13 @@ impl ParetoFigure {
                 l.color,
                 2,
                 l.dash,
+            )?;
+            text_at(
+                &mut c,
+                (x1, l.value),
+                &format!("{} ", l.short),
+                l.color,
+                Pos::new(HPos::Right, VPos::Bottom),
             )?;
         }
         if !p.passive.is_empty() {
