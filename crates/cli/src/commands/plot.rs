@@ -7,26 +7,11 @@ use gaitopt_figures::{FigureKind, Format, Inputs};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Arguments of `gaitopt plot`.
-///
-/// One command per paper figure (sweep folders as written by `gaitopt sweep` with the
-/// files in `configs/sweeps/`):
-///
-/// ```text
-/// gaitopt plot RUN/solution.json                        # gait.svg, gait.png
-/// gaitopt plot ASYM.json SYM.json NONAMP.json --figure fig2 --label asymmetric --label symmetric --label non-amputee
-/// gaitopt plot --figure fig3a --sweep out/fig3a --passive out/fig3a-passive --non-amputee out/fig3a-non-amputee
-/// gaitopt plot --figure fig3b --sweep out/fig3a
-/// gaitopt plot --figure fig4a --sweep out/fig4a
-/// gaitopt plot --figure fig4b --sweep out/fig4b
-/// gaitopt plot --figure s3 --sweep out/figS3 --non-amputee out/figS3-non-amputee
-/// gaitopt plot --figure s4 --sweep out/fig4a
-/// gaitopt plot --figure s5 --sweep out/fig3a
-/// gaitopt plot --figure table-s5 --sweep out/figS3 --non-amputee out/figS3-non-amputee
-/// ```
-///
-/// Only converged jobs are drawn; the others are listed in a note under the figure.
+/// Arguments of `gaitopt plot`: solution files give the gait figure (Fig. 2 style);
+/// `--figure NAME --sweep DIR` gives a paper figure from sweeps. `--help` prints one
+/// command per figure ([`EXAMPLES`]).
 #[derive(Debug, ClapArgs)]
+#[command(after_help = EXAMPLES)]
 pub struct Args {
     /// Solution files (solution.json, or folders holding one) for the gait figure: one gives gait.svg/.png
     /// (stick figures and joint angles), several give fig2.svg/.png with one row each.
@@ -68,6 +53,20 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
+
+/// One command per paper figure, printed after `--help`.
+const EXAMPLES: &str = "One command per paper figure (sweep folders from `gaitopt sweep configs/sweeps/<name>.toml`):
+  gaitopt plot results/amputee/solution.json                       gait.svg, gait.png
+  gaitopt plot results/fig3a/lambda=0.95_symmetry=false results/fig3a/lambda=0.95_symmetry=true results/fig3a-non-amputee/base --out results/figures
+  gaitopt plot --figure fig3a --sweep results/fig3a --passive results/fig3a-passive --non-amputee results/fig3a-non-amputee
+  gaitopt plot --figure fig3b --sweep results/fig3a
+  gaitopt plot --figure fig4a --sweep results/fig4a
+  gaitopt plot --figure fig4b --sweep results/fig4b
+  gaitopt plot --figure s3 --sweep results/figS3 --non-amputee results/figS3-non-amputee
+  gaitopt plot --figure s4 --sweep results/fig4a
+  gaitopt plot --figure s5 --sweep results/fig3a
+  gaitopt plot --figure table-s5 --sweep results/figS3 --non-amputee results/figS3-non-amputee
+Each writes <figure>.svg and <figure>.png (table-s5: .md and .csv) into --out; only converged jobs are drawn, the others are listed under the figure.";
 
 /// The figures `--figure` accepts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
