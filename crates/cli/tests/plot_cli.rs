@@ -46,6 +46,16 @@ fn assert_has(svg: &str, texts: &[&str]) {
     }
 }
 
+/// The fixture relabelled as a non-amputee: legs `right` and `left`.
+fn non_amputee_text() -> String {
+    std::fs::read_to_string(fixture())
+        .unwrap()
+        .replace("\"bio\"", "\"right\"")
+        .replace("\"pros\"", "\"left\"")
+        .replace("_bio\"", "_right\"")
+        .replace("_pros\"", "_left\"")
+}
+
 /// A solution.json for a job: the fixture with some problem keys set.
 fn job_solution(dir: &Path, job: &str, problem: &[(&str, serde_json::Value)]) {
     let text = std::fs::read_to_string(fixture()).unwrap();
@@ -108,6 +118,39 @@ fn gait_of_one_solution_writes_svg_and_png() {
 }
 
 #[test]
+fn gait_of_a_non_amputee_has_right_and_left_legs() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("solution.json");
+    std::fs::write(&path, non_amputee_text()).unwrap();
+    plot(dir.path(), &[path.to_str().unwrap()]);
+    let svg = outputs(dir.path(), "gait");
+    assert_has(
+        &svg,
+        &["Gait over one stride: non-amputee", "right leg", "left leg"],
+    );
+    assert!(!svg.contains("prosthesis cost rate"));
+}
+
+#[test]
+fn a_solution_without_a_legs_points_is_refused_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("solution.json");
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture()).unwrap()).unwrap();
+    doc["samples"]["points"]
+        .as_object_mut()
+        .unwrap()
+        .remove("knee_pros");
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let (code, _, err) = run(gaitopt().arg("plot").arg(&path));
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("`knee_pros`") && err.contains("solution.json"),
+        "{err}"
+    );
+}
+
+#[test]
 fn fig2_of_several_solutions_has_a_row_per_label() {
     let dir = tempfile::tempdir().unwrap();
     let f = fixture();
@@ -143,13 +186,7 @@ fn fig3a_from_a_hand_written_summary() {
     let sweep = pareto_sweep(dir.path());
     // a non-amputee reference: the fixture relabelled
     let reference = dir.path().join("non-amputee.json");
-    let text = std::fs::read_to_string(fixture())
-        .unwrap()
-        .replace("\"bio\"", "\"right\"")
-        .replace("\"pros\"", "\"left\"")
-        .replace("_bio\"", "_right\"")
-        .replace("_pros\"", "_left\"");
-    std::fs::write(&reference, text).unwrap();
+    std::fs::write(&reference, non_amputee_text()).unwrap();
     // passive prostheses in their own sweep
     let passive = dir.path().join("passive");
     std::fs::create_dir_all(&passive).unwrap();
@@ -338,9 +375,7 @@ fn table_s5_writes_markdown_and_csv_beside_the_papers_values() {
     .unwrap();
     let reference = dir.path().join("ref");
     std::fs::create_dir_all(&reference).unwrap();
-    let text = std::fs::read_to_string(fixture()).unwrap();
-    let mut doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    doc["legs"] = serde_json::json!(["right", "left"]);
+    let mut doc: serde_json::Value = serde_json::from_str(&non_amputee_text()).unwrap();
     doc["summary"]["human_cost_rate"] = 0.1054.into();
     doc["summary"]["ankle_muscle_cost_share"] = serde_json::json!({"right": 0.41, "left": 0.40});
     std::fs::write(reference.join("solution.json"), doc.to_string()).unwrap();

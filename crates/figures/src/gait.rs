@@ -55,13 +55,21 @@ impl GaitFigure {
             })
             .collect();
         let title = match solutions.as_slice() {
-            [(s, label)] => format!(
-                "Gait over one stride: {label}; period {} ({:.3} s), human cost rate {}, prosthesis cost rate {}",
-                fmt_num(s.summary.stride_time),
-                s.summary.stride_time * s.units.time_s(),
-                fmt_num(s.summary.human_cost_rate),
-                fmt_num(s.summary.prosthesis_cost_rate)
-            ),
+            [(s, label)] => {
+                let mut t = format!(
+                    "Gait over one stride: {label}; period {} ({:.3} s), human cost rate {}",
+                    fmt_num(s.summary.stride_time),
+                    s.summary.stride_time * s.units.time_s(),
+                    fmt_num(s.summary.human_cost_rate),
+                );
+                if s.is_amputee() {
+                    t.push_str(&format!(
+                        ", prosthesis cost rate {}",
+                        fmt_num(s.summary.prosthesis_cost_rate)
+                    ));
+                }
+                t
+            }
             _ => "Fig. 2: optimal gait kinematics (A) and joint angles over one stride (B)".into(),
         };
         let strips = solutions

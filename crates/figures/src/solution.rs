@@ -234,6 +234,19 @@ impl Solution {
                 self.samples.q[i].len()
             )));
         }
+        let mut needed = vec!["hip".to_string(), "head".to_string()];
+        for leg in &self.legs {
+            needed.extend(["knee", "ankle", "heel", "toe"].map(|p| format!("{p}_{leg}")));
+        }
+        if let Some(missing) = needed
+            .iter()
+            .find(|n| !self.samples.points.contains_key(*n))
+        {
+            return Err(bad(format!(
+                "samples.points has no `{missing}` (legs: {})",
+                self.legs.join(", ")
+            )));
+        }
         for (name, track) in &self.samples.points {
             if track.len() != n {
                 return Err(bad(format!(
