@@ -13,8 +13,10 @@ cargo build --release -p gaitopt-cli
 bin=target/release/gaitopt
 out=results/amputee
 status=0
-"$bin" solve configs/paper/amputee.toml --out "$out" || status=$?
-"$bin" verify "$out/solution.json" || status=${status:-$?}
+"$bin" solve configs/paper/amputee.toml --out "$out" --jobs 2 || status=$?
+vstatus=0
+"$bin" verify "$out/solution.json" || vstatus=$?
+[ "$status" -ne 0 ] || status=$vstatus
 "$bin" plot "$out/solution.json"
 echo "results: $out/solution.json, figure: $out/gait.svg"
 exit "$status"

@@ -159,7 +159,7 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     assert!(human > 0.0 && human.is_finite());
     assert_eq!(doc["phases"].as_array().unwrap().len(), 8);
     // 2 RK4 steps per segment are a coarse integrator: against the 16x finer one the end
-    // states differ by about 2.5e-2 here (the default problem's 4 steps: about 1e-3), so the
+    // states differ by about 2.5e-2 here (the default problem's 4 steps: about 1.6e-3), so the
     // state-drift tolerance is set for this discretisation; contact drift, constraints and
     // costs keep their defaults
     let (vcode, vout, _) = run(gaitopt()

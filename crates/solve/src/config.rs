@@ -185,9 +185,13 @@ impl Default for Config {
         let solver = gaitopt_ipopt::Options {
             tol: 1e-5,
             constr_viol_tol: 1e-7,
-            acceptable_tol: 1e-4,
-            acceptable_iter: 10,
+            acceptable_tol: 1e-3,
+            acceptable_iter: 5,
             acceptable_constr_viol_tol: 1e-7,
+            // no bound relaxation: with it, the point Ipopt returns after an
+            // acceptable-level stop is moved by ~1e-8 at its active bounds, which broke
+            // continuity rows by up to 1.5e-6 (docs/solve.md)
+            bound_relax_factor: 0.0,
             max_iter: 3000,
             hessian: gaitopt_ipopt::Hessian::LimitedMemory,
             mu_strategy: gaitopt_ipopt::MuStrategy::Adaptive,

@@ -8,7 +8,6 @@
 #![warn(missing_docs)]
 
 pub mod config;
-pub mod figure;
 pub mod run;
 pub mod solution;
 pub mod verify;

@@ -179,6 +179,32 @@ pub fn run_stage(
     res
 }
 
+/// Options for a stage that starts from a solved point: keep the point where it is.
+/// Ipopt's defaults push a starting point 1e-3 into the bounds and restart the barrier at
+/// 0.1, which moves every muscle force at zero and undoes a converged point.
+fn warm_options(solver: &gaitopt_ipopt::Options, with_multipliers: bool) -> gaitopt_ipopt::Options {
+    use gaitopt_ipopt::RawValue;
+    let mut o = gaitopt_ipopt::Options {
+        warm_start: with_multipliers,
+        mu_init: 1e-6,
+        bound_push: 1e-8,
+        bound_frac: 1e-8,
+        warm_start_bound_push: 1e-8,
+        warm_start_mult_bound_push: 1e-8,
+        ..solver.clone()
+    };
+    for key in [
+        "warm_start_bound_frac",
+        "warm_start_slack_bound_push",
+        "warm_start_slack_bound_frac",
+    ] {
+        if !o.raw.iter().any(|(k, _)| k == key) {
+            o.raw.push((key.to_string(), RawValue::Num(1e-8)));
+        }
+    }
+    o
+}
+
 /// The problem with a different number of sub-steps.
 fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     GaitProblem {
@@ -239,16 +265,28 @@ pub fn solve_seeds(
     };
     let seeds = seed_list
         .iter()
-        .map(|&seed| solve_seed(config, seed, &base, &mut full, coarse.as_mut(), progress))
+        .map(|&seed| {
+            solve_seed(
+                config,
+                seed,
+                warm_started,
+                &base,
+                &mut full,
+                coarse.as_mut(),
+                progress,
+            )
+        })
         .collect();
     Ok(summarize(config, seeds, t0.elapsed()))
 }
 
 /// One seed: optional one-sub-step stage, the full problem, and a polish stage after an
 /// acceptable-level stop.
+#[allow(clippy::too_many_arguments)]
 fn solve_seed(
     config: &Config,
     seed: u32,
+    warm_started: bool,
     base: &[f64],
     full: &mut GaitNlp,
     coarse: Option<&mut GaitNlp>,
@@ -279,9 +317,10 @@ fn solve_seed(
         }
     }
     full.set_start(from);
-    let opts = gaitopt_ipopt::Options {
-        warm_start: warm.is_some(),
-        ..config.solver.clone()
+    let opts = if warm.is_some() || warm_started {
+        warm_options(&config.solver, warm.is_some())
+    } else {
+        config.solver.clone()
     };
     let mut r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
     iterations += r.iterations;
@@ -297,9 +336,8 @@ fn solve_seed(
     if polish {
         full.set_start(r.x.clone());
         let opts = gaitopt_ipopt::Options {
-            warm_start: true,
             max_iter: config.strategy.polish_max_iter,
-            ..config.solver.clone()
+            ..warm_options(&config.solver, r.multipliers.is_some())
         };
         let p = run_stage(
             full,

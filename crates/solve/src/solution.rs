@@ -77,7 +77,8 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
         {
             // keep what integrated; the verification reports the failure
         }
-        for s in &rec {
+        let n_rec = rec.len();
+        for (i, s) in rec.iter().enumerate() {
             let mut contact = vec![[0.0, 0.0]; contact_points.len()];
             let (qdd, applied) = match dy.values(problem, &phase.contacts, &s.x, &s.u) {
                 Ok((qdd, forces)) => {
@@ -119,7 +120,14 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
                 ));
             }
             out.push(DenseSample {
-                t: t0 + node.seg as f64 * seg.phase_duration / problem.segments as f64 + s.t,
+                t: sample_time(
+                    t0,
+                    seg.phase_duration,
+                    problem.segments,
+                    node.seg,
+                    s.t,
+                    i + 1 == n_rec,
+                ),
                 phase: node.phase,
                 x: s.x.clone(),
                 force,
@@ -136,6 +144,29 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
         }
     }
     out
+}
+
+/// Time of a sample from the stride start. A segment's last sample gets exactly the time
+/// of the next segment's first one (and a phase's last, the next phase's start), so that
+/// repeated times at nodes and collisions are equal, not one rounding error apart.
+fn sample_time(
+    phase_start: f64,
+    duration: f64,
+    segments: usize,
+    seg: usize,
+    t: f64,
+    last: bool,
+) -> f64 {
+    let h = duration / segments as f64;
+    if last {
+        if seg + 1 == segments {
+            phase_start + duration
+        } else {
+            phase_start + (seg + 1) as f64 * h
+        }
+    } else {
+        phase_start + seg as f64 * h + t
+    }
 }
 
 /// Trapezoidal integral of `f(sample)` over the samples (skipping zero-length steps).
@@ -435,4 +466,26 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         iterations,
         wall,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sample_time;
+
+    /// regression: the last sample of a phase came out one rounding error before the first
+    /// sample of the next phase, so `samples.t` decreased at a collision
+    #[test]
+    fn boundary_samples_share_their_time() {
+        let (start, d, n) = (0.1, 0.3, 6);
+        let end_of_phase = sample_time(start, d, n, n - 1, d / n as f64, true);
+        assert_eq!(end_of_phase, start + d);
+        let next_start = sample_time(start + d, 0.2, n, 0, 0.0, false);
+        assert_eq!(end_of_phase, next_start);
+        for k in 0..n - 1 {
+            assert_eq!(
+                sample_time(start, d, n, k, d / n as f64, true),
+                sample_time(start, d, n, k + 1, 0.0, false)
+            );
+        }
+    }
 }

@@ -27,7 +27,10 @@ impl Default for Tolerances {
     fn default() -> Self {
         Self {
             refine: 16,
-            state_drift: 1e-3,
+            // 1e-2 non-dimensional: 0.57 deg of joint angle, 1 cm of hip position, 3 cm/s
+            // or 0.03 rad per time unit of velocity at a segment end (the default problem's
+            // 4 RK4 steps per segment: about 1.6e-3)
+            state_drift: 1e-2,
             constraint: 1e-6,
             cost: 1e-2,
             contact_drift: 1e-3,

@@ -36,7 +36,7 @@ pub enum Command {
     Report(report::Args),
     /// Animate a solution's walk (animated SVG).
     Animate(animate::Args),
-    /// Draw a solution's stick figures and joint angles (SVG).
+    /// Draw the paper's figures (SVG, PNG) from solutions or sweep folders, and Table S5.
     Plot(plot::Args),
     /// Re-integrate a solution.json with a finer integrator and check its constraints.
     Verify(verify::Args),
