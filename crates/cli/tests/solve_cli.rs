@@ -33,30 +33,37 @@ fn run(cmd: &mut Command) -> (i32, String, String) {
     )
 }
 
+/// Solves a config with `body` (and `sets`), expecting a refusal; returns stderr. Nothing
+/// may be written: a refused config does no work.
+fn refused(body: &str, sets: &[&str]) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), body);
+    let mut cmd = gaitopt();
+    cmd.args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path().join("out"));
+    for set in sets {
+        cmd.args(["--set", set]);
+    }
+    let (code, _, err) = run(&mut cmd);
+    assert_ne!(code, 0, "{err}");
+    assert!(
+        !dir.path().join("out").exists(),
+        "a refused config wrote output"
+    );
+    err
+}
+
 #[test]
 fn unknown_key_is_named() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "lamda = 0.5\n");
-    let (code, _, err) = run(gaitopt()
-        .arg("solve")
-        .arg(&cfg)
-        .arg("-q")
-        .arg("--out")
-        .arg(dir.path()));
-    assert_ne!(code, 0);
+    let err = refused("lamda = 0.5\n", &[]);
     assert!(err.contains("lamda"), "{err}");
 }
 
 #[test]
 fn lambda_out_of_range_is_refused_with_the_range() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "");
-    let (code, _, err) = run(gaitopt()
-        .args(["solve", "-q", "--set", "lambda=1.5"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(dir.path()));
-    assert_ne!(code, 0);
+    let err = refused("", &["lambda=1.5"]);
     assert!(
         err.contains("lambda = 1.5") && err.contains("0 <= lambda <= 1"),
         "{err}"
@@ -65,27 +72,13 @@ fn lambda_out_of_range_is_refused_with_the_range() {
 
 #[test]
 fn lambda_one_with_a_robotic_prosthesis_explains_why() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "lambda = 1.0\n");
-    let (code, _, err) = run(gaitopt()
-        .args(["solve", "-q"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(dir.path()));
-    assert_ne!(code, 0);
+    let err = refused("lambda = 1.0\n", &[]);
     assert!(err.contains("ill-posed"), "{err}");
 }
 
 #[test]
 fn negative_speed_is_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "speed = -1.3\n");
-    let (code, _, err) = run(gaitopt()
-        .args(["solve", "-q"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(dir.path()));
-    assert_ne!(code, 0);
+    let err = refused("speed = -1.3\n", &[]);
     assert!(err.contains("speed = -1.3"), "{err}");
 }
 

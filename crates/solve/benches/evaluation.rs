@@ -3,7 +3,7 @@
 //! Plain timing harness: median of repeated runs, printed per case.
 
 use gaitopt_transcription::guess::initial_guess;
-use gaitopt_transcription::{GaitNlp, Layout};
+use gaitopt_transcription::GaitNlp;
 use std::path::Path;
 use std::time::Instant;
 
@@ -17,12 +17,7 @@ fn main() {
     for substeps in [1usize, 4] {
         let config = gaitopt_solve::load(&cfg, &[format!("substeps={substeps}")]).unwrap();
         let problem = config.problem().unwrap();
-        let layout = Layout {
-            phases: 8,
-            segments: problem.segments,
-            nx: problem.nx(),
-            nu: problem.nu(),
-        };
+        let layout = problem.layout();
         let z = initial_guess(&problem, &layout);
         let mut nlp = GaitNlp::new(problem, z.clone()).unwrap();
         let mut g = vec![0.0; nlp.num_rows()];

@@ -5,7 +5,7 @@
 use crate::config::Config;
 use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
 use gaitopt_transcription::guess::{initial_guess, perturb};
-use gaitopt_transcription::{GaitNlp, GaitProblem, Layout};
+use gaitopt_transcription::{GaitNlp, GaitProblem};
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 use thiserror::Error;
@@ -233,12 +233,7 @@ pub fn solve_seeds(
 ) -> Result<RunOutcome, RunError> {
     let t0 = Instant::now();
     let problem = config.problem()?;
-    let layout = Layout {
-        phases: problem.phases.len(),
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    };
+    let layout = problem.layout();
     if let Some(z) = &init {
         if z.len() != layout.len() {
             return Err(RunError::Init(format!(

@@ -8,7 +8,7 @@ use gaitopt_model::{point_state, Axis, Model};
 use gaitopt_transcription::dynamics::StageDynamics;
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
 use gaitopt_transcription::stage_cost::{self, StageCost};
-use gaitopt_transcription::{GaitNlp, GaitProblem, Layout, Node};
+use gaitopt_transcription::{GaitNlp, GaitProblem, Node};
 use serde_json::{json, Map, Value};
 use std::path::Path;
 
@@ -43,12 +43,7 @@ pub struct DenseSample {
 /// Re-integrates the solution `z` with the problem's integrator and returns every sub-step
 /// sample of every segment.
 pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<DenseSample> {
-    let layout = Layout {
-        phases: problem.phases.len(),
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    };
+    let layout = problem.layout();
     let mut integ = Integrator::new(problem);
     let mut dy = StageDynamics::new(problem);
     let params = stage_cost::muscle_params(problem);
@@ -61,14 +56,7 @@ pub fn dense_samples(problem: &GaitProblem, z: &[f64], substeps: usize) -> Vec<D
     let mut t0 = 0.0;
     for node in layout.all_nodes() {
         let phase = &problem.phases[node.phase];
-        let next = layout.next(node);
-        let seg = SegmentInput {
-            phase,
-            x0: &z[layout.state(node)],
-            s0: &z[layout.controls(node)],
-            s1: &z[layout.controls(next)],
-            phase_duration: z[layout.duration(node.phase)],
-        };
+        let seg = SegmentInput::at(problem, z, node);
         let mut rec: Vec<Sample> = Vec::new();
         let mut res = SegmentResult::default();
         if integ

@@ -4,7 +4,7 @@
 use crate::config::Config;
 use gaitopt_model::{impact, point_state, Data};
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
-use gaitopt_transcription::{GaitNlp, Layout};
+use gaitopt_transcription::GaitNlp;
 use serde_json::Value;
 use std::path::Path;
 
@@ -71,12 +71,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         .map_err(|e| format!("{}: problem section: {e}", path.display()))?;
     let z = crate::solution::read_decision_vector(path)?;
     let problem = config.problem().map_err(|e| e.to_string())?;
-    let layout = Layout {
-        phases: problem.phases.len(),
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    };
+    let layout = problem.layout();
     if z.len() != layout.len() {
         return Err(format!(
             "decision vector has {} entries, problem needs {}",
@@ -100,13 +95,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
     for node in layout.all_nodes() {
         let next = layout.next(node);
         let phase = &problem.phases[node.phase];
-        let seg = SegmentInput {
-            phase,
-            x0: &z[layout.state(node)],
-            s0: &z[layout.controls(node)],
-            s1: &z[layout.controls(next)],
-            phase_duration: z[layout.duration(node.phase)],
-        };
+        let seg = SegmentInput::at(&problem, &z, node);
         let mut rec: Vec<Sample> = Vec::new();
         let mut out = SegmentResult::default();
         integ

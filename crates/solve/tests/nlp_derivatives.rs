@@ -2,7 +2,7 @@
 //! agree with central finite differences on the default amputee problem.
 
 use gaitopt_transcription::guess::{initial_guess, perturb};
-use gaitopt_transcription::{GaitNlp, Layout};
+use gaitopt_transcription::GaitNlp;
 use std::path::Path;
 
 fn config_path() -> std::path::PathBuf {
@@ -12,12 +12,7 @@ fn config_path() -> std::path::PathBuf {
 fn check_at(seed: u64, substeps: usize) {
     let config = gaitopt_solve::load(&config_path(), &[format!("substeps={substeps}")]).unwrap();
     let problem = config.problem().unwrap();
-    let layout = Layout {
-        phases: 8,
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    };
+    let layout = problem.layout();
     assert_eq!(layout.len(), 1544);
     let z0 = initial_guess(&problem, &layout);
     let mut nlp = GaitNlp::new(problem, z0.clone()).unwrap();

@@ -1,7 +1,7 @@
 //! The problem variants build the NLP they promise, on the built-in guess.
 
 use gaitopt_transcription::guess::initial_guess;
-use gaitopt_transcription::{GaitNlp, Layout, Prosthesis, RowKind};
+use gaitopt_transcription::{GaitNlp, Prosthesis, RowKind};
 use std::path::Path;
 
 fn config(sets: &[&str]) -> gaitopt_solve::Config {
@@ -12,12 +12,7 @@ fn config(sets: &[&str]) -> gaitopt_solve::Config {
 
 fn nlp(sets: &[&str]) -> GaitNlp {
     let problem = config(sets).problem().unwrap();
-    let layout = Layout {
-        phases: 8,
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    };
+    let layout = problem.layout();
     let z = initial_guess(&problem, &layout);
     GaitNlp::new(problem, z).unwrap()
 }

@@ -34,6 +34,20 @@ pub struct SegmentInput<'a> {
     pub phase_duration: f64,
 }
 
+impl<'a> SegmentInput<'a> {
+    /// The segment that starts at `node` of the decision vector `z`.
+    pub fn at(problem: &'a GaitProblem, z: &'a [f64], node: crate::Node) -> Self {
+        let l = problem.layout();
+        Self {
+            phase: &problem.phases[node.phase],
+            x0: &z[l.state(node)],
+            s0: &z[l.controls(node)],
+            s1: &z[l.controls(l.next(node))],
+            phase_duration: z[l.duration(node.phase)],
+        }
+    }
+}
+
 /// A state sample recorded while integrating (for dense output).
 #[derive(Clone, Debug)]
 pub struct Sample {

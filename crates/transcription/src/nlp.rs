@@ -83,12 +83,7 @@ impl GaitNlp {
     /// Builds the NLP and declares its sparsity at `initial` (the pattern does not
     /// depend on the point).
     pub fn new(problem: GaitProblem, initial: Vec<f64>) -> Result<Self, EvalFailure> {
-        let layout = Layout {
-            phases: problem.phases.len(),
-            segments: problem.segments,
-            nx: problem.nx(),
-            nu: problem.nu(),
-        };
+        let layout = problem.layout();
         assert_eq!(
             initial.len(),
             layout.len(),
@@ -172,13 +167,7 @@ impl GaitNlp {
         let np = self.integrator.np();
         for node in l.all_nodes() {
             let next = l.next(node);
-            let seg = SegmentInput {
-                phase: &p.phases[node.phase],
-                x0: &z[l.state(node)],
-                s0: &z[l.controls(node)],
-                s1: &z[l.controls(next)],
-                phase_duration: z[l.duration(node.phase)],
-            };
+            let seg = SegmentInput::at(p, z, node);
             let out = &mut self.cache.segs[l.ordinal(node)];
             let res = if with_jac {
                 self.integrator.with_sensitivities(p, &seg, p.substeps, out)

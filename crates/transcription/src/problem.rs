@@ -228,6 +228,16 @@ impl GaitProblem {
         Ok(())
     }
 
+    /// The decision-variable layout of this problem.
+    pub fn layout(&self) -> crate::Layout {
+        crate::Layout {
+            phases: self.phases.len(),
+            segments: self.segments,
+            nx: self.nx(),
+            nu: self.nu(),
+        }
+    }
+
     /// Number of controls (muscle forces then actuator torques).
     pub fn nu(&self) -> usize {
         self.model.n_controls()

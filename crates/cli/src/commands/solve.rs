@@ -74,13 +74,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         None => None,
     };
     let problem = config.problem()?;
-    let layout_len = gaitopt_transcription::Layout {
-        phases: problem.phases.len(),
-        segments: problem.segments,
-        nx: problem.nx(),
-        nu: problem.nu(),
-    }
-    .len();
+    let layout_len = problem.layout().len();
     if !args.quiet {
         eprintln!(
             "gaitopt solve {}: {} unknowns ({} phases x {} segments x {} + {} durations), {} sub-steps, {} seeds",
@@ -110,12 +104,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let best = outcome.best();
     let z = if best.result.x.is_empty() {
         init.unwrap_or_else(|| {
-            let layout = gaitopt_transcription::Layout {
-                phases: problem.phases.len(),
-                segments: problem.segments,
-                nx: problem.nx(),
-                nu: problem.nu(),
-            };
+            let layout = problem.layout();
             gaitopt_transcription::guess::initial_guess(&problem, &layout)
         })
     } else {
