@@ -23,7 +23,7 @@ fn main() {
         let mut g = vec![0.0; nlp.num_rows()];
         let mut jac = vec![0.0; nlp.pattern().len()];
         let mut grad = vec![0.0; z.len()];
-        let (mut values, mut derivs) = (Vec::new(), Vec::new());
+        let (mut values, mut derivs, mut objective) = (Vec::new(), Vec::new(), Vec::new());
         for k in 0..30 {
             let mut zk = z.clone();
             zk[8] += 1e-9 * (k as f64 + 1.0); // a new point each time
@@ -38,14 +38,23 @@ fn main() {
             nlp.jacobian_values(&mut jac);
             nlp.objective_gradient(&mut grad);
             derivs.push(t.elapsed().as_secs_f64());
+            // objective and gradient alone (one derivative pass, no constraint assembly)
+            zk[10] += 1e-9;
+            let t = Instant::now();
+            nlp.evaluate(&zk, true).unwrap();
+            let f = nlp.objective_value();
+            nlp.objective_gradient(&mut grad);
+            objective.push(t.elapsed().as_secs_f64());
+            assert!(f.is_finite());
         }
         println!(
-            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms (median of 30)",
+            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms (median of 30)",
             z.len(),
             nlp.num_rows(),
             nlp.pattern().len(),
             1e3 * median(values),
-            1e3 * median(derivs)
+            1e3 * median(derivs),
+            1e3 * median(objective)
         );
     }
 }
