@@ -401,6 +401,7 @@ fn a_model_override_is_relative_to_the_sweep_file() {
 fn every_shipped_sweep_file_checks_out() {
     let expected = [
         ("fig3a.toml", 20, 2),
+        ("fig3a-one-seed.toml", 20, 2),
         ("fig3a-passive.toml", 4, 1),
         ("fig3a-non-amputee.toml", 1, 1),
         ("fig4a.toml", 50, 5),
