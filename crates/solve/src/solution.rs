@@ -3,12 +3,12 @@
 
 use crate::config::Config;
 use crate::run::RunOutcome;
-use gaitopt_costs::{MuscleParams, MuscleState};
-use gaitopt_model::{point_state, Axis, Model};
+use gaitopt_costs::MuscleState;
+use gaitopt_model::{point_state, Axis};
 use gaitopt_transcription::dynamics::StageDynamics;
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
 use gaitopt_transcription::stage_cost::{self, StageCost};
-use gaitopt_transcription::{GaitNlp, GaitProblem, Node};
+use gaitopt_transcription::{GaitNlp, GaitProblem};
 use serde_json::{json, Map, Value};
 use std::path::Path;
 
@@ -165,22 +165,17 @@ fn integrate(samples: &[DenseSample], f: impl Fn(&DenseSample) -> f64) -> f64 {
         .sum()
 }
 
-fn leg_suffix(model: &Model, leg: usize) -> &str {
-    &model.legs()[leg].name
-}
-
 /// Summary quantities (non-dimensional).
-pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
-    let problem = nlp.problem.clone();
+pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
+    let problem = &nlp.problem;
     let model = &problem.model;
     let (cm, cp, t) = nlp.costs();
     let (wm, wp) = nlp.weights();
     let nq = model.nq();
     let layout = nlp.layout;
-    let z = nlp_point(nlp);
     let durations: Vec<f64> = (0..layout.phases).map(|p| z[layout.duration(p)]).collect();
     let mut duty = Map::new();
-    for (k, leg) in model.legs().iter().enumerate() {
+    for leg in model.legs() {
         let stance: f64 = problem
             .phases
             .iter()
@@ -188,7 +183,7 @@ pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
             .filter(|(ph, _)| ph.contacts.contains(leg.heel) || ph.contacts.contains(leg.toe))
             .map(|(_, d)| d)
             .sum();
-        duty.insert(leg_suffix(model, k).to_string(), json!(stance / t));
+        duty.insert(leg.name.clone(), json!(stance / t));
     }
     let per_muscle: Vec<f64> = (0..model.muscles().len())
         .map(|i| integrate(samples, |s| s.muscle_rate[i]))
@@ -225,8 +220,6 @@ pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
             json!({"peak_torque": 0.0, "peak_power": 0.0, "positive_work": 0.0, "negative_work": 0.0, "net_work": 0.0})
         }
     };
-    let first = layout.state(Node { phase: 0, seg: 0 }).start;
-    let _ = first;
     json!({
         "stride_time": t,
         "stride_length": problem.speed * t,
@@ -240,12 +233,6 @@ pub fn summary(nlp: &mut GaitNlp, samples: &[DenseSample]) -> Value {
         "ankle_muscle_cost_share": ankle_share,
         "prosthesis": pros,
     })
-}
-
-fn nlp_point(nlp: &GaitNlp) -> Vec<f64> {
-    let mut z = vec![0.0; nlp.layout.len()];
-    gaitopt_ipopt::Problem::initial_point(nlp, &mut z);
-    z
 }
 
 /// Writes `value` to `path` atomically (temporary file, then rename).
@@ -327,7 +314,7 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
             contact.insert(format!("{p}_{}", leg.name), json!(track));
         }
     }
-    let summary = summary(nlp, &samples);
+    let summary = summary(nlp, z, &samples);
     let seeds: Vec<Value> = outcome
         .seeds
         .iter()
@@ -383,17 +370,6 @@ fn finite(v: f64) -> Value {
     }
 }
 
-/// Replaces every non-finite number by null (a non-finite value in the file is a bug the
-/// verification reports; the file stays valid JSON).
-pub fn sanitize(v: &mut Value) -> usize {
-    match v {
-        Value::Number(n) => usize::from(n.as_f64().is_some_and(|f| !f.is_finite())),
-        Value::Array(a) => a.iter_mut().map(sanitize).sum(),
-        Value::Object(o) => o.values_mut().map(sanitize).sum(),
-        _ => 0,
-    }
-}
-
 /// Reads the decision vector of a solution file (for `--init`).
 pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
     let text = std::fs::read_to_string(path)
@@ -413,11 +389,6 @@ pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
                 .ok_or_else(|| format!("{}: non-numeric decision_vector entry", path.display()))
         })
         .collect()
-}
-
-/// Parameters for the muscle-state helpers of the cost crate.
-pub fn muscle_params(problem: &GaitProblem) -> Vec<MuscleParams> {
-    stage_cost::muscle_params(problem)
 }
 
 /// Reads the result of a one-seed worker's solution file back as a seed result.
