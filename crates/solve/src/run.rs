@@ -140,12 +140,7 @@ pub fn run_stage(
                 Ok(()) => (nlp.objective_value(), nlp.violation().0),
                 Err(_) => (f64::INFINITY, f64::INFINITY),
             };
-            let rows = nlp.rows();
-            let solver_violation =
-                r.g.iter()
-                    .zip(rows.lower.iter().zip(&rows.upper))
-                    .map(|(g, (lo, hi))| (lo - g).max(g - hi).max(0.0))
-                    .fold(0.0, f64::max);
+            let solver_violation = nlp.rows().violations(&r.g).fold(0.0, f64::max);
             StageResult {
                 solver_violation,
                 status: r.status.as_str().to_string(),

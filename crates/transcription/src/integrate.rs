@@ -96,6 +96,9 @@ pub struct Integrator {
     dk: [Vec<f64>; 4],
     c0: Vec<f64>,
     c1: Vec<f64>,
+    /// RK4 weighted sums of the stage derivatives and of their sensitivities.
+    acc: Vec<f64>,
+    dacc: Vec<f64>,
 }
 
 impl Integrator {
@@ -122,6 +125,8 @@ impl Integrator {
             dk: std::array::from_fn(|_| vec![0.0; nz * np]),
             c0: vec![0.0; nu],
             c1: vec![0.0; nu],
+            acc: vec![0.0; nz],
+            dacc: vec![0.0; nz * np],
         }
     }
 
@@ -169,7 +174,7 @@ impl Integrator {
                     udot: self.udot.clone(),
                 });
             }
-            let mut acc = vec![0.0; nx + 2];
+            self.acc.fill(0.0);
             for st in 0..4 {
                 let theta = (step as f64 + STAGE_OFFSET[st]) / substeps as f64;
                 self.controls_at(seg, theta, h_seg);
@@ -190,29 +195,27 @@ impl Integrator {
                 let k = &mut self.k[st];
                 k[..nq].copy_from_slice(&self.xs[nq..]);
                 k[nq..nx].copy_from_slice(qdd);
-                let qdd_copy: Vec<f64> = qdd.to_vec();
-                let applied = self.dyn_.applied_controls().to_vec();
                 stage_cost::evaluate(
                     problem,
                     &self.params,
                     &self.xs,
-                    &applied,
+                    self.dyn_.applied_controls(),
                     &self.udot,
-                    Some(&qdd_copy),
+                    Some(&self.k[st][nq..nx]),
                     &mut self.cost,
                 );
                 let k = &mut self.k[st];
                 k[nx] = self.cost.met;
                 k[nx + 1] = self.cost.pros;
                 for i in 0..nx + 2 {
-                    acc[i] += STAGE_WEIGHT[st] * k[i];
+                    self.acc[i] += STAGE_WEIGHT[st] * k[i];
                 }
             }
             for i in 0..nx {
-                self.x[i] += h / 6.0 * acc[i];
+                self.x[i] += h / 6.0 * self.acc[i];
             }
-            cost[0] += h / 6.0 * acc[nx];
-            cost[1] += h / 6.0 * acc[nx + 1];
+            cost[0] += h / 6.0 * self.acc[nx];
+            cost[1] += h / 6.0 * self.acc[nx + 1];
             check_finite(&self.x)?;
         }
         if let Some(rec) = record {
@@ -261,8 +264,8 @@ impl Integrator {
         out.start_forces_jac.clear();
 
         for step in 0..substeps {
-            let mut acc = vec![0.0; nz];
-            let mut dacc = vec![0.0; nz * np];
+            self.acc.fill(0.0);
+            self.dacc.fill(0.0);
             for st in 0..4 {
                 let a = STAGE_OFFSET[st];
                 let theta = (step as f64 + a) / substeps as f64;
@@ -329,15 +332,13 @@ impl Integrator {
                     controls,
                     &mut dk[nq * np..nx * np],
                 );
-                let applied = self.dyn_.applied_controls().to_vec();
-                let qdd = jac.qdd.clone();
                 stage_cost::evaluate(
                     problem,
                     &self.params,
                     &self.xs,
-                    &applied,
+                    self.dyn_.applied_controls(),
                     &self.udot,
-                    Some(&qdd),
+                    Some(&jac.qdd),
                     &mut self.cost,
                 );
                 let c = &self.cost;
@@ -372,9 +373,9 @@ impl Integrator {
                     }
                 }
                 for i in 0..nz {
-                    acc[i] += STAGE_WEIGHT[st] * k[i];
+                    self.acc[i] += STAGE_WEIGHT[st] * k[i];
                 }
-                for (a_, d_) in dacc.iter_mut().zip(dk.iter()) {
+                for (a_, d_) in self.dacc.iter_mut().zip(dk.iter()) {
                     *a_ += STAGE_WEIGHT[st] * d_;
                 }
             }
@@ -382,15 +383,15 @@ impl Integrator {
             for i in 0..nz {
                 let row = i * np;
                 for j in 0..np {
-                    self.s[row + j] += h / 6.0 * dacc[row + j];
+                    self.s[row + j] += h / 6.0 * self.dacc[row + j];
                 }
-                self.s[row + col_t] += acc[i] / 6.0 * dh_dt;
+                self.s[row + col_t] += self.acc[i] / 6.0 * dh_dt;
             }
             for i in 0..nx {
-                self.x[i] += h / 6.0 * acc[i];
+                self.x[i] += h / 6.0 * self.acc[i];
             }
-            cost[0] += h / 6.0 * acc[nx];
-            cost[1] += h / 6.0 * acc[nx + 1];
+            cost[0] += h / 6.0 * self.acc[nx];
+            cost[1] += h / 6.0 * self.acc[nx + 1];
             check_finite(&self.x)?;
         }
         out.x_end.clear();

@@ -352,12 +352,9 @@ impl GaitNlp {
         let mut g = vec![0.0; self.num_rows()];
         self.constraint_values(&mut g);
         let mut worst = (0.0, None);
-        for (i, &v) in g.iter().enumerate() {
-            let e = (self.meta.lower[i] - v)
-                .max(v - self.meta.upper[i])
-                .max(0.0);
+        for (e, &kind) in self.meta.violations(&g).zip(&self.meta.kind) {
             if e > worst.0 {
-                worst = (e, Some(self.meta.kind[i]));
+                worst = (e, Some(kind));
             }
         }
         for (i, &v) in self.cache.z.iter().enumerate() {
@@ -374,11 +371,7 @@ impl GaitNlp {
         let mut g = vec![0.0; self.num_rows()];
         self.constraint_values(&mut g);
         let mut out: Vec<(RowKind, f64)> = Vec::new();
-        for (i, &v) in g.iter().enumerate() {
-            let e = (self.meta.lower[i] - v)
-                .max(v - self.meta.upper[i])
-                .max(0.0);
-            let k = self.meta.kind[i];
+        for (e, &k) in self.meta.violations(&g).zip(&self.meta.kind) {
             match out.iter_mut().find(|(kk, _)| *kk == k) {
                 Some(slot) => slot.1 = slot.1.max(e),
                 None => out.push((k, e)),

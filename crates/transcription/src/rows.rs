@@ -67,6 +67,15 @@ pub struct RowMeta {
     pub kind: Vec<RowKind>,
 }
 
+impl RowMeta {
+    /// How far each value of `g` lies outside its row's bounds (0 inside).
+    pub fn violations<'g>(&'g self, g: &'g [f64]) -> impl Iterator<Item = f64> + 'g {
+        g.iter()
+            .zip(self.lower.iter().zip(&self.upper))
+            .map(|(v, (lo, hi))| (lo - v).max(v - hi).max(0.0))
+    }
+}
+
 impl<'a> Rows<'a> {
     pub fn new(
         g: &'a mut Vec<f64>,
