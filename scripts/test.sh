@@ -9,7 +9,7 @@ if ! command -v cargo >/dev/null 2>&1; then
     export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
 fi
 
-cargo test --workspace --release
+cargo test --workspace --release --no-fail-fast
 if cargo clippy --version >/dev/null 2>&1; then
     cargo clippy --workspace --all-targets -- -D warnings
 else

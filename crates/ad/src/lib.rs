@@ -5,7 +5,8 @@
 //! number with a fixed number of derivative directions. Code written once over
 //! `S: Scalar` runs on `f64` for values and on `Dual<N>` for exact first derivatives
 //! (no finite differences): seed input `i` with [`Dual::variable`] and read
-//! `d output / d input_i` from [`Dual::eps`]. It does not own linear algebra or any
+//! `d output / d input_i` from [`Dual::eps`]; [`Dual2`] adds exact second derivatives
+//! for small input counts. It does not own linear algebra or any
 //! model: callers build their small dense algorithms on top of the trait.
 //!
 //! Branches (`if x > 0`) must look at [`Scalar::value`]; the derivative is then the
@@ -14,8 +15,10 @@
 #![warn(missing_docs)]
 
 mod dual;
+mod dual2;
 
 pub use dual::Dual;
+pub use dual2::Dual2;
 
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};

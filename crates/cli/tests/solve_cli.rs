@@ -128,13 +128,14 @@ fn iteration_limit_exits_non_zero_and_keeps_its_point() {
     assert_ne!(vcode, 0, "{vout}");
 }
 
-/// 3 segments per phase and 2 RK4 steps each (776 unknowns), solved cold from the guess.
+/// 3 segments per phase with the default 4 RK4 steps each (776 unknowns), solved cold from
+/// the guess, passes `gaitopt verify` with its default tolerances.
 #[test]
 fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(
         dir.path(),
-        "seeds = 1\nsegments = 3\nsubsteps = 2\n[strategy]\ncontinuation = false\n",
+        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\ncontinuation = false\n",
     );
     let (code, out, err) = run(gaitopt()
         .args(["solve", "-q"])
@@ -151,13 +152,8 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let human = doc["summary"]["human_cost_rate"].as_f64().unwrap();
     assert!(human > 0.0 && human.is_finite());
     assert_eq!(doc["phases"].as_array().unwrap().len(), 8);
-    // 2 RK4 steps per segment are a coarse integrator: against the 16x finer one the end
-    // states differ by about 2.5e-2 here (the default problem's 4 steps: about 1.6e-3), so the
-    // state-drift tolerance is set for this discretisation; contact drift, constraints and
-    // costs keep their defaults
     let (vcode, vout, _) = run(gaitopt()
         .arg("verify")
-        .arg(dir.path().join("solution.json"))
-        .args(["--state-tol", "5e-2"]));
+        .arg(dir.path().join("solution.json")));
     assert_eq!(vcode, 0, "{vout}");
 }

@@ -1,7 +1,9 @@
 //! Evaluation cost of the default amputee problem at the built-in guess: constraints
-//! (values only) and constraints + Jacobian + objective gradient (one derivative pass).
+//! (values only), constraints + Jacobian + objective gradient (one derivative pass), and
+//! the exact Hessian of the Lagrangian (at a point already evaluated, as Ipopt asks).
 //! Plain timing harness: median of repeated runs, printed per case.
 
+use gaitopt_ipopt::Problem;
 use gaitopt_transcription::guess::initial_guess;
 use gaitopt_transcription::GaitNlp;
 use std::path::Path;
@@ -24,6 +26,13 @@ fn main() {
         let mut jac = vec![0.0; nlp.pattern().len()];
         let mut grad = vec![0.0; z.len()];
         let (mut values, mut derivs, mut objective) = (Vec::new(), Vec::new(), Vec::new());
+        let mut hessian = Vec::new();
+        nlp.set_hessian(gaitopt_transcription::HessianModel::Exact);
+        let hess_nnz = nlp.hessian_structure().unwrap().len();
+        let mut hv = vec![0.0; hess_nnz];
+        let lambda: Vec<f64> = (0..nlp.num_rows())
+            .map(|i| ((i % 7) as f64 - 3.0) * 0.1)
+            .collect();
         for k in 0..30 {
             let mut zk = z.clone();
             zk[8] += 1e-9 * (k as f64 + 1.0); // a new point each time
@@ -46,15 +55,20 @@ fn main() {
             nlp.objective_gradient(&mut grad);
             objective.push(t.elapsed().as_secs_f64());
             assert!(f.is_finite());
+            let t = Instant::now();
+            nlp.hessian_values(&zk, false, 1.0, &lambda, &mut hv)
+                .unwrap();
+            hessian.push(t.elapsed().as_secs_f64());
         }
         println!(
-            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms (median of 30)",
+            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms, exact Hessian ({hess_nnz} nonzeros) {:.1} ms (median of 30)",
             z.len(),
             nlp.num_rows(),
             nlp.pattern().len(),
             1e3 * median(values),
             1e3 * median(derivs),
-            1e3 * median(objective)
+            1e3 * median(objective),
+            1e3 * median(hessian)
         );
     }
 }

@@ -107,6 +107,33 @@ pub enum TendonKind {
     Rigid,
 }
 
+/// Where the Hessian of the Lagrangian comes from when `solver.hessian = "exact"` (the
+/// problem's own Hessian; `"limited-memory"` selects Ipopt's L-BFGS instead).
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum HessianChoice {
+    /// Second-order adjoints through the integrator (the default).
+    #[default]
+    Exact,
+    /// Forward differences of the exact gradient: a slow reference.
+    FiniteDifference,
+    /// Exact cost-term curvature plus damped-BFGS segment blocks.
+    BlockBfgs,
+    /// Exact cost-term curvature plus SR1 segment blocks.
+    BlockSr1,
+}
+
+impl From<HessianChoice> for gaitopt_transcription::HessianModel {
+    fn from(k: HessianChoice) -> Self {
+        match k {
+            HessianChoice::Exact => Self::Exact,
+            HessianChoice::FiniteDifference => Self::FiniteDifference,
+            HessianChoice::BlockBfgs => Self::BlockBfgs,
+            HessianChoice::BlockSr1 => Self::BlockSr1,
+        }
+    }
+}
+
 /// Solve strategy settings.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -119,6 +146,8 @@ pub struct StrategyConfig {
     pub reach_tolerance: f64,
     /// Iteration limit of the warm re-solve after an acceptable-level stop (0 = none).
     pub polish_max_iter: u32,
+    /// Where the Hessian comes from (with `solver.hessian = "exact"`).
+    pub hessian: HessianChoice,
 }
 
 impl Default for StrategyConfig {
@@ -128,6 +157,7 @@ impl Default for StrategyConfig {
             coarse_max_iter: 1000,
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
+            hessian: HessianChoice::Exact,
         }
     }
 }
@@ -193,7 +223,7 @@ impl Default for Config {
             // continuity rows by up to 1.5e-6 (docs/solve.md)
             bound_relax_factor: 0.0,
             max_iter: 3000,
-            hessian: gaitopt_ipopt::Hessian::LimitedMemory,
+            hessian: gaitopt_ipopt::Hessian::Exact,
             mu_strategy: gaitopt_ipopt::MuStrategy::Adaptive,
             limited_memory_max_history: 6,
             // approximate minimum fill ordering: half the time per iteration of MUMPS's

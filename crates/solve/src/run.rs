@@ -241,6 +241,10 @@ pub fn solve_seeds(
     let warm_started = init.is_some();
     let base = init.unwrap_or_else(|| initial_guess(&problem, &layout));
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
+    let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
+    if own_hessian {
+        full.set_hessian(config.strategy.hessian.into());
+    }
     // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
     // passive prosthesis's stiff foot needs short steps)
     let coarse_problem = with_substeps(&problem, 1);
@@ -249,7 +253,11 @@ pub fn solve_seeds(
         && !warm_started
         && coarse_problem.validate().is_ok();
     let mut coarse = if coarse_stage {
-        Some(GaitNlp::new(coarse_problem, base.clone())?)
+        let mut c = GaitNlp::new(coarse_problem, base.clone())?;
+        if own_hessian {
+            c.set_hessian(config.strategy.hessian.into());
+        }
+        Some(c)
     } else {
         None
     };
@@ -292,7 +300,9 @@ fn solve_seed(
     let (mut iterations, mut wall) = (0, Duration::ZERO);
     let mut from = start;
     let mut warm: Option<Multipliers> = None;
+    full.reset_hessian();
     if let Some(c) = coarse {
+        c.reset_hessian();
         c.set_start(from.clone());
         let opts = gaitopt_ipopt::Options {
             max_iter: config.strategy.coarse_max_iter,

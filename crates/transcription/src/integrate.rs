@@ -9,6 +9,11 @@
 
 #![allow(clippy::needless_range_loop)] // dense index arithmetic reads best with indices
 
+mod second_order;
+
+pub use second_order::SegmentWeights;
+pub(crate) use second_order::{chain_state_curvature, dynamics_curvature, sym_add, FdBuffers};
+
 use crate::dynamics::StageDynamics;
 use crate::problem::{GaitProblem, Phase};
 use crate::stage_cost::{self, StageCost};
@@ -74,6 +79,10 @@ pub struct SegmentResult {
     pub start_forces: Vec<f64>,
     /// `nrows x np`: derivatives of the start forces.
     pub start_forces_jac: Vec<f64>,
+    /// With [`Integrator::set_cost_curvature`]: `2 x np x np` (C_met, then C_pros), each
+    /// `sum over stages of w D' H D`, the curvature of the cost terms in their own inputs
+    /// chained through the first-order sensitivities `D` of those inputs (symmetric).
+    pub cost_curvature: Vec<f64>,
 }
 
 /// Workspace for integrating segments of one problem.
@@ -99,6 +108,13 @@ pub struct Integrator {
     /// RK4 weighted sums of the stage derivatives and of their sensitivities.
     acc: Vec<f64>,
     dacc: Vec<f64>,
+    curvature: bool,
+    g: Vec<f64>,
+    /// Stage records of the last [`Integrator::with_sensitivities`] when `record` is set
+    /// (for the second-order pass).
+    record: bool,
+    stages: Vec<second_order::Stage>,
+    so: second_order::Workspace,
 }
 
 impl Integrator {
@@ -127,7 +143,18 @@ impl Integrator {
             c1: vec![0.0; nu],
             acc: vec![0.0; nz],
             dacc: vec![0.0; nz * np],
+            curvature: false,
+            g: vec![0.0; np],
+            record: false,
+            stages: Vec::new(),
+            so: second_order::Workspace::new(nx, nu, np),
         }
+    }
+
+    /// Also accumulate [`SegmentResult::cost_curvature`] in
+    /// [`Integrator::with_sensitivities`] (for the block Hessian).
+    pub fn set_cost_curvature(&mut self, on: bool) {
+        self.curvature = on;
     }
 
     /// Number of segment parameters.
@@ -262,6 +289,10 @@ impl Integrator {
         }
         out.start_forces.clear();
         out.start_forces_jac.clear();
+        out.cost_curvature.clear();
+        if self.curvature {
+            out.cost_curvature.resize(2 * np * np, 0.0);
+        }
 
         for step in 0..substeps {
             self.acc.fill(0.0);
@@ -341,6 +372,52 @@ impl Integrator {
                     Some(&jac.qdd),
                     &mut self.cost,
                 );
+                if self.curvature {
+                    stage_cost::hessians(
+                        problem,
+                        &self.params,
+                        &self.xs,
+                        self.dyn_.applied_controls(),
+                        &self.udot,
+                        &mut self.cost,
+                    );
+                    let w = h / 6.0 * STAGE_WEIGHT[st];
+                    let geom = TermGeometry {
+                        np,
+                        col_s0,
+                        col_s1,
+                        col_t,
+                        theta,
+                        h_seg,
+                        t_phase,
+                    };
+                    let (met, pros) = out.cost_curvature.split_at_mut(np * np);
+                    let muscles = problem.model.muscles();
+                    for (i, m) in muscles.iter().enumerate() {
+                        self.g.fill(0.0);
+                        for (j, &d) in m.moment_arms.iter().enumerate() {
+                            if d != 0.0 {
+                                let src = &self.ds[(nq + j) * np..(nq + j + 1) * np];
+                                for (a, b) in self.g.iter_mut().zip(src) {
+                                    *a += d * b;
+                                }
+                            }
+                        }
+                        let sc = self.scales[i];
+                        geom.add(met, w, &self.cost.met_hess[i], i, sc, self.udot[i], &self.g);
+                    }
+                    for (a, act) in problem.model.actuators().iter().enumerate() {
+                        let hm = &self.cost.pros_hess[a];
+                        if hm.iter().flatten().all(|v| *v == 0.0) {
+                            continue;
+                        }
+                        let kk = muscles.len() + a;
+                        let c = nq + act.coordinate;
+                        self.g.copy_from_slice(&self.ds[c * np..(c + 1) * np]);
+                        let sc = self.scales[kk];
+                        geom.add(pros, w, hm, kk, sc, self.udot[kk], &self.g);
+                    }
+                }
                 let c = &self.cost;
                 k[nx] = c.met;
                 k[nx + 1] = c.pros;
@@ -378,6 +455,30 @@ impl Integrator {
                 for (a_, d_) in self.dacc.iter_mut().zip(dk.iter()) {
                     *a_ += STAGE_WEIGHT[st] * d_;
                 }
+                if self.record {
+                    let n = step * 4 + st;
+                    if self.stages.len() <= n {
+                        self.stages.push(second_order::Stage::default());
+                    }
+                    let rec = &mut self.stages[n];
+                    rec.theta = theta;
+                    for (dst, src) in [
+                        (&mut rec.xs, &self.xs),
+                        (&mut rec.u, &self.u),
+                        (&mut rec.udot, &self.udot),
+                        (&mut rec.ds, &self.ds),
+                        (&mut rec.dk, &self.dk[st]),
+                        (&mut rec.d_qdd, &self.dyn_.jac.d_qdd),
+                        (&mut rec.met_x, &self.cost.met_x),
+                        (&mut rec.pros_x, &self.cost.pros_x),
+                        (&mut rec.met_udot, &self.cost.met_udot),
+                        (&mut rec.pros_udot, &self.cost.pros_udot),
+                    ] {
+                        dst.clear();
+                        dst.extend_from_slice(src);
+                    }
+                    rec.ds.truncate(nx * np);
+                }
             }
             // z += h/6 acc; S += h/6 dacc + acc/6 dh
             for i in 0..nz {
@@ -399,7 +500,98 @@ impl Integrator {
         out.cost = cost;
         out.sens.clear();
         out.sens.extend_from_slice(&self.s);
+        // the stages filled lower triangles; mirror them
+        for m in out.cost_curvature.chunks_mut(np * np) {
+            for r in 0..np {
+                for c in 0..r {
+                    m[c * np + r] = m[r * np + c];
+                }
+            }
+        }
         Ok(())
+    }
+}
+
+/// Where one cost term's inputs `(u_k, udot_k, v)` sit among the segment parameters:
+/// `u_k` on `s0_k, s1_k`, `udot_k = sc (s1_k - s0_k) / h_seg` on those and `T`, and `v`
+/// with a dense sensitivity row `g`.
+pub(crate) struct TermGeometry {
+    np: usize,
+    col_s0: usize,
+    col_s1: usize,
+    col_t: usize,
+    theta: f64,
+    h_seg: f64,
+    t_phase: f64,
+}
+
+impl TermGeometry {
+    /// Adds `w D' H D` to the lower triangle of `m` (`np x np`), `D` the 3 x np
+    /// sensitivities of control `k`'s term.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &self,
+        m: &mut [f64],
+        w: f64,
+        hm: &[[f64; 3]; 3],
+        k: usize,
+        sc: f64,
+        udot: f64,
+        g: &[f64],
+    ) {
+        let np = self.np;
+        let (a, b) = (self.col_s0 + k, self.col_s1 + k);
+        let d0 = [(a, (1.0 - self.theta) * sc), (b, self.theta * sc)];
+        let d1 = [
+            (a, -sc / self.h_seg),
+            (b, sc / self.h_seg),
+            (self.col_t, -udot / self.t_phase),
+        ];
+        let sparse: [&[(usize, f64)]; 2] = [&d0, &d1];
+        // dense-dense: H_vv g g'
+        let hvv = w * hm[2][2];
+        if hvv != 0.0 {
+            for r in 0..np {
+                let gr = hvv * g[r];
+                if gr != 0.0 {
+                    for c in 0..=r {
+                        m[r * np + c] += gr * g[c];
+                    }
+                }
+            }
+        }
+        // sparse-dense: H_av (d_a g' + g d_a')
+        for (ai, da) in sparse.iter().enumerate() {
+            let hav = w * hm[ai][2];
+            if hav == 0.0 {
+                continue;
+            }
+            for &(j, vj) in da.iter() {
+                let f = hav * vj;
+                for c in 0..=j {
+                    m[j * np + c] += f * g[c];
+                }
+                for r in j..np {
+                    m[r * np + j] += f * g[r];
+                }
+            }
+        }
+        // sparse-sparse
+        for (ai, da) in sparse.iter().enumerate() {
+            for (bi, db) in sparse.iter().enumerate() {
+                let hab = w * hm[ai][bi];
+                if hab == 0.0 {
+                    continue;
+                }
+                for &(i, vi) in da.iter() {
+                    for &(j, vj) in db.iter() {
+                        if i >= j {
+                            m[i * np + j] += hab * vi * vj;
+                        }
+                    }
+                }
+            }
+        }
     }
 }
 

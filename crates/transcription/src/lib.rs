@@ -19,6 +19,7 @@
 
 pub mod dynamics;
 pub mod guess;
+pub mod hessian;
 pub mod integrate;
 pub mod layout;
 pub mod nlp;
@@ -26,8 +27,9 @@ pub mod problem;
 pub mod rows;
 pub mod stage_cost;
 
+pub use hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
 pub use layout::{Layout, Node};
-pub use nlp::{EvalFailure, EvalStats, GaitNlp};
+pub use nlp::{EvalFailure, EvalStats, GaitNlp, HessianModel};
 pub use problem::{
     phase_sequence, GaitProblem, Phase, ProblemError, Prosthesis, Symmetry, PAPER_PHASES,
 };

@@ -1,15 +1,18 @@
 //! The NLP: constraint rows, objective and their exact first derivatives, evaluated once
 //! per new point and shared between the objective, the constraints and the Jacobian.
 
+use crate::hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
 use crate::integrate::{chain_rows, ControlChain, Integrator, SegmentInput, SegmentResult};
 use crate::layout::{Layout, Node};
 use crate::problem::{GaitProblem, Prosthesis};
-use crate::rows::{RowKind, RowMeta, Rows};
+use crate::rows::{RowKind, RowMeta, Rows, Term};
 use gaitopt_ad::Dual;
 use gaitopt_model::{
     impact, impact_jacobian, point_state, Axis, Data, ImpactJacobian, JacobianWorkspace, ModelError,
 };
 use std::time::{Duration, Instant};
+
+mod exact;
 
 /// Largest number of coordinates the point-height derivatives support.
 const MAX_NQ: usize = 16;
@@ -77,6 +80,40 @@ pub struct GaitNlp {
     x_lower: Vec<f64>,
     x_upper: Vec<f64>,
     start: Vec<f64>,
+    hessian: Option<PartitionedQuasiNewton>,
+    hess_jac: Vec<f64>,
+    hess_extra: Vec<f64>,
+    hess_grad: Vec<f64>,
+    hess_exact: Vec<f64>,
+    fd_hessian: Option<FdHessian>,
+    /// Per segment, the nonlinear row terms `(row, term)` whose curvature it carries.
+    seg_terms: Vec<Vec<(usize, Term)>>,
+    exact_hessian: bool,
+}
+
+/// Where the Hessian of the Lagrangian comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum HessianModel {
+    /// Second-order adjoints through every RK4 stage (see `nlp/exact.rs`): exact cost-term
+    /// curvature, and the second derivatives of the dynamics and the collision map by
+    /// forward differences of their exact Jacobians.
+    #[default]
+    Exact,
+    /// Forward differences of the exact Lagrangian gradient along grouped columns (about
+    /// 100 gradient evaluations per Hessian): a slow reference.
+    FiniteDifference,
+    /// Exact cost-term curvature plus Powell-damped BFGS blocks per segment for the rest.
+    BlockBfgs,
+    /// Exact cost-term curvature plus symmetric rank-one blocks per segment for the rest.
+    BlockSr1,
+}
+
+/// Column groups for the finite-difference Hessian: columns of a group share no nonzero
+/// row outside the duration rows, so one gradient difference gives all their columns.
+struct FdHessian {
+    groups: Vec<Vec<usize>>,
+    /// Per column, the rows (not durations) of its structural nonzeros.
+    rows_of: Vec<Vec<usize>>,
 }
 
 impl GaitNlp {
@@ -104,6 +141,14 @@ impl GaitNlp {
             x_lower,
             x_upper,
             start: initial.clone(),
+            hessian: None,
+            hess_jac: Vec::new(),
+            hess_extra: Vec::new(),
+            hess_grad: Vec::new(),
+            hess_exact: Vec::new(),
+            fd_hessian: None,
+            seg_terms: Vec::new(),
+            exact_hessian: false,
             problem,
         };
         nlp.evaluate(&initial, true)?;
@@ -112,8 +157,295 @@ impl GaitNlp {
         let mut jac = Vec::new();
         nlp.assemble(&mut Rows::new(&mut g, Some(&mut meta), Some(&mut jac)));
         nlp.pattern = jac.iter().map(|&(r, c, _)| (r, c)).collect();
+        let mut seg_terms = vec![Vec::new(); layout.nodes()];
+        for &(row, term) in &meta.terms {
+            seg_terms[meta.element[row]].push((row, term));
+        }
+        nlp.seg_terms = seg_terms;
         nlp.meta = meta;
         Ok(nlp)
+    }
+
+    /// Offers Ipopt a Hessian of the Lagrangian of the given kind (see [`HessianModel`]).
+    /// Without this call the NLP declares no Hessian and Ipopt must use its
+    /// limited-memory one.
+    pub fn set_hessian(&mut self, model: HessianModel) {
+        match model {
+            HessianModel::Exact => {
+                self.block_structure(BlockUpdate::DampedBfgs, false);
+                self.exact_hessian = true;
+            }
+            HessianModel::FiniteDifference => self.use_fd_hessian(),
+            HessianModel::BlockBfgs => self.block_structure(BlockUpdate::DampedBfgs, true),
+            HessianModel::BlockSr1 => self.block_structure(BlockUpdate::Sr1, true),
+        }
+    }
+
+    /// The block pattern, with a partitioned quasi-Newton approximation of the segment
+    /// elements (see [`crate::hessian`]) plus the exact second derivatives of the
+    /// objective's division by the stride time. With `cost_curvature`, the curvature of
+    /// every cost term in its own inputs (force, force rate, shortening velocity) is
+    /// computed exactly at every stage and chained through the first-order sensitivities;
+    /// the blocks then learn only the rest.
+    fn block_structure(&mut self, kind: BlockUpdate, cost_curvature: bool) {
+        self.exact_hessian = false;
+        self.fd_hessian = None;
+        self.integrator.set_cost_curvature(cost_curvature);
+        self.cache.jac = false; // the next evaluation must fill the curvature
+        let l = self.layout;
+        let blocks: Vec<Vec<usize>> = l.all_nodes().map(|n| self.seg_cols(n)).collect();
+        let row_block: Vec<Option<usize>> = self
+            .meta
+            .element
+            .iter()
+            .zip(&self.meta.kind)
+            .map(|(&e, &k)| (k != RowKind::Symmetry).then_some(e))
+            .collect();
+        let n = l.len();
+        let durations = 0..l.phases;
+        let extra = durations.flat_map(|p| (0..n).map(move |j| (j, l.duration(p))));
+        self.hessian = Some(PartitionedQuasiNewton::new(
+            kind,
+            blocks,
+            &self.pattern,
+            &row_block,
+            extra,
+            2,
+        ));
+    }
+
+    /// Forgets the pairs of the block Hessian (a new seed starts from scratch).
+    pub fn reset_hessian(&mut self) {
+        if let Some(h) = self.hessian.as_mut() {
+            h.reset();
+        }
+    }
+
+    /// Forward differences of the exact Lagrangian gradient along grouped columns.
+    fn use_fd_hessian(&mut self) {
+        self.block_structure(BlockUpdate::DampedBfgs, false);
+        let hess = self.hessian.as_ref().expect("pattern");
+        let n = self.layout.len();
+        let nd = self.layout.phases;
+        let mut rows_of: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(r, c) in hess.pattern() {
+            if r >= nd {
+                rows_of[c].push(r);
+            }
+            if c >= nd && r != c {
+                rows_of[r].push(c);
+            }
+        }
+        // greedy grouping: a column joins the first group none of whose rows it touches
+        let mut groups: Vec<Vec<usize>> = (0..nd).map(|d| vec![d]).collect();
+        let mut used: Vec<Vec<bool>> = Vec::new();
+        for (j, rows) in rows_of.iter().enumerate().skip(nd) {
+            let slot = used.iter().position(|u| rows.iter().all(|&r| !u[r]));
+            let g = match slot {
+                Some(g) => g,
+                None => {
+                    used.push(vec![false; n]);
+                    groups.push(Vec::new());
+                    used.len() - 1
+                }
+            };
+            for &r in rows {
+                used[g][r] = true;
+            }
+            groups[nd + g].push(j);
+        }
+        self.fd_hessian = Some(FdHessian { groups, rows_of });
+    }
+
+    /// Number of gradient evaluations per finite-difference Hessian.
+    pub fn fd_hessian_groups(&self) -> Option<usize> {
+        self.fd_hessian.as_ref().map(|f| f.groups.len())
+    }
+
+    fn lagrangian_gradient(
+        &mut self,
+        z: &[f64],
+        sigma: f64,
+        lambda: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<(), EvalFailure> {
+        self.evaluate(z, true)?;
+        out.resize(z.len(), 0.0);
+        self.objective_gradient(out);
+        for v in out.iter_mut() {
+            *v *= sigma;
+        }
+        let mut jac = std::mem::take(&mut self.hess_jac);
+        jac.resize(self.pattern.len(), 0.0);
+        self.jacobian_values(&mut jac);
+        for (&(r, c), v) in self.pattern.iter().zip(&jac) {
+            out[c] += lambda[r] * v;
+        }
+        self.hess_jac = jac;
+        Ok(())
+    }
+
+    fn fd_hessian_values(
+        &mut self,
+        z: &[f64],
+        sigma: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalFailure> {
+        let fd = self.fd_hessian.take().expect("fd Hessian enabled");
+        let result = (|| {
+            let mut g0 = Vec::new();
+            self.lagrangian_gradient(z, sigma, lambda, &mut g0)?;
+            let n = z.len();
+            let nd = self.layout.phases;
+            let mut cols = vec![vec![0.0; 0]; n]; // H[:, j] at rows_of[j] (or all rows: durations)
+            let mut zp = z.to_vec();
+            let mut g1 = Vec::new();
+            for group in &fd.groups {
+                let steps: Vec<f64> = group.iter().map(|&j| 1e-7 * (1.0 + z[j].abs())).collect();
+                for (&j, &h) in group.iter().zip(&steps) {
+                    zp[j] = z[j] + h;
+                }
+                self.lagrangian_gradient(&zp, sigma, lambda, &mut g1)?;
+                for (&j, &h) in group.iter().zip(&steps) {
+                    zp[j] = z[j];
+                    cols[j] = if j < nd {
+                        (0..n).map(|i| (g1[i] - g0[i]) / h).collect()
+                    } else {
+                        fd.rows_of[j].iter().map(|&i| (g1[i] - g0[i]) / h).collect()
+                    };
+                }
+            }
+            let hess = self.hessian.as_ref().expect("pattern");
+            for (k, &(r, c)) in hess.pattern().iter().enumerate() {
+                values[k] = if c < nd {
+                    // column c is a duration: its whole column was differenced
+                    if r < nd {
+                        0.5 * (cols[c][r] + cols[r][c])
+                    } else {
+                        cols[c][r]
+                    }
+                } else {
+                    let pos = fd.rows_of[c].iter().position(|&i| i == r).expect("row");
+                    let pos_t = fd.rows_of[r].iter().position(|&i| i == c);
+                    match pos_t {
+                        Some(pt) => 0.5 * (cols[c][pos] + cols[r][pt]),
+                        None => cols[c][pos],
+                    }
+                };
+            }
+            // leave the cache at z
+            self.evaluate(z, true)
+        })();
+        self.fd_hessian = Some(fd);
+        result
+    }
+
+    /// Counters of the block updates (`None` without a block Hessian).
+    pub fn hessian_stats(&self) -> Option<UpdateStats> {
+        self.hessian.as_ref().map(PartitionedQuasiNewton::stats)
+    }
+
+    /// The block Hessian at `z` with multipliers `lambda` and objective factor `sigma`,
+    /// in the order of its pattern; updates the blocks when `z` is a new point.
+    fn block_hessian(
+        &mut self,
+        z: &[f64],
+        sigma: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalFailure> {
+        self.evaluate(z, true)?;
+        let mut jac = std::mem::take(&mut self.hess_jac);
+        jac.resize(self.pattern.len(), 0.0);
+        self.jacobian_values(&mut jac);
+        let l = self.layout;
+        let np = self.integrator.np();
+        let nx = l.nx;
+        // element gradients of the segment cost integrals, [block][C_met, C_pros][param]
+        let mut extra = std::mem::take(&mut self.hess_extra);
+        extra.clear();
+        for seg in &self.cache.segs {
+            extra.extend_from_slice(&seg.sens[nx * np..(nx + 2) * np]);
+        }
+        let (wm, wp) = self.weights();
+        let (_, _, t) = self.costs();
+        let (km, kp) = (sigma * wm / t, sigma * wp / t);
+        let mut exact = std::mem::take(&mut self.hess_exact);
+        exact.clear();
+        for seg in &self.cache.segs {
+            let (met, pros) = seg.cost_curvature.split_at(seg.cost_curvature.len() / 2);
+            exact.extend(met.iter().zip(pros).map(|(a, b)| km * a + kp * b));
+        }
+        let hess = self.hessian.as_mut().expect("block Hessian enabled");
+        hess.update(z, &jac, &extra, lambda, &[km, kp], &exact);
+        self.hess_exact = exact;
+        values.fill(0.0);
+        hess.add_to(1.0, values);
+        self.add_duration_terms(sigma, values);
+        self.hess_jac = jac;
+        self.hess_extra = extra;
+        Ok(())
+    }
+
+    /// The exact second derivatives of the objective's division by the stride time:
+    /// with `f = A / T`, the duration rows of `-(grad A e' + e grad A') / T^2 + 2 A e e' / T^3`.
+    fn add_duration_terms(&mut self, sigma: f64, values: &mut [f64]) {
+        let l = self.layout;
+        let np = self.integrator.np();
+        let nx = l.nx;
+        let (wm, wp) = self.weights();
+        let (cm, cp, t) = self.costs();
+        // f = A / T: the T rows of  -(grad A e' + e grad A') / T^2 + 2 A e e' / T^3
+        let mut grad_a = std::mem::take(&mut self.hess_grad);
+        grad_a.clear();
+        grad_a.resize(l.len(), 0.0);
+        for node in l.all_nodes() {
+            let seg = &self.cache.segs[l.ordinal(node)];
+            for (j, c) in self.seg_cols(node).into_iter().enumerate() {
+                grad_a[c] += wm * seg.sens[nx * np + j] + wp * seg.sens[(nx + 1) * np + j];
+            }
+        }
+        let a = wm * cm + wp * cp;
+        let hess = self.hessian.as_ref().expect("Hessian pattern");
+        for p in 0..l.phases {
+            let tp = l.duration(p);
+            for (j, &g) in grad_a.iter().enumerate() {
+                let is_duration = j < l.phases;
+                let v = if !is_duration {
+                    -g / (t * t)
+                } else if j <= p {
+                    -(grad_a[tp] + g) / (t * t) + 2.0 * a / (t * t * t)
+                } else {
+                    continue; // the (j, p) pair is written from row j
+                };
+                let pos = hess.position(tp, j).expect("duration row in the pattern");
+                values[pos] += sigma * v;
+            }
+        }
+        self.hess_grad = grad_a;
+    }
+
+    fn exact_hessian_values(
+        &mut self,
+        z: &[f64],
+        sigma: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), EvalFailure> {
+        self.evaluate(z, true)?;
+        values.fill(0.0);
+        let np = self.integrator.np();
+        let mut dense = vec![0.0; np * np];
+        for s in 0..self.layout.nodes() {
+            self.element_hessian(s, sigma, lambda, &mut dense)?;
+            self.hessian
+                .as_ref()
+                .expect("Hessian pattern")
+                .add_dense_block(s, &dense, values);
+        }
+        self.add_duration_terms(sigma, values);
+        Ok(())
     }
 
     /// Bounds and kinds of the constraint rows.
@@ -422,6 +754,7 @@ impl GaitNlp {
         };
 
         for node in l.all_nodes() {
+            rows.set_element(l.ordinal(node));
             let phase = &p.phases[node.phase];
             let next = l.next(node);
             let seg = &c.segs[l.ordinal(node)];
@@ -469,6 +802,21 @@ impl GaitNlp {
                         ]
                     };
                     for &(kind, value, force_coef, hi) in rows_here {
+                        if rows.building() {
+                            if elastic {
+                                rows.term(Term::Rate { i, coef: 1.0 });
+                            }
+                            if chained_end {
+                                for (j, &d) in m.moment_arms.iter().enumerate() {
+                                    if d != 0.0 {
+                                        rows.term(Term::XEnd {
+                                            i: nq + j,
+                                            coef: d / m.v_max,
+                                        });
+                                    }
+                                }
+                            }
+                        }
                         e.clear();
                         if jac {
                             let ctl = if at_end {
@@ -518,12 +866,21 @@ impl GaitNlp {
                 }
                 v
             };
-            for (forces, fjac) in force_sets {
+            for (set, (forces, fjac)) in force_sets.into_iter().enumerate() {
+                let at_end = set == 1;
+                let force_term = |r: usize, coef: f64| {
+                    if at_end {
+                        Term::EndForce { r, coef }
+                    } else {
+                        Term::StartForce { r, coef }
+                    }
+                };
                 let crow = phase.contacts.rows();
                 for (r, row) in crow.iter().enumerate() {
                     if row.axis != Axis::Y {
                         continue;
                     }
+                    rows.term(force_term(r, 1.0));
                     e.clear();
                     if jac {
                         for (j, &col) in cols.iter().enumerate() {
@@ -537,6 +894,8 @@ impl GaitNlp {
                             .position(|o| o.point == row.point && o.axis == Axis::X)
                         {
                             for sign in [1.0, -1.0] {
+                                rows.term(force_term(rx, sign));
+                                rows.term(force_term(r, -mu));
                                 e.clear();
                                 if jac {
                                     for (j, &col) in cols.iter().enumerate() {
@@ -570,6 +929,11 @@ impl GaitNlp {
                         continue;
                     }
                     let (y, dy) = self.point_height(&x0[..nq], point);
+                    rows.term(Term::Height {
+                        point,
+                        at_end: false,
+                        coef: 1.0,
+                    });
                     e.clear();
                     if jac {
                         for (j, &g) in dy.iter().enumerate() {
@@ -615,6 +979,11 @@ impl GaitNlp {
             if impact_here {
                 for &point in &next_phase.new_points {
                     let (y, dy) = self.point_height(&seg.x_end[..nq], point);
+                    rows.term(Term::Height {
+                        point,
+                        at_end: true,
+                        coef: 1.0,
+                    });
                     e.clear();
                     if jac {
                         let grad: Vec<(usize, f64)> = dy.iter().copied().enumerate().collect();
@@ -630,6 +999,14 @@ impl GaitNlp {
                 if jac {
                     e.push((xs + i, 1.0));
                 }
+                rows.term(if impact_here && is_vel {
+                    Term::ImpactQd {
+                        i: i - nq,
+                        coef: -1.0,
+                    }
+                } else {
+                    Term::XEnd { i, coef: -1.0 }
+                });
                 if impact_here && is_vel {
                     value -= c.impact_qd[node.phase][i - nq];
                     if jac {
@@ -668,6 +1045,7 @@ impl GaitNlp {
                     if row.axis != Axis::Y {
                         continue;
                     }
+                    rows.term(Term::Impulse { r, coef: 1.0 });
                     e.clear();
                     if jac {
                         let ij = ij.expect("impact jacobian");
@@ -796,5 +1174,25 @@ impl gaitopt_ipopt::Problem for GaitNlp {
             .map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))?;
         self.jacobian_values(values);
         Ok(())
+    }
+    fn hessian_structure(&self) -> Option<Vec<(usize, usize)>> {
+        self.hessian.as_ref().map(|h| h.pattern().to_vec())
+    }
+    fn hessian_values(
+        &mut self,
+        x: &[f64],
+        _new_x: bool,
+        obj_factor: f64,
+        lambda: &[f64],
+        values: &mut [f64],
+    ) -> Result<(), gaitopt_ipopt::EvalError> {
+        let r = if self.exact_hessian {
+            self.exact_hessian_values(x, obj_factor, lambda, values)
+        } else if self.fd_hessian.is_some() {
+            self.fd_hessian_values(x, obj_factor, lambda, values)
+        } else {
+            self.block_hessian(x, obj_factor, lambda, values)
+        };
+        r.map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))
     }
 }

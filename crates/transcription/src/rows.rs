@@ -45,6 +45,64 @@ impl RowKind {
     }
 }
 
+/// A nonlinear term of a row, `coef * (function)`, as the exact Hessian needs it: what the
+/// function is and where its inputs come from. Rows list their terms once, when the NLP is
+/// built; everything not listed is linear in the unknowns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Term {
+    /// `x_end[i]` of the row's segment (linear in the integrated end state).
+    XEnd {
+        /// State index.
+        i: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Contact force row `r` at the segment start.
+    StartForce {
+        /// Contact row.
+        r: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Contact force row `r` at the phase end, at `(x_end, u(s1))`.
+    EndForce {
+        /// Contact row.
+        r: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Post-collision velocity `i` of the collision at the phase end.
+    ImpactQd {
+        /// Coordinate.
+        i: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Normal impulse row `r` of the collision at the phase end.
+    Impulse {
+        /// Contact row of the next phase.
+        r: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Height of a point at the segment start (`at_end = false`) or at `x_end`.
+    Height {
+        /// Point index.
+        point: usize,
+        /// At the integrated end state.
+        at_end: bool,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// The tendon-rate term `c_i (s1_i - s0_i) / T_p` of muscle `i`'s fibre velocity.
+    Rate {
+        /// Muscle (control) index.
+        i: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+}
+
 /// Receives rows in order.
 pub(crate) struct Rows<'a> {
     /// Row values.
@@ -54,6 +112,7 @@ pub(crate) struct Rows<'a> {
     /// Jacobian `(row, col, value)` collection when derivatives are wanted.
     pub jac: Option<&'a mut Vec<(usize, usize, f64)>>,
     buf: Vec<(usize, f64)>,
+    element: usize,
 }
 
 /// Bounds and kinds of all rows.
@@ -65,6 +124,10 @@ pub struct RowMeta {
     pub upper: Vec<f64>,
     /// Kind of each row.
     pub kind: Vec<RowKind>,
+    /// The shooting segment (node ordinal) whose parameters carry each row's curvature.
+    pub element: Vec<usize>,
+    /// Nonlinear terms, `(row, term)`, in row order.
+    pub terms: Vec<(usize, Term)>,
 }
 
 impl RowMeta {
@@ -91,7 +154,26 @@ impl<'a> Rows<'a> {
             meta,
             jac,
             buf: Vec::with_capacity(128),
+            element: 0,
         }
+    }
+
+    /// Declares a nonlinear term of the next row pushed (recorded when building).
+    pub fn term(&mut self, term: Term) {
+        let row = self.g.len();
+        if let Some(m) = self.meta.as_deref_mut() {
+            m.terms.push((row, term));
+        }
+    }
+
+    /// True when row metadata is being recorded (the NLP is being built).
+    pub fn building(&self) -> bool {
+        self.meta.is_some()
+    }
+
+    /// Names the segment (node ordinal) of the rows pushed from now on.
+    pub fn set_element(&mut self, element: usize) {
+        self.element = element;
     }
 
     /// True when Jacobian entries are collected (callers only compute them then).
@@ -114,6 +196,7 @@ impl<'a> Rows<'a> {
             m.lower.push(lower);
             m.upper.push(upper);
             m.kind.push(kind);
+            m.element.push(self.element);
         }
         if let Some(jac) = self.jac.as_deref_mut() {
             self.buf.clear();

@@ -7,7 +7,7 @@
 //! number, which is exact and cheap.
 
 use crate::problem::{GaitProblem, Prosthesis};
-use gaitopt_ad::{Dual, Scalar};
+use gaitopt_ad::{Dual, Dual2, Scalar};
 use gaitopt_costs as costs;
 
 /// Values and partial derivatives of the two cost rates at one stage.
@@ -29,6 +29,11 @@ pub struct StageCost {
     pub pros_u: Vec<f64>,
     /// `d pros / d udot`.
     pub pros_udot: Vec<f64>,
+    /// Per muscle, the Hessian of its rate in `(F, Fdot, v_mtu)` (from [`hessians`]).
+    pub met_hess: Vec<[[f64; 3]; 3]>,
+    /// Per actuator, the Hessian of its rate in `(tau, tau_rate, omega)`; zero with a
+    /// passive prosthesis (its cost has no weight).
+    pub pros_hess: Vec<[[f64; 3]; 3]>,
 }
 
 impl StageCost {
@@ -44,6 +49,8 @@ impl StageCost {
             pros_x: vec![0.0; nx],
             pros_u: vec![0.0; nu],
             pros_udot: vec![0.0; nu],
+            met_hess: vec![[[0.0; 3]; 3]; problem.model.muscles().len()],
+            pros_hess: vec![[[0.0; 3]; 3]; problem.model.actuators().len()],
         }
     }
 
@@ -156,5 +163,49 @@ pub fn evaluate(
                 out.pros += prosthesis_rate(problem, tau, tau_rate, qd[c]);
             }
         }
+    }
+}
+
+/// The Hessian of every cost term in its own three inputs at state `x`, physical controls
+/// `u` and rates `udot` (exact, second-order dual numbers). Each muscle's rate depends on
+/// `(F_i, Fdot_i, v_mtu_i)` only and each actuator's on `(tau, tau_rate, omega)`, so these
+/// small matrices hold all the curvature of the integrand outside the state trajectory.
+pub fn hessians(
+    problem: &GaitProblem,
+    params: &[costs::MuscleParams],
+    x: &[f64],
+    u: &[f64],
+    udot: &[f64],
+    out: &mut StageCost,
+) {
+    let model = &problem.model;
+    let nq = model.nq();
+    let qd = &x[nq..];
+    for (i, (m, p)) in model.muscles().iter().zip(params).enumerate() {
+        let v_mtu: f64 = m.moment_arms.iter().zip(qd).map(|(d, v)| d * v).sum();
+        let r = muscle_rate(
+            problem,
+            p,
+            Dual2::<3>::variable(u[i], 0),
+            Dual2::<3>::variable(udot[i], 1),
+            Dual2::<3>::variable(v_mtu, 2),
+        );
+        out.met_hess[i] = r.hess;
+    }
+    let nm = model.muscles().len();
+    for (a, act) in model.actuators().iter().enumerate() {
+        let k = nm + a;
+        out.pros_hess[a] = match problem.prosthesis {
+            Prosthesis::Robotic => {
+                prosthesis_rate(
+                    problem,
+                    Dual2::<3>::variable(u[k], 0),
+                    Dual2::<3>::variable(udot[k], 1),
+                    Dual2::<3>::variable(qd[act.coordinate], 2),
+                )
+                .hess
+            }
+            Prosthesis::Passive { .. } => [[0.0; 3]; 3],
+        };
     }
 }

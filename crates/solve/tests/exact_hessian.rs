@@ -1,0 +1,122 @@
+//! The exact Hessian of the Lagrangian agrees with central differences of the exact
+//! Lagrangian gradient, as Hessian-vector products, for every kind of row on its own (so a
+//! failure names the part that is wrong) and for the whole Lagrangian, on the default
+//! amputee problem (one RK4 sub-step to keep the test short; friction rows switched on).
+
+use gaitopt_ipopt::Problem;
+use gaitopt_transcription::guess::{initial_guess, perturb};
+use gaitopt_transcription::GaitNlp;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+fn lagrangian_gradient(nlp: &mut GaitNlp, z: &[f64], sigma: f64, lambda: &[f64]) -> Vec<f64> {
+    let mut g = vec![0.0; z.len()];
+    nlp.gradient(z, true, &mut g).unwrap();
+    for v in &mut g {
+        *v *= sigma;
+    }
+    let mut jac = vec![0.0; nlp.pattern().len()];
+    Problem::jacobian_values(nlp, z, false, &mut jac).unwrap();
+    for (&(r, c), v) in nlp.pattern().iter().zip(&jac) {
+        g[c] += lambda[r] * v;
+    }
+    g
+}
+
+fn hess_times(pattern: &[(usize, usize)], values: &[f64], v: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; v.len()];
+    for (&(r, c), &h) in pattern.iter().zip(values) {
+        out[r] += h * v[c];
+        if r != c {
+            out[c] += h * v[r];
+        }
+    }
+    out
+}
+
+fn problem_nlp(sets: &[&str]) -> (GaitNlp, Vec<f64>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let config = gaitopt_solve::load(&path, &sets).unwrap();
+    let problem = config.problem().unwrap();
+    let layout = problem.layout();
+    let z0 = initial_guess(&problem, &layout);
+    let mut nlp = GaitNlp::new(problem, z0.clone()).unwrap();
+    let z = {
+        let (lo, hi) = nlp.variable_bounds();
+        perturb(&z0, &layout, (lo, hi), 3, 13)
+    };
+    nlp.set_hessian(gaitopt_transcription::HessianModel::Exact);
+    (nlp, z)
+}
+
+/// Worst relative error of `H v` over two random directions, with the multipliers of the
+/// rows of `kind` random (all rows: `None`) and the objective weight `sigma`.
+fn worst_error(nlp: &mut GaitNlp, z: &[f64], kind: Option<&str>, sigma: f64) -> f64 {
+    let pattern = nlp.hessian_structure().unwrap();
+    let kinds: Vec<&str> = nlp.rows().kind.iter().map(|k| k.as_str()).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let lambda: Vec<f64> = kinds
+        .iter()
+        .map(|k| {
+            let v = rng.gen_range(-1.0..1.0);
+            if kind.is_none_or(|want| want == *k) {
+                v
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let mut values = vec![0.0; pattern.len()];
+    nlp.hessian_values(z, true, sigma, &lambda, &mut values)
+        .unwrap();
+    let mut worst = 0.0_f64;
+    for _ in 0..2 {
+        let v: Vec<f64> = (0..z.len()).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        let h = 1e-7;
+        let zp: Vec<f64> = z.iter().zip(&v).map(|(a, b)| a + h * b).collect();
+        let zm: Vec<f64> = z.iter().zip(&v).map(|(a, b)| a - h * b).collect();
+        let gp = lagrangian_gradient(nlp, &zp, sigma, &lambda);
+        let gm = lagrangian_gradient(nlp, &zm, sigma, &lambda);
+        let fd: Vec<f64> = gp
+            .iter()
+            .zip(&gm)
+            .map(|(a, b)| (a - b) / (2.0 * h))
+            .collect();
+        let hv = hess_times(&pattern, &values, &v);
+        let norm = fd.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let err = fd
+            .iter()
+            .zip(&hv)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
+        worst = worst.max(err / norm.max(1e-12));
+    }
+    worst
+}
+
+#[test]
+fn exact_hessian_matches_differences_of_the_gradient() {
+    let (mut nlp, z) = problem_nlp(&["substeps=1", "friction=1.0"]);
+    let mut failures = Vec::new();
+    let mut kinds: Vec<&str> = nlp.rows().kind.iter().map(|k| k.as_str()).collect();
+    kinds.sort_unstable();
+    kinds.dedup();
+    let mut cases: Vec<(Option<&str>, f64)> = vec![(None, 0.0)];
+    cases[0] = (Some("__objective_only__"), 1.0);
+    cases.extend(kinds.iter().map(|k| (Some(*k), 0.0)));
+    cases.push((None, 1.0));
+    for (kind, sigma) in cases {
+        let e = worst_error(&mut nlp, &z, kind, sigma);
+        eprintln!(
+            "{:>20}: relative error of H v {e:.2e}",
+            kind.unwrap_or("all rows + objective")
+        );
+        if e > 1e-4 {
+            failures.push((kind, e));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}

@@ -1,0 +1,504 @@
+//! Second derivatives of one segment: the Hessian, in the segment parameters
+//! `p = [x0, s0, s1, T_p]`, of `mu' x_end + kappa_met C_met + kappa_pros C_pros` plus a
+//! weighted sum of the contact forces at the segment start.
+//!
+//! Second-order adjoint of the RK4 recursion. The forward pass (the first-order one, with
+//! every stage recorded) gives each stage's input `Y_i` and its tangent `dY_i/dp`; a
+//! backward pass gives the adjoint `kbar_i` of each stage derivative `k_i = F(Y_i, u, udot)`.
+//! The Hessian is then the sum over the nonlinear operations of adjoint times curvature in
+//! the forward tangents:
+//! - `dY' [d2 (kbar' F) / dY du] dY` per stage: the dynamics part by forward differences of
+//!   the exact dynamics Jacobian along the 18 state directions (the dynamics are linear in
+//!   the controls), the cost part exactly (second-order dual numbers in each cost term's
+//!   three inputs);
+//! - the products of the step `h(T)` with stage derivatives (`y+ = y + h/6 sum w_i k_i`,
+//!   `Y_i = y + a_i h k_(i-1)`), bilinear in `T` and `k`;
+//! - the control rates `udot = sc (s1 - s0) N / T`, curved in `T`.
+
+use super::{
+    stage_cost, ControlChain, Integrator, SegmentInput, TermGeometry, STAGE_OFFSET, STAGE_WEIGHT,
+};
+use crate::problem::GaitProblem;
+use gaitopt_model::ModelError;
+
+/// Relative step of the forward differences of the dynamics Jacobian.
+const FD_STEP: f64 = 1e-7;
+
+/// What the segment's element weighs.
+#[derive(Clone, Copy, Debug)]
+pub struct SegmentWeights<'a> {
+    /// Adjoint of the end state (`nx`).
+    pub mu_x: &'a [f64],
+    /// Weights of `C_met` and `C_pros`.
+    pub kappa: [f64; 2],
+    /// Weights of the contact-force rows at the segment start (empty: none).
+    pub start_forces: &'a [f64],
+}
+
+/// One recorded stage of the forward pass.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Stage {
+    pub theta: f64,
+    pub xs: Vec<f64>,
+    pub u: Vec<f64>,
+    pub udot: Vec<f64>,
+    /// `d Y / d p` (x rows, `nx x np`).
+    pub ds: Vec<f64>,
+    /// `d k / d p` (`nz x np`).
+    pub dk: Vec<f64>,
+    /// `d qdd / d [q, qd, u]`.
+    pub d_qdd: Vec<f64>,
+    pub met_x: Vec<f64>,
+    pub pros_x: Vec<f64>,
+    pub met_udot: Vec<f64>,
+    pub pros_udot: Vec<f64>,
+}
+
+/// Buffers of the second-order pass.
+#[derive(Clone, Debug)]
+pub(crate) struct Workspace {
+    ybar: Vec<f64>,
+    ysum: Vec<f64>,
+    ynext: Vec<f64>,
+    kbar: Vec<f64>,
+    ybar_stage: Vec<f64>,
+    fd: FdBuffers,
+    w_xx: Vec<f64>,
+    w_xu: Vec<f64>,
+    m: Vec<f64>,
+    p: Vec<f64>,
+    h: Vec<f64>,
+    c0: Vec<f64>,
+    c1: Vec<f64>,
+    g: Vec<f64>,
+}
+
+impl Workspace {
+    pub fn new(nx: usize, nu: usize, np: usize) -> Self {
+        let nz = nx + 2;
+        Self {
+            ybar: vec![0.0; nz],
+            ysum: vec![0.0; nz],
+            ynext: vec![0.0; nz],
+            kbar: vec![0.0; nz],
+            ybar_stage: vec![0.0; nz],
+            fd: FdBuffers::default(),
+            w_xx: vec![0.0; nx * nx],
+            w_xu: vec![0.0; nx * nu],
+            m: vec![0.0; nx * np],
+            p: vec![0.0; np * nu],
+            h: vec![0.0; np * np],
+            c0: vec![0.0; nu],
+            c1: vec![0.0; nu],
+            g: vec![0.0; np],
+        }
+    }
+}
+
+/// Buffers of [`dynamics_curvature`].
+#[derive(Clone, Debug, Default)]
+pub(crate) struct FdBuffers {
+    xp: Vec<f64>,
+    base_qdd: Vec<f64>,
+    base_forces: Vec<f64>,
+}
+
+/// `W = d2 (w_qdd' qdd + w_forces' forces) / d x d[x, u]` at `(x, u)` by forward
+/// differences of the exact dynamics Jacobian along the state directions (the dynamics are
+/// linear in the controls, so the control block is zero): `w_xx` (`nx x nx`, symmetrised)
+/// and `w_xu` (`nx x nu`), overwritten. Empty weights count as zeros.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn dynamics_curvature(
+    dyn_: &mut crate::dynamics::StageDynamics,
+    problem: &GaitProblem,
+    contacts: &gaitopt_model::ContactSet,
+    x: &[f64],
+    u: &[f64],
+    w_qdd: &[f64],
+    w_forces: &[f64],
+    fd: &mut FdBuffers,
+    w_xx: &mut [f64],
+    w_xu: &mut [f64],
+) -> Result<(), ModelError> {
+    let nx = x.len();
+    let nu = u.len();
+    let ncol = nx + nu;
+    dyn_.jacobian(problem, contacts, x, u)?;
+    fd.base_qdd.clear();
+    fd.base_qdd.extend_from_slice(&dyn_.jac.d_qdd);
+    fd.base_forces.clear();
+    fd.base_forces.extend_from_slice(&dyn_.jac.d_forces);
+    w_xx.fill(0.0);
+    w_xu.fill(0.0);
+    for j in 0..nx {
+        let hj = FD_STEP * (1.0 + x[j].abs());
+        fd.xp.clear();
+        fd.xp.extend_from_slice(x);
+        fd.xp[j] += hj;
+        dyn_.jacobian(problem, contacts, &fd.xp, u)?;
+        let jac = &dyn_.jac;
+        for c in 0..ncol {
+            let mut v = 0.0;
+            for (r, &wr) in w_qdd.iter().enumerate() {
+                if wr != 0.0 {
+                    v += wr * (jac.d_qdd[r * ncol + c] - fd.base_qdd[r * ncol + c]);
+                }
+            }
+            for (r, &wr) in w_forces.iter().enumerate() {
+                if wr != 0.0 {
+                    v += wr * (jac.d_forces[r * ncol + c] - fd.base_forces[r * ncol + c]);
+                }
+            }
+            v /= hj;
+            if c < nx {
+                w_xx[j * nx + c] += 0.5 * v;
+                w_xx[c * nx + j] += 0.5 * v;
+            } else {
+                w_xu[j * nu + (c - nx)] = v;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Adds `v` to the symmetric pair `(r, c)` of a lower-triangle accumulator: the full matrix
+/// gains `v` at both `(r, c)` and `(c, r)` (`2 v` on the diagonal).
+#[inline]
+pub(crate) fn sym_add(h: &mut [f64], np: usize, r: usize, c: usize, v: f64) {
+    if r == c {
+        h[r * np + r] += 2.0 * v;
+    } else {
+        h[r.max(c) * np + r.min(c)] += v;
+    }
+}
+
+/// Adds `Z' W Z` to the lower triangle of `h` for `Z = [ds; du]`: `ds` the `nx x np` state
+/// tangent, `du` the control tangent (`c0` on the `s0` columns, `c1` on the `s1` columns),
+/// `W` with state block `w_xx` (`nx x nx`, symmetric) and cross block `w_xu` (`nx x nu`);
+/// the control block is zero.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn chain_state_curvature(
+    h: &mut [f64],
+    np: usize,
+    ds: &[f64],
+    w_xx: &[f64],
+    w_xu: Option<&[f64]>,
+    controls: ControlChain,
+    m: &mut [f64],
+    p: &mut [f64],
+) {
+    let nx = ds.len() / np;
+    let nu = controls.c0.len();
+    // m = W_xx ds (nx x np)
+    m[..nx * np].fill(0.0);
+    for j in 0..nx {
+        let mr = &mut m[j * np..(j + 1) * np];
+        for l in 0..nx {
+            let w = w_xx[j * nx + l];
+            if w != 0.0 {
+                let src = &ds[l * np..(l + 1) * np];
+                for (a, b) in mr.iter_mut().zip(src) {
+                    *a += w * b;
+                }
+            }
+        }
+    }
+    // h += ds' m (lower triangle)
+    for j in 0..nx {
+        let dr = &ds[j * np..(j + 1) * np];
+        let mr = &m[j * np..(j + 1) * np];
+        for a in 0..np {
+            let da = dr[a];
+            if da != 0.0 {
+                let row = &mut h[a * np..a * np + a + 1];
+                for (hv, mv) in row.iter_mut().zip(mr) {
+                    *hv += da * mv;
+                }
+            }
+        }
+    }
+    let Some(w_xu) = w_xu else { return };
+    // p = ds' W_xu (np x nu); cross terms onto the control columns
+    p[..np * nu].fill(0.0);
+    for j in 0..nx {
+        let dr = &ds[j * np..(j + 1) * np];
+        let wr = &w_xu[j * nu..(j + 1) * nu];
+        for a in 0..np {
+            let da = dr[a];
+            if da != 0.0 {
+                for k in 0..nu {
+                    p[a * nu + k] += da * wr[k];
+                }
+            }
+        }
+    }
+    for a in 0..np {
+        for k in 0..nu {
+            let v = p[a * nu + k];
+            if v != 0.0 {
+                if controls.c0[k] != 0.0 {
+                    sym_add(h, np, a, controls.col_s0 + k, v * controls.c0[k]);
+                }
+                if controls.c1[k] != 0.0 {
+                    sym_add(h, np, a, controls.col_s1 + k, v * controls.c1[k]);
+                }
+            }
+        }
+    }
+}
+
+impl Integrator {
+    /// Adds the Hessian of the segment element weighted by `w` to `out` (`np x np`, full
+    /// symmetric). Runs its own forward pass (the cached first-order results are not
+    /// touched).
+    pub fn segment_hessian(
+        &mut self,
+        problem: &GaitProblem,
+        seg: &SegmentInput,
+        substeps: usize,
+        w: &SegmentWeights,
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let (nq, nx, nu) = (self.nq, self.nx, self.nu);
+        let np = self.np();
+        let nz = nx + 2;
+        let ncol = nx + nu;
+        let n_seg = problem.segments as f64;
+        let t_phase = seg.phase_duration;
+        let h_seg = t_phase / n_seg;
+        let h = h_seg / substeps as f64;
+        let dh_dt = 1.0 / (n_seg * substeps as f64);
+        let (col_s0, col_s1, col_t) = (nx, nx + nu, nx + 2 * nu);
+        let contacts = &seg.phase.contacts;
+
+        let mut scratch = super::SegmentResult::default();
+        self.record = true;
+        let curvature = self.curvature;
+        self.curvature = false;
+        let fwd = self.with_sensitivities(problem, seg, substeps, &mut scratch);
+        self.record = false;
+        self.curvature = curvature;
+        fwd?;
+
+        let mut ws = std::mem::replace(&mut self.so, Workspace::new(0, 0, 0));
+        ws.h.fill(0.0);
+        ws.ybar.fill(0.0);
+        ws.ybar[..nx].copy_from_slice(w.mu_x);
+        ws.ybar[nx] = w.kappa[0];
+        ws.ybar[nx + 1] = w.kappa[1];
+        let result = (|| {
+            for step in (0..substeps).rev() {
+                ws.ysum.fill(0.0);
+                ws.ynext.fill(0.0);
+                for st in (0..4).rev() {
+                    let n = step * 4 + st;
+                    // kbar = h/6 w_st ybar+ + a_(st+1) h Ybar_(st+1)
+                    let a_next = if st < 3 { STAGE_OFFSET[st + 1] } else { 0.0 };
+                    for i in 0..nz {
+                        ws.kbar[i] =
+                            h / 6.0 * STAGE_WEIGHT[st] * ws.ybar[i] + a_next * h * ws.ynext[i];
+                    }
+                    let rec = &self.stages[n];
+                    // Ybar_st = J' kbar (x components)
+                    ws.ybar_stage.fill(0.0);
+                    for j in 0..nq {
+                        ws.ybar_stage[nq + j] += ws.kbar[j];
+                    }
+                    for r in 0..nq {
+                        let kb = ws.kbar[nq + r];
+                        if kb != 0.0 {
+                            for j in 0..nx {
+                                ws.ybar_stage[j] += kb * rec.d_qdd[r * ncol + j];
+                            }
+                        }
+                    }
+                    for j in 0..nx {
+                        ws.ybar_stage[j] +=
+                            ws.kbar[nx] * rec.met_x[j] + ws.kbar[nx + 1] * rec.pros_x[j];
+                    }
+
+                    // dynamics curvature by forward differences of the Jacobian
+                    let start = step == 0 && st == 0 && !w.start_forces.is_empty();
+                    let any_qdd = ws.kbar[nq..nx].iter().any(|v| *v != 0.0);
+                    if any_qdd || start {
+                        let w_forces: &[f64] = if start { w.start_forces } else { &[] };
+                        let (kq, _) = ws.kbar[nq..].split_at(nq);
+                        let kq = kq.to_vec();
+                        dynamics_curvature(
+                            &mut self.dyn_,
+                            problem,
+                            contacts,
+                            &rec.xs,
+                            &rec.u,
+                            &kq,
+                            w_forces,
+                            &mut ws.fd,
+                            &mut ws.w_xx,
+                            &mut ws.w_xu,
+                        )?;
+                        let theta = rec.theta;
+                        for i in 0..nu {
+                            ws.c0[i] = (1.0 - theta) * self.scales[i];
+                            ws.c1[i] = theta * self.scales[i];
+                        }
+                        let controls = ControlChain {
+                            col_s0,
+                            col_s1,
+                            c0: &ws.c0,
+                            c1: &ws.c1,
+                        };
+                        chain_state_curvature(
+                            &mut ws.h,
+                            np,
+                            &rec.ds,
+                            &ws.w_xx,
+                            Some(&ws.w_xu),
+                            controls,
+                            &mut ws.m,
+                            &mut ws.p,
+                        );
+                    }
+
+                    // cost terms, exactly in their own inputs
+                    let (km, kp) = (ws.kbar[nx], ws.kbar[nx + 1]);
+                    if km != 0.0 || kp != 0.0 {
+                        let rec = &self.stages[n];
+                        stage_cost::hessians(
+                            problem,
+                            &self.params,
+                            &rec.xs,
+                            &rec.u_applied(problem, nq),
+                            &rec.udot,
+                            &mut self.cost,
+                        );
+                        let geom = TermGeometry {
+                            np,
+                            col_s0,
+                            col_s1,
+                            col_t,
+                            theta: rec.theta,
+                            h_seg,
+                            t_phase,
+                        };
+                        let muscles = problem.model.muscles();
+                        for (i, m) in muscles.iter().enumerate() {
+                            if km == 0.0 {
+                                break;
+                            }
+                            ws.g.fill(0.0);
+                            for (j, &d) in m.moment_arms.iter().enumerate() {
+                                if d != 0.0 {
+                                    let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
+                                    for (a, b) in ws.g.iter_mut().zip(src) {
+                                        *a += d * b;
+                                    }
+                                }
+                            }
+                            let sc = self.scales[i];
+                            geom.add(
+                                &mut ws.h,
+                                km,
+                                &self.cost.met_hess[i],
+                                i,
+                                sc,
+                                rec.udot[i],
+                                &ws.g,
+                            );
+                        }
+                        for (a, act) in problem.model.actuators().iter().enumerate() {
+                            let hm = &self.cost.pros_hess[a];
+                            if kp == 0.0 || hm.iter().flatten().all(|v| *v == 0.0) {
+                                continue;
+                            }
+                            let kk = muscles.len() + a;
+                            let c = nq + act.coordinate;
+                            ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
+                            let sc = self.scales[kk];
+                            geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
+                        }
+                        // udot = sc (s1 - s0) N / T is curved in T
+                        for k in 0..nu {
+                            let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
+                            if gk == 0.0 {
+                                continue;
+                            }
+                            let sc = self.scales[k];
+                            let udot = rec.udot[k];
+                            sym_add(&mut ws.h, np, col_t, col_t, gk * udot / (t_phase * t_phase));
+                            sym_add(
+                                &mut ws.h,
+                                np,
+                                col_t,
+                                col_s1 + k,
+                                -gk * sc / (h_seg * t_phase),
+                            );
+                            sym_add(
+                                &mut ws.h,
+                                np,
+                                col_t,
+                                col_s0 + k,
+                                gk * sc / (h_seg * t_phase),
+                            );
+                        }
+                    }
+
+                    // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
+                    let rec = &self.stages[n];
+                    for j in 0..np {
+                        let mut v = 0.0;
+                        for i in 0..nz {
+                            v += ws.ybar[i] * rec.dk[i * np + j];
+                        }
+                        v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
+                        if st > 0 {
+                            let prev = &self.stages[n - 1];
+                            let mut u = 0.0;
+                            for i in 0..nx {
+                                u += ws.ybar_stage[i] * prev.dk[i * np + j];
+                            }
+                            v += STAGE_OFFSET[st] * dh_dt * u;
+                        }
+                        sym_add(&mut ws.h, np, col_t, j, v);
+                    }
+
+                    ws.ynext.copy_from_slice(&ws.ybar_stage);
+                    for i in 0..nz {
+                        ws.ysum[i] += ws.ybar_stage[i];
+                    }
+                }
+                for i in 0..nz {
+                    ws.ybar[i] += ws.ysum[i];
+                }
+            }
+            Ok(())
+        })();
+        if result.is_ok() {
+            for r in 0..np {
+                for c in 0..=r {
+                    let v = ws.h[r * np + c];
+                    out[r * np + c] += v;
+                    if r != c {
+                        out[c * np + r] += v;
+                    }
+                }
+            }
+        }
+        self.so = ws;
+        result
+    }
+}
+
+impl Stage {
+    /// The applied controls at this stage (the passive law recomputed from the state).
+    fn u_applied(&self, problem: &GaitProblem, nq: usize) -> Vec<f64> {
+        let mut u = self.u.clone();
+        if let crate::problem::Prosthesis::Passive { stiffness, damping } = problem.prosthesis {
+            let nm = problem.model.muscles().len();
+            for (a, act) in problem.model.actuators().iter().enumerate() {
+                let c = act.coordinate;
+                u[nm + a] = -stiffness * self.xs[c] - damping * self.xs[nq + c];
+            }
+        }
+        u
+    }
+}

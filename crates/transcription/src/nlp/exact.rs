@@ -1,0 +1,299 @@
+//! The exact Hessian of the Lagrangian, segment by segment.
+//!
+//! Each segment's element is the part of the Lagrangian whose curvature lies in that
+//! segment's parameters (see [`crate::hessian`] for the block structure). From the row
+//! terms declared when the NLP was built ([`Term`]) and the multipliers, it collects:
+//! - the adjoint `mu` of the integrated end state (continuity rows, and the gradients in
+//!   `x_end` of the collision, touchdown and end-force rows), the cost weights and the
+//!   start-force weights, which the integrator's second-order pass turns into the
+//!   integration's Hessian;
+//! - the own curvature of the end-state functions (collision map, impulses, point heights,
+//!   end contact forces) in `x_end` (and `u(s1)`), chained with the first-order end-state
+//!   sensitivities;
+//! - point heights at the start (clearance), exactly;
+//! - the tendon-rate terms of the activation rows, curved in the phase duration.
+//!
+//! The objective's division by the stride time is added exactly by the caller.
+
+#![allow(clippy::needless_range_loop)] // dense index arithmetic reads best with indices
+
+use super::GaitNlp;
+use crate::integrate::{
+    chain_state_curvature, dynamics_curvature, sym_add, ControlChain, FdBuffers, SegmentInput,
+    SegmentWeights,
+};
+use crate::rows::Term;
+use crate::EvalFailure;
+use gaitopt_ad::Dual2;
+use gaitopt_model::{impact_jacobian, point_state, ImpactJacobian};
+
+/// Largest number of coordinates the point-height Hessians support.
+const MAX_NQ: usize = 16;
+
+/// Relative step of the forward differences of the collision Jacobian.
+const FD_STEP: f64 = 1e-7;
+
+impl GaitNlp {
+    /// Height of `point` with its gradient and Hessian in `q`.
+    fn point_height_hessian(&self, q: &[f64], point: usize) -> (Vec<f64>, Vec<f64>) {
+        let nq = q.len();
+        assert!(
+            nq <= MAX_NQ,
+            "models with more than {MAX_NQ} coordinates are not supported"
+        );
+        let qv: Vec<Dual2<MAX_NQ>> = (0..nq).map(|i| Dual2::variable(q[i], i)).collect();
+        let zero = vec![Dual2::<MAX_NQ>::constant(0.0); nq];
+        let y = point_state(&self.problem.model, &qv, &zero, point)[1];
+        let grad = y.grad[..nq].to_vec();
+        let mut hess = vec![0.0; nq * nq];
+        for a in 0..nq {
+            for b in 0..nq {
+                hess[a * nq + b] = y.hess[a][b];
+            }
+        }
+        (grad, hess)
+    }
+
+    /// The dense `np x np` Hessian of segment `s`'s element into `out`.
+    pub(super) fn element_hessian(
+        &mut self,
+        s: usize,
+        sigma: f64,
+        lambda: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalFailure> {
+        let l = self.layout;
+        let node = l.all_nodes().nth(s).expect("segment");
+        let next = l.next(node);
+        let (nq, nx, nu) = (self.problem.model.nq(), l.nx, l.nu);
+        let np = self.integrator.np();
+        let z = self.cache.z.clone();
+        let t_phase = z[l.duration(node.phase)];
+        let h_seg = t_phase / self.problem.segments as f64;
+        let scales = self.problem.control_scales();
+        let (col_s0, col_s1, col_t) = (nx, nx + nu, nx + 2 * nu);
+        let err = |source| EvalFailure::Dynamics {
+            phase: node.phase,
+            seg: node.seg,
+            source,
+        };
+        out.fill(0.0);
+
+        // weights of every nonlinear term of this segment's rows
+        let n_rows_here = self.problem.phases[node.phase].contacts.n_rows();
+        let n_rows_next = self.problem.phases[next.phase].contacts.n_rows();
+        let mut mu_x = vec![0.0; nx];
+        let mut start_w = vec![0.0; n_rows_here];
+        let mut end_w = vec![0.0; n_rows_here];
+        let mut qd_w = vec![0.0; nq];
+        let mut impulse_w = vec![0.0; n_rows_next];
+        let mut heights: Vec<(usize, bool, f64)> = Vec::new();
+        let mut rate_w = vec![0.0; nu];
+        for &(row, term) in &self.seg_terms[s] {
+            let lam = lambda[row];
+            if lam == 0.0 {
+                continue;
+            }
+            match term {
+                Term::XEnd { i, coef } => mu_x[i] += lam * coef,
+                Term::StartForce { r, coef } => start_w[r] += lam * coef,
+                Term::EndForce { r, coef } => end_w[r] += lam * coef,
+                Term::ImpactQd { i, coef } => qd_w[i] += lam * coef,
+                Term::Impulse { r, coef } => impulse_w[r] += lam * coef,
+                Term::Height {
+                    point,
+                    at_end,
+                    coef,
+                } => heights.push((point, at_end, lam * coef)),
+                Term::Rate { i, coef } => rate_w[i] += lam * coef,
+            }
+        }
+
+        // end-state functions: first order into mu, own curvature chained with S_end
+        let x_end = self.cache.segs[s].x_end.clone();
+        let sens_x: Vec<f64> = self.cache.segs[s].sens[..nx * np].to_vec();
+        let mut w_xx = vec![0.0; nx * nx];
+        let mut w_xu = vec![0.0; nx * nu];
+        let mut any_end = false;
+        let mut lower = vec![0.0; np * np];
+        let mut m = vec![0.0; nx * np];
+        let mut p = vec![0.0; np * nu];
+        if end_w.iter().any(|v| *v != 0.0) {
+            let u_end: Vec<f64> = z[l.controls(next)]
+                .iter()
+                .zip(&scales)
+                .map(|(s, c)| s * c)
+                .collect();
+            let contacts = &self.problem.phases[node.phase].contacts;
+            let dy = self.integrator.dynamics();
+            let mut fd = FdBuffers::default();
+            dynamics_curvature(
+                dy,
+                &self.problem,
+                contacts,
+                &x_end,
+                &u_end,
+                &[],
+                &end_w,
+                &mut fd,
+                &mut w_xx,
+                &mut w_xu,
+            )
+            .map_err(err)?;
+            // first order: the Jacobian at the base point
+            dy.jacobian(&self.problem, contacts, &x_end, &u_end)
+                .map_err(err)?;
+            let ncol = nx + nu;
+            for (r, &w) in end_w.iter().enumerate() {
+                for j in 0..nx {
+                    mu_x[j] += w * dy.jac.d_forces[r * ncol + j];
+                }
+            }
+            let zeros = vec![0.0; nu];
+            let controls = ControlChain {
+                col_s0,
+                col_s1,
+                c0: &zeros,
+                c1: &scales,
+            };
+            chain_state_curvature(
+                &mut lower,
+                np,
+                &sens_x,
+                &w_xx,
+                Some(&w_xu),
+                controls,
+                &mut m,
+                &mut p,
+            );
+        }
+        w_xx.fill(0.0);
+        if qd_w.iter().chain(&impulse_w).any(|v| *v != 0.0) {
+            any_end = true;
+            let contacts = self.problem.phases[next.phase].contacts.clone();
+            let (q, qd) = x_end.split_at(nq);
+            let mut base = ImpactJacobian::default();
+            let mut pert = ImpactJacobian::default();
+            impact_jacobian(
+                &self.problem.model,
+                &mut self.impact_ws,
+                q,
+                qd,
+                &contacts,
+                &mut base,
+            )
+            .map_err(err)?;
+            let weighted = |ij: &ImpactJacobian, col: usize| -> f64 {
+                let mut v = 0.0;
+                for (i, &w) in qd_w.iter().enumerate() {
+                    v += w * ij.d_qd_plus[i * nx + col];
+                }
+                for (r, &w) in impulse_w.iter().enumerate() {
+                    v += w * ij.d_impulses[r * nx + col];
+                }
+                v
+            };
+            for (j, mu) in mu_x.iter_mut().enumerate() {
+                *mu += weighted(&base, j);
+            }
+            let mut xp = x_end.clone();
+            for j in 0..nx {
+                let hj = FD_STEP * (1.0 + x_end[j].abs());
+                xp[j] = x_end[j] + hj;
+                let (qp, qdp) = xp.split_at(nq);
+                impact_jacobian(
+                    &self.problem.model,
+                    &mut self.impact_ws,
+                    qp,
+                    qdp,
+                    &contacts,
+                    &mut pert,
+                )
+                .map_err(err)?;
+                xp[j] = x_end[j];
+                for c in 0..nx {
+                    let v = (weighted(&pert, c) - weighted(&base, c)) / hj;
+                    w_xx[j * nx + c] += 0.5 * v;
+                    w_xx[c * nx + j] += 0.5 * v;
+                }
+            }
+        }
+        for &(point, at_end, w) in &heights {
+            let q = if at_end {
+                &x_end[..nq]
+            } else {
+                &z[l.state(node)][..nq]
+            };
+            let (grad, hess) = self.point_height_hessian(q, point);
+            if at_end {
+                any_end = true;
+                for a in 0..nq {
+                    mu_x[a] += w * grad[a];
+                    for b in 0..nq {
+                        w_xx[a * nx + b] += w * hess[a * nq + b];
+                    }
+                }
+            } else {
+                // the start state is the first parameters
+                for a in 0..nq {
+                    for b in 0..=a {
+                        lower[a * np + b] += w * hess[a * nq + b];
+                    }
+                }
+            }
+        }
+        if any_end {
+            let zeros = vec![0.0; nu];
+            let controls = ControlChain {
+                col_s0,
+                col_s1,
+                c0: &zeros,
+                c1: &zeros,
+            };
+            chain_state_curvature(
+                &mut lower, np, &sens_x, &w_xx, None, controls, &mut m, &mut p,
+            );
+        }
+        // tendon-rate terms  c (s1 - s0) / T, c = sc N / (k v_max)
+        for (i, &w) in rate_w.iter().enumerate() {
+            if w == 0.0 {
+                continue;
+            }
+            let mus = &self.problem.model.muscles()[i];
+            let rate_coef = scales[i] / (h_seg * mus.k_tendon * mus.v_max);
+            let rate_term = rate_coef * (z[l.controls(next)][i] - z[l.controls(node)][i]);
+            sym_add(
+                &mut lower,
+                np,
+                col_t,
+                col_t,
+                w * rate_term / (t_phase * t_phase),
+            );
+            sym_add(&mut lower, np, col_t, col_s1 + i, -w * rate_coef / t_phase);
+            sym_add(&mut lower, np, col_t, col_s0 + i, w * rate_coef / t_phase);
+        }
+        for r in 0..np {
+            for c in 0..=r {
+                let v = lower[r * np + c];
+                out[r * np + c] += v;
+                if r != c {
+                    out[c * np + r] += v;
+                }
+            }
+        }
+
+        // the integration
+        let (wm, wp) = self.weights();
+        let t: f64 = (0..l.phases).map(|k| z[l.duration(k)]).sum();
+        let kappa = [sigma * wm / t, sigma * wp / t];
+        let weights = SegmentWeights {
+            mu_x: &mu_x,
+            kappa,
+            start_forces: &start_w,
+        };
+        let seg = SegmentInput::at(&self.problem, &z, node);
+        self.integrator
+            .segment_hessian(&self.problem, &seg, self.problem.substeps, &weights, out)
+            .map_err(err)
+    }
+}
