@@ -26,7 +26,7 @@ fn main() {
         let mut jac = vec![0.0; nlp.pattern().len()];
         let mut grad = vec![0.0; z.len()];
         let (mut values, mut derivs, mut objective) = (Vec::new(), Vec::new(), Vec::new());
-        let mut hessian = Vec::new();
+        let (mut hessian, mut shared) = (Vec::new(), Vec::new());
         nlp.set_hessian(gaitopt_transcription::HessianModel::Exact);
         let hess_nnz = nlp.hessian_structure().unwrap().len();
         let mut hv = vec![0.0; hess_nnz];
@@ -55,20 +55,28 @@ fn main() {
             nlp.objective_gradient(&mut grad);
             objective.push(t.elapsed().as_secs_f64());
             assert!(f.is_finite());
-            let t = Instant::now();
-            nlp.hessian_values(&zk, false, 1.0, &lambda, &mut hv)
-                .unwrap();
-            hessian.push(t.elapsed().as_secs_f64());
+            for (model, times) in [
+                (gaitopt_transcription::HessianModel::Exact, &mut hessian),
+                (gaitopt_transcription::HessianModel::Shared, &mut shared),
+            ] {
+                nlp.set_hessian(model);
+                nlp.evaluate(&zk, true).unwrap();
+                let t = Instant::now();
+                nlp.hessian_values(&zk, false, 1.0, &lambda, &mut hv)
+                    .unwrap();
+                times.push(t.elapsed().as_secs_f64());
+            }
         }
         println!(
-            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms, exact Hessian ({hess_nnz} nonzeros) {:.1} ms (median of 30)",
+            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms, Hessian ({hess_nnz} nonzeros) exact {:.1} ms, shared-stage {:.1} ms (median of 30)",
             z.len(),
             nlp.num_rows(),
             nlp.pattern().len(),
             1e3 * median(values),
             1e3 * median(derivs),
             1e3 * median(objective),
-            1e3 * median(hessian)
+            1e3 * median(hessian),
+            1e3 * median(shared)
         );
     }
 }

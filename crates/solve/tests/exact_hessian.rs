@@ -5,7 +5,7 @@
 
 use gaitopt_ipopt::Problem;
 use gaitopt_transcription::guess::{initial_guess, perturb};
-use gaitopt_transcription::GaitNlp;
+use gaitopt_transcription::{GaitNlp, HessianModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
@@ -35,7 +35,7 @@ fn hess_times(pattern: &[(usize, usize)], values: &[f64], v: &[f64]) -> Vec<f64>
     out
 }
 
-fn problem_nlp(sets: &[&str]) -> (GaitNlp, Vec<f64>) {
+fn problem_nlp(sets: &[&str], model: HessianModel) -> (GaitNlp, Vec<f64>) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let config = gaitopt_solve::load(&path, &sets).unwrap();
@@ -47,7 +47,7 @@ fn problem_nlp(sets: &[&str]) -> (GaitNlp, Vec<f64>) {
         let (lo, hi) = nlp.variable_bounds();
         perturb(&z0, &layout, (lo, hi), 3, 13)
     };
-    nlp.set_hessian(gaitopt_transcription::HessianModel::Exact);
+    nlp.set_hessian(model);
     (nlp, z)
 }
 
@@ -99,13 +99,13 @@ fn worst_error(nlp: &mut GaitNlp, z: &[f64], kind: Option<&str>, sigma: f64) -> 
 
 #[test]
 fn exact_hessian_matches_differences_of_the_gradient() {
-    let (mut nlp, z) = problem_nlp(&["substeps=1", "friction=1.0"]);
+    let (mut nlp, z) = problem_nlp(&["substeps=1", "friction=1.0"], HessianModel::Exact);
     let mut failures = Vec::new();
     let mut kinds: Vec<&str> = nlp.rows().kind.iter().map(|k| k.as_str()).collect();
     kinds.sort_unstable();
     kinds.dedup();
-    let mut cases: Vec<(Option<&str>, f64)> = vec![(None, 0.0)];
-    cases[0] = (Some("__objective_only__"), 1.0);
+    // a kind no row has: the objective alone
+    let mut cases: Vec<(Option<&str>, f64)> = vec![(Some("objective only"), 1.0)];
     cases.extend(kinds.iter().map(|k| (Some(*k), 0.0)));
     cases.push((None, 1.0));
     for (kind, sigma) in cases {
@@ -119,4 +119,19 @@ fn exact_hessian_matches_differences_of_the_gradient() {
         }
     }
     assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// Sharing the dynamics' second derivatives between RK4 stages is an approximation whose
+/// error falls like h^2: halving the step (2 to 4 sub-steps) cuts it about fourfold.
+#[test]
+fn shared_stage_curvature_error_falls_with_the_step_squared() {
+    let err = |substeps: usize| {
+        let set = format!("substeps={substeps}");
+        let (mut nlp, z) = problem_nlp(&[&set], HessianModel::Shared);
+        worst_error(&mut nlp, &z, None, 1.0)
+    };
+    let (e2, e4) = (err(2), err(4));
+    eprintln!("shared curvature: relative error of H v {e2:.2e} at 2 sub-steps, {e4:.2e} at 4");
+    assert!(e4 < 1e-3, "{e4}");
+    assert!(e2 / e4 > 2.5, "error ratio {} (h^2 would give 4)", e2 / e4);
 }

@@ -12,7 +12,9 @@
 mod second_order;
 
 pub use second_order::SegmentWeights;
-pub(crate) use second_order::{chain_state_curvature, dynamics_curvature, sym_add, FdBuffers};
+pub(crate) use second_order::{
+    chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, FdBuffers,
+};
 
 use crate::dynamics::StageDynamics;
 use crate::problem::{GaitProblem, Phase};
@@ -113,6 +115,9 @@ pub struct Integrator {
     /// Stage records of the last [`Integrator::with_sensitivities`] when `record` is set
     /// (for the second-order pass).
     record: bool,
+    /// Share the dynamics' second derivatives between RK4 stages (see
+    /// [`Integrator::set_shared_curvature`]).
+    share_curvature: bool,
     stages: Vec<second_order::Stage>,
     so: second_order::Workspace,
 }
@@ -146,9 +151,18 @@ impl Integrator {
             curvature: false,
             g: vec![0.0; np],
             record: false,
+            share_curvature: true,
             stages: Vec::new(),
             so: second_order::Workspace::new(nx, nu, np),
         }
+    }
+
+    /// In [`Integrator::segment_hessian`], take the dynamics' second derivatives of RK4
+    /// stages 3 and 4 from stage 2 and from the next step's stage 1 (same times, states
+    /// `O(h^2)` apart): 9 instead of 16 evaluations per segment of 4 steps. Off: every
+    /// stage its own (exact up to the forward differences).
+    pub fn set_shared_curvature(&mut self, on: bool) {
+        self.share_curvature = on;
     }
 
     /// Also accumulate [`SegmentResult::cost_curvature`] in

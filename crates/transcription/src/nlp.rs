@@ -97,8 +97,12 @@ pub enum HessianModel {
     /// Second-order adjoints through every RK4 stage (see `nlp/exact.rs`): exact cost-term
     /// curvature, and the second derivatives of the dynamics and the collision map by
     /// forward differences of their exact Jacobians.
-    #[default]
     Exact,
+    /// As [`HessianModel::Exact`], with the dynamics' second derivatives shared between
+    /// RK4 stages at the same time (states `O(h^2)` apart): a third faster, and as many
+    /// iterations on the default case.
+    #[default]
+    Shared,
     /// Forward differences of the exact Lagrangian gradient along grouped columns (about
     /// 100 gradient evaluations per Hessian): a slow reference.
     FiniteDifference,
@@ -171,8 +175,10 @@ impl GaitNlp {
     /// limited-memory one.
     pub fn set_hessian(&mut self, model: HessianModel) {
         match model {
-            HessianModel::Exact => {
+            HessianModel::Exact | HessianModel::Shared => {
                 self.block_structure(BlockUpdate::DampedBfgs, false);
+                self.integrator
+                    .set_shared_curvature(model == HessianModel::Shared);
                 self.exact_hessian = true;
             }
             HessianModel::FiniteDifference => self.use_fd_hessian(),

@@ -63,6 +63,8 @@ pub(crate) struct Workspace {
     kbar: Vec<f64>,
     ybar_stage: Vec<f64>,
     fd: FdBuffers,
+    /// Recent dynamics tensors, by stage id.
+    tensors: Vec<(usize, Vec<f64>, Vec<f64>)>,
     w_xx: Vec<f64>,
     w_xu: Vec<f64>,
     m: Vec<f64>,
@@ -83,6 +85,7 @@ impl Workspace {
             kbar: vec![0.0; nz],
             ybar_stage: vec![0.0; nz],
             fd: FdBuffers::default(),
+            tensors: Vec::new(),
             w_xx: vec![0.0; nx * nx],
             w_xu: vec![0.0; nx * nu],
             m: vec![0.0; nx * np],
@@ -103,33 +106,29 @@ pub(crate) struct FdBuffers {
     base_forces: Vec<f64>,
 }
 
-/// `W = d2 (w_qdd' qdd + w_forces' forces) / d x d[x, u]` at `(x, u)` by forward
-/// differences of the exact dynamics Jacobian along the state directions (the dynamics are
-/// linear in the controls, so the control block is zero): `w_xx` (`nx x nx`, symmetrised)
-/// and `w_xu` (`nx x nu`), overwritten. Empty weights count as zeros.
+/// Forward differences of the exact dynamics Jacobian along the state directions at
+/// `(x, u)`: `qdd_t[(j nq + r) ncol + c] = d2 qdd_r / d x_j d[x, u]_c`, and the same for
+/// the contact forces in `forces_t` (`(j nf + r) ncol + c`). The dynamics are linear in
+/// the controls, so these hold every second derivative.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn dynamics_curvature(
+pub(crate) fn dynamics_tensor(
     dyn_: &mut crate::dynamics::StageDynamics,
     problem: &GaitProblem,
     contacts: &gaitopt_model::ContactSet,
     x: &[f64],
     u: &[f64],
-    w_qdd: &[f64],
-    w_forces: &[f64],
     fd: &mut FdBuffers,
-    w_xx: &mut [f64],
-    w_xu: &mut [f64],
+    qdd_t: &mut Vec<f64>,
+    forces_t: &mut Vec<f64>,
 ) -> Result<(), ModelError> {
     let nx = x.len();
-    let nu = u.len();
-    let ncol = nx + nu;
     dyn_.jacobian(problem, contacts, x, u)?;
     fd.base_qdd.clear();
     fd.base_qdd.extend_from_slice(&dyn_.jac.d_qdd);
     fd.base_forces.clear();
     fd.base_forces.extend_from_slice(&dyn_.jac.d_forces);
-    w_xx.fill(0.0);
-    w_xu.fill(0.0);
+    qdd_t.clear();
+    forces_t.clear();
     for j in 0..nx {
         let hj = FD_STEP * (1.0 + x[j].abs());
         fd.xp.clear();
@@ -137,28 +136,53 @@ pub(crate) fn dynamics_curvature(
         fd.xp[j] += hj;
         dyn_.jacobian(problem, contacts, &fd.xp, u)?;
         let jac = &dyn_.jac;
-        for c in 0..ncol {
-            let mut v = 0.0;
-            for (r, &wr) in w_qdd.iter().enumerate() {
-                if wr != 0.0 {
-                    v += wr * (jac.d_qdd[r * ncol + c] - fd.base_qdd[r * ncol + c]);
-                }
+        qdd_t.extend(
+            jac.d_qdd
+                .iter()
+                .zip(&fd.base_qdd)
+                .map(|(a, b)| (a - b) / hj),
+        );
+        forces_t.extend(
+            jac.d_forces
+                .iter()
+                .zip(&fd.base_forces)
+                .map(|(a, b)| (a - b) / hj),
+        );
+    }
+    Ok(())
+}
+
+/// `W = sum_r w_r T_r` from a tensor of [`dynamics_tensor`] (`nr` rows per direction):
+/// `w_xx` (`nx x nx`, symmetrised) and `w_xu` (`nx x nu`), added to.
+pub(crate) fn contract_tensor(
+    tensor: &[f64],
+    weights: &[f64],
+    nx: usize,
+    nu: usize,
+    w_xx: &mut [f64],
+    w_xu: &mut [f64],
+) {
+    let nr = weights.len();
+    let ncol = nx + nu;
+    if nr == 0 || weights.iter().all(|w| *w == 0.0) {
+        return;
+    }
+    for j in 0..nx {
+        for (r, &wr) in weights.iter().enumerate() {
+            if wr == 0.0 {
+                continue;
             }
-            for (r, &wr) in w_forces.iter().enumerate() {
-                if wr != 0.0 {
-                    v += wr * (jac.d_forces[r * ncol + c] - fd.base_forces[r * ncol + c]);
-                }
+            let row = &tensor[(j * nr + r) * ncol..(j * nr + r + 1) * ncol];
+            for c in 0..nx {
+                let v = 0.5 * wr * row[c];
+                w_xx[j * nx + c] += v;
+                w_xx[c * nx + j] += v;
             }
-            v /= hj;
-            if c < nx {
-                w_xx[j * nx + c] += 0.5 * v;
-                w_xx[c * nx + j] += 0.5 * v;
-            } else {
-                w_xu[j * nu + (c - nx)] = v;
+            for c in 0..nu {
+                w_xu[j * nu + c] += wr * row[nx + c];
             }
         }
     }
-    Ok(())
 }
 
 /// Adds `v` to the symmetric pair `(r, c)` of a lower-triangle accumulator: the full matrix
@@ -282,6 +306,7 @@ impl Integrator {
 
         let mut ws = std::mem::replace(&mut self.so, Workspace::new(0, 0, 0));
         ws.h.fill(0.0);
+        ws.tensors.clear();
         ws.ybar.fill(0.0);
         ws.ybar[..nx].copy_from_slice(w.mu_x);
         ws.ybar[nx] = w.kappa[0];
@@ -321,21 +346,60 @@ impl Integrator {
                     let start = step == 0 && st == 0 && !w.start_forces.is_empty();
                     let any_qdd = ws.kbar[nq..nx].iter().any(|v| *v != 0.0);
                     if any_qdd || start {
-                        let w_forces: &[f64] = if start { w.start_forces } else { &[] };
-                        let (kq, _) = ws.kbar[nq..].split_at(nq);
-                        let kq = kq.to_vec();
-                        dynamics_curvature(
-                            &mut self.dyn_,
-                            problem,
-                            contacts,
-                            &rec.xs,
-                            &rec.u,
-                            &kq,
-                            w_forces,
-                            &mut ws.fd,
+                        // the curvature of stages 3 and 4 is taken at stage 2 and at the
+                        // next step's stage 1 (the same time, states O(h^2) apart)
+                        let (src_step, src_st) = match st {
+                            _ if !self.share_curvature => (step, st),
+                            0 => (step, 0),
+                            1 | 2 => (step, 1),
+                            _ if step + 1 < substeps => (step + 1, 0),
+                            _ => (step, 3),
+                        };
+                        let id = src_step * 4 + src_st;
+                        if !ws.tensors.iter().any(|t| t.0 == id) {
+                            let src = &self.stages[id];
+                            let mut qdd_t = Vec::new();
+                            let mut forces_t = Vec::new();
+                            if ws.tensors.len() >= 3 {
+                                let (_, q, f) = ws.tensors.remove(0);
+                                qdd_t = q;
+                                forces_t = f;
+                            }
+                            dynamics_tensor(
+                                &mut self.dyn_,
+                                problem,
+                                contacts,
+                                &src.xs,
+                                &src.u,
+                                &mut ws.fd,
+                                &mut qdd_t,
+                                &mut forces_t,
+                            )?;
+                            ws.tensors.push((id, qdd_t, forces_t));
+                        }
+                        let (_, qdd_t, forces_t) =
+                            ws.tensors.iter().find(|t| t.0 == id).expect("tensor");
+                        ws.w_xx.fill(0.0);
+                        ws.w_xu.fill(0.0);
+                        contract_tensor(
+                            qdd_t,
+                            &ws.kbar[nq..nx],
+                            nx,
+                            nu,
                             &mut ws.w_xx,
                             &mut ws.w_xu,
-                        )?;
+                        );
+                        if start {
+                            contract_tensor(
+                                forces_t,
+                                w.start_forces,
+                                nx,
+                                nu,
+                                &mut ws.w_xx,
+                                &mut ws.w_xu,
+                            );
+                        }
+                        let rec = &self.stages[n];
                         let theta = rec.theta;
                         for i in 0..nu {
                             ws.c0[i] = (1.0 - theta) * self.scales[i];

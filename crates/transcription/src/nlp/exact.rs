@@ -19,8 +19,8 @@
 
 use super::GaitNlp;
 use crate::integrate::{
-    chain_state_curvature, dynamics_curvature, sym_add, ControlChain, FdBuffers, SegmentInput,
-    SegmentWeights,
+    chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, ControlChain, FdBuffers,
+    SegmentInput, SegmentWeights,
 };
 use crate::rows::Term;
 use crate::EvalFailure;
@@ -127,19 +127,19 @@ impl GaitNlp {
             let contacts = &self.problem.phases[node.phase].contacts;
             let dy = self.integrator.dynamics();
             let mut fd = FdBuffers::default();
-            dynamics_curvature(
+            let (mut qdd_t, mut forces_t) = (Vec::new(), Vec::new());
+            dynamics_tensor(
                 dy,
                 &self.problem,
                 contacts,
                 &x_end,
                 &u_end,
-                &[],
-                &end_w,
                 &mut fd,
-                &mut w_xx,
-                &mut w_xu,
+                &mut qdd_t,
+                &mut forces_t,
             )
             .map_err(err)?;
+            contract_tensor(&forces_t, &end_w, nx, nu, &mut w_xx, &mut w_xu);
             // first order: the Jacobian at the base point
             dy.jacobian(&self.problem, contacts, &x_end, &u_end)
                 .map_err(err)?;
