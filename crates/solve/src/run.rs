@@ -125,7 +125,7 @@ pub fn run_stage(
     stage: &str,
 ) -> StageResult {
     let t0 = Instant::now();
-    let eval0 = nlp.stats.value_time + nlp.stats.jacobian_time;
+    let eval0 = nlp.stats.total_time();
     let mut fwd = Forward {
         progress,
         seed,
@@ -133,7 +133,7 @@ pub fn run_stage(
     };
     let outcome = gaitopt_ipopt::solve(nlp, options, Some(&mut fwd), warm);
     let wall = t0.elapsed();
-    let eval = nlp.stats.value_time + nlp.stats.jacobian_time - eval0;
+    let eval = nlp.stats.total_time() - eval0;
     let res = match outcome {
         Ok(r) => {
             let (objective, violation) = match nlp.evaluate(&r.x, false) {
@@ -248,10 +248,8 @@ pub fn solve_seeds(
     // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
     // passive prosthesis's stiff foot needs short steps)
     let coarse_problem = with_substeps(&problem, 1);
-    let coarse_stage = config.strategy.continuation
-        && problem.substeps > 1
-        && !warm_started
-        && coarse_problem.validate().is_ok();
+    let coarse_stage =
+        config.strategy.continuation && problem.substeps > 1 && coarse_problem.validate().is_ok();
     let mut coarse = if coarse_stage {
         let mut c = GaitNlp::new(coarse_problem, base.clone())?;
         if own_hessian {

@@ -135,3 +135,37 @@ fn shared_stage_curvature_error_falls_with_the_step_squared() {
     assert!(e4 < 1e-3, "{e4}");
     assert!(e2 / e4 > 2.5, "error ratio {} (h^2 would give 4)", e2 / e4);
 }
+
+/// The same check on the problem variants: passive prosthesis, non-amputee model, the two
+/// other cost models, the symmetry rows, a heavier prosthesis, another speed.
+#[test]
+fn exact_hessian_matches_on_every_variant() {
+    let model = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/models/non-amputee.toml")
+        .to_string_lossy()
+        .into_owned();
+    let non_amputee = format!("model={model:?}");
+    let cases: [&[&str]; 6] = [
+        &["prosthesis.kind=\"passive\"", "lambda=1.0", "substeps=30"],
+        &[non_amputee.as_str(), "substeps=1", "segments=2"],
+        &["cost_model=\"work\"", "substeps=1", "segments=2"],
+        &["cost_model=\"force-squared\"", "substeps=1", "segments=2"],
+        &["symmetry=true", "substeps=1", "segments=2"],
+        &[
+            "prosthesis.mass_factor=1.5",
+            "speed=0.9",
+            "substeps=2",
+            "segments=2",
+        ],
+    ];
+    let mut failures = Vec::new();
+    for sets in cases {
+        let (mut nlp, z) = problem_nlp(sets, HessianModel::Exact);
+        let e = worst_error(&mut nlp, &z, None, 1.0);
+        eprintln!("{sets:?}: relative error of H v {e:.2e}");
+        if e > 1e-4 {
+            failures.push((sets.to_vec(), e));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}

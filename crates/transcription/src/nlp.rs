@@ -59,6 +59,17 @@ pub struct EvalStats {
     pub value_time: Duration,
     /// Time in evaluations with derivatives.
     pub jacobian_time: Duration,
+    /// Hessian evaluations.
+    pub hessian_evals: usize,
+    /// Time in Hessian evaluations (beyond the first-order evaluation they reuse).
+    pub hessian_time: Duration,
+}
+
+impl EvalStats {
+    /// Time in all evaluations.
+    pub fn total_time(&self) -> Duration {
+        self.value_time + self.jacobian_time + self.hessian_time
+    }
 }
 
 /// The transcribed gait problem.
@@ -1192,6 +1203,7 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         lambda: &[f64],
         values: &mut [f64],
     ) -> Result<(), gaitopt_ipopt::EvalError> {
+        let t0 = Instant::now();
         let r = if self.exact_hessian {
             self.exact_hessian_values(x, obj_factor, lambda, values)
         } else if self.fd_hessian.is_some() {
@@ -1199,6 +1211,8 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         } else {
             self.block_hessian(x, obj_factor, lambda, values)
         };
+        self.stats.hessian_evals += 1;
+        self.stats.hessian_time += t0.elapsed();
         r.map_err(|e| gaitopt_ipopt::EvalError::recoverable(e.to_string()))
     }
 }
