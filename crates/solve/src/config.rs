@@ -152,6 +152,9 @@ pub struct StrategyConfig {
     pub polish_max_iter: u32,
     /// Where the Hessian comes from (with `solver.hessian = "exact"`).
     pub hessian: HessianChoice,
+    /// Threads computing the segment Hessians; 0 = the cores shared among the worker
+    /// processes running at once (`GAITOPT_WORKERS`, set by `solve --jobs` and `sweep`).
+    pub hessian_threads: usize,
 }
 
 impl Default for StrategyConfig {
@@ -162,6 +165,7 @@ impl Default for StrategyConfig {
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
             hessian: HessianChoice::Shared,
+            hessian_threads: 0,
         }
     }
 }

@@ -200,6 +200,25 @@ fn warm_options(solver: &gaitopt_ipopt::Options, with_multipliers: bool) -> gait
     o
 }
 
+/// Environment variable through which a parent process tells a solve how many worker
+/// processes share the machine with it.
+pub const WORKERS_ENV: &str = "GAITOPT_WORKERS";
+
+/// Threads for the segment Hessians: the configured number, or the cores divided among
+/// the worker processes running at once.
+fn hessian_threads(config: &Config) -> usize {
+    if config.strategy.hessian_threads > 0 {
+        return config.strategy.hessian_threads;
+    }
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let workers: usize = std::env::var(WORKERS_ENV)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .filter(|&w| w > 0)
+        .unwrap_or(1);
+    (cores / workers).max(1)
+}
+
 /// The problem with a different number of sub-steps.
 fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     GaitProblem {
@@ -242,8 +261,10 @@ pub fn solve_seeds(
     let base = init.unwrap_or_else(|| initial_guess(&problem, &layout));
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
     let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
+    let threads = hessian_threads(config);
     if own_hessian {
         full.set_hessian(config.strategy.hessian.into());
+        full.set_hessian_threads(threads);
     }
     // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
     // passive prosthesis's stiff foot needs short steps)
@@ -254,6 +275,7 @@ pub fn solve_seeds(
         let mut c = GaitNlp::new(coarse_problem, base.clone())?;
         if own_hessian {
             c.set_hessian(config.strategy.hessian.into());
+            c.set_hessian_threads(threads);
         }
         Some(c)
     } else {

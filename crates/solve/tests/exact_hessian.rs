@@ -169,3 +169,22 @@ fn exact_hessian_matches_on_every_variant() {
     }
     assert!(failures.is_empty(), "{failures:?}");
 }
+
+/// Segments shared out to threads give the same Hessian, bit for bit.
+#[test]
+fn hessian_threads_do_not_change_the_values() {
+    let (mut nlp, z) = problem_nlp(&["substeps=1"], HessianModel::Shared);
+    let m = nlp.num_rows();
+    let lambda: Vec<f64> = (0..m).map(|i| ((i % 11) as f64 - 5.0) * 0.1).collect();
+    let nnz = nlp.hessian_structure().unwrap().len();
+    let mut serial = vec![0.0; nnz];
+    nlp.hessian_values(&z, true, 1.0, &lambda, &mut serial)
+        .unwrap();
+    for threads in [2, 3] {
+        nlp.set_hessian_threads(threads);
+        let mut parallel = vec![0.0; nnz];
+        nlp.hessian_values(&z, true, 1.0, &lambda, &mut parallel)
+            .unwrap();
+        assert!(serial == parallel, "{threads} threads differ");
+    }
+}

@@ -452,6 +452,8 @@ fn launch(
         .map_err(|e| format!("cannot share {}: {e}", log_path.display()))?;
     Command::new(&opts.program)
         .args(&args)
+        // the solve shares the cores among this many processes (Hessian threads)
+        .env(gaitopt_solve::WORKERS_ENV, opts.workers.to_string())
         .stdin(Stdio::null())
         .stdout(log)
         .stderr(log_err)

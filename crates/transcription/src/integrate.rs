@@ -165,6 +165,11 @@ impl Integrator {
         self.share_curvature = on;
     }
 
+    /// Whether [`Integrator::set_shared_curvature`] is on.
+    pub fn shared_curvature(&self) -> bool {
+        self.share_curvature
+    }
+
     /// Also accumulate [`SegmentResult::cost_curvature`] in
     /// [`Integrator::with_sensitivities`] (for the block Hessian).
     pub fn set_cost_curvature(&mut self, on: bool) {

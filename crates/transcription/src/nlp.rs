@@ -100,6 +100,8 @@ pub struct GaitNlp {
     /// Per segment, the nonlinear row terms `(row, term)` whose curvature it carries.
     seg_terms: Vec<Vec<(usize, Term)>>,
     exact_hessian: bool,
+    hessian_threads: usize,
+    hess_workers: Vec<exact::HessianWorker>,
 }
 
 /// Where the Hessian of the Lagrangian comes from.
@@ -164,6 +166,8 @@ impl GaitNlp {
             fd_hessian: None,
             seg_terms: Vec::new(),
             exact_hessian: false,
+            hessian_threads: 1,
+            hess_workers: Vec::new(),
             problem,
         };
         nlp.evaluate(&initial, true)?;
@@ -358,6 +362,12 @@ impl GaitNlp {
         result
     }
 
+    /// Threads for the segment Hessians of the exact models (default 1). Ipopt and MUMPS
+    /// stay on one thread; only the Hessian's segments are shared out.
+    pub fn set_hessian_threads(&mut self, threads: usize) {
+        self.hessian_threads = threads.max(1);
+    }
+
     /// Counters of the block updates (`None` without a block Hessian).
     pub fn hessian_stats(&self) -> Option<UpdateStats> {
         self.hessian.as_ref().map(PartitionedQuasiNewton::stats)
@@ -453,13 +463,52 @@ impl GaitNlp {
         self.evaluate(z, true)?;
         values.fill(0.0);
         let np = self.integrator.np();
-        let mut dense = vec![0.0; np * np];
-        for s in 0..self.layout.nodes() {
-            self.element_hessian(s, sigma, lambda, &mut dense)?;
-            self.hessian
-                .as_ref()
-                .expect("Hessian pattern")
-                .add_dense_block(s, &dense, values);
+        let n = self.layout.nodes();
+        let threads = self.hessian_threads.clamp(1, n);
+        let shared = self.integrator.shared_curvature();
+        while self.hess_workers.len() < threads {
+            self.hess_workers
+                .push(exact::HessianWorker::new(&self.problem));
+        }
+        let mut workers = std::mem::take(&mut self.hess_workers);
+        for w in &mut workers {
+            w.integrator.set_shared_curvature(shared);
+        }
+        // segments dealt round-robin to the threads; each returns its dense blocks
+        let this = &*self;
+        let results: Vec<Result<Vec<(usize, Vec<f64>)>, EvalFailure>> =
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = workers
+                    .iter_mut()
+                    .take(threads)
+                    .enumerate()
+                    .map(|(t, worker)| {
+                        scope.spawn(move || {
+                            let mut blocks = Vec::new();
+                            for s in (t..n).step_by(threads) {
+                                let mut dense = vec![0.0; np * np];
+                                this.element_hessian(worker, s, sigma, lambda, &mut dense)?;
+                                blocks.push((s, dense));
+                            }
+                            Ok(blocks)
+                        })
+                    })
+                    .collect();
+                handles
+                    .into_iter()
+                    .map(|h| h.join().expect("Hessian thread panicked"))
+                    .collect()
+            });
+        self.hess_workers = workers;
+        // summed in segment order whatever the thread count: the same values bit for bit
+        let mut blocks: Vec<(usize, Vec<f64>)> = Vec::with_capacity(n);
+        for r in results {
+            blocks.extend(r?);
+        }
+        blocks.sort_by_key(|b| b.0);
+        let hess = self.hessian.as_ref().expect("Hessian pattern");
+        for (s, dense) in &blocks {
+            hess.add_dense_block(*s, dense, values);
         }
         self.add_duration_terms(sigma, values);
         Ok(())

@@ -148,6 +148,8 @@ fn parallel_seeds(
                 .arg(&dir)
                 .arg("-q");
             cmd.arg("--only-seed").arg(k.to_string());
+            let workers = args.jobs.min(config.seeds as usize).max(1);
+            cmd.env(gaitopt_solve::WORKERS_ENV, workers.to_string());
             for set in &args.sets {
                 cmd.arg("--set").arg(set);
             }

@@ -20,18 +20,35 @@
 use super::GaitNlp;
 use crate::integrate::{
     chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, ControlChain, FdBuffers,
-    SegmentInput, SegmentWeights,
+    Integrator, SegmentInput, SegmentWeights,
 };
 use crate::rows::Term;
 use crate::EvalFailure;
 use gaitopt_ad::Dual2;
-use gaitopt_model::{impact_jacobian, point_state, ImpactJacobian};
+use gaitopt_model::{impact_jacobian, point_state, ImpactJacobian, JacobianWorkspace};
 
 /// Largest number of coordinates the point-height Hessians support.
 const MAX_NQ: usize = 16;
 
 /// Relative step of the forward differences of the collision Jacobian.
 const FD_STEP: f64 = 1e-7;
+
+/// Buffers of one thread computing segment Hessians.
+pub(super) struct HessianWorker {
+    pub integrator: Integrator,
+    pub impact_ws: JacobianWorkspace,
+}
+
+impl HessianWorker {
+    pub fn new(problem: &crate::GaitProblem) -> Self {
+        let mut integrator = Integrator::new(problem);
+        integrator.set_shared_curvature(true);
+        Self {
+            integrator,
+            impact_ws: JacobianWorkspace::new(&problem.model),
+        }
+    }
+}
 
 impl GaitNlp {
     /// Height of `point` with its gradient and Hessian in `q`.
@@ -54,9 +71,12 @@ impl GaitNlp {
         (grad, hess)
     }
 
-    /// The dense `np x np` Hessian of segment `s`'s element into `out`.
+    /// The dense `np x np` Hessian of segment `s`'s element into `out`, with the
+    /// evaluation buffers of `worker` (the cached first-order results are only read, so
+    /// segments can be done on several threads).
     pub(super) fn element_hessian(
-        &mut self,
+        &self,
+        worker: &mut HessianWorker,
         s: usize,
         sigma: f64,
         lambda: &[f64],
@@ -66,8 +86,8 @@ impl GaitNlp {
         let node = l.all_nodes().nth(s).expect("segment");
         let next = l.next(node);
         let (nq, nx, nu) = (self.problem.model.nq(), l.nx, l.nu);
-        let np = self.integrator.np();
-        let z = self.cache.z.clone();
+        let np = worker.integrator.np();
+        let z = &self.cache.z;
         let t_phase = z[l.duration(node.phase)];
         let h_seg = t_phase / self.problem.segments as f64;
         let scales = self.problem.control_scales();
@@ -125,7 +145,7 @@ impl GaitNlp {
                 .map(|(s, c)| s * c)
                 .collect();
             let contacts = &self.problem.phases[node.phase].contacts;
-            let dy = self.integrator.dynamics();
+            let dy = worker.integrator.dynamics();
             let mut fd = FdBuffers::default();
             let (mut qdd_t, mut forces_t) = (Vec::new(), Vec::new());
             dynamics_tensor(
@@ -176,7 +196,7 @@ impl GaitNlp {
             let mut pert = ImpactJacobian::default();
             impact_jacobian(
                 &self.problem.model,
-                &mut self.impact_ws,
+                &mut worker.impact_ws,
                 q,
                 qd,
                 &contacts,
@@ -203,7 +223,7 @@ impl GaitNlp {
                 let (qp, qdp) = xp.split_at(nq);
                 impact_jacobian(
                     &self.problem.model,
-                    &mut self.impact_ws,
+                    &mut worker.impact_ws,
                     qp,
                     qdp,
                     &contacts,
@@ -291,8 +311,9 @@ impl GaitNlp {
             kappa,
             start_forces: &start_w,
         };
-        let seg = SegmentInput::at(&self.problem, &z, node);
-        self.integrator
+        let seg = SegmentInput::at(&self.problem, z, node);
+        worker
+            .integrator
             .segment_hessian(&self.problem, &seg, self.problem.substeps, &weights, out)
             .map_err(err)
     }
