@@ -10,7 +10,7 @@ if ! command -v cargo >/dev/null 2>&1; then
 fi
 
 cargo build --release -p gaitopt-cli
-bin=target/release/gaitopt
+bin=${CARGO_TARGET_DIR:-target}/release/gaitopt
 out=results/amputee
 status=0
 "$bin" solve configs/paper/amputee.toml --out "$out" --jobs 2 || status=$?

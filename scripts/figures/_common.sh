@@ -6,7 +6,7 @@ if ! command -v cargo >/dev/null 2>&1; then
     export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
 fi
 cargo build --release -q -p gaitopt-cli
-gaitopt=target/release/gaitopt
+gaitopt=${CARGO_TARGET_DIR:-target}/release/gaitopt
 jobs=${JOBS:-$(nproc)}
 mkdir -p results/figures
 # runs (or resumes) one sweep; a sweep with non-converged jobs still lets the figure draw
