@@ -307,7 +307,9 @@ enum Resumed {
 }
 
 /// Whether a solution's recorded `problem` is `expected`. The model is compared by file
-/// name, so that a result folder still resumes after the repository moved.
+/// name, so that a result folder still resumes after the repository moved. A key the
+/// record lacks is a setting added to gaitopt after the file was written; it matches when
+/// the expected value is that setting's default (what the older run used).
 fn same_problem(recorded: &Value, expected: &Value) -> bool {
     let strip = |v: &Value| {
         let mut v = v.clone();
@@ -320,7 +322,23 @@ fn same_problem(recorded: &Value, expected: &Value) -> bool {
         }
         v
     };
-    strip(recorded) == strip(expected)
+    let defaults = serde_json::to_value(gaitopt_solve::Config::default()).unwrap_or(Value::Null);
+    matches_with_defaults(&strip(recorded), &strip(expected), &defaults)
+}
+
+/// `recorded == expected`, where keys missing from `recorded` compare equal when
+/// `expected` holds the value of `defaults` there.
+fn matches_with_defaults(recorded: &Value, expected: &Value, defaults: &Value) -> bool {
+    match (recorded, expected) {
+        (Value::Object(r), Value::Object(e)) => {
+            r.keys().all(|k| e.contains_key(k))
+                && e.iter().all(|(k, ev)| match r.get(k) {
+                    Some(rv) => matches_with_defaults(rv, ev, &defaults[k.as_str()]),
+                    None => defaults.get(k) == Some(ev),
+                })
+        }
+        _ => recorded == expected,
+    }
 }
 
 /// The row of a job finished by an earlier run, if its `solution.json` is readable and
@@ -540,5 +558,36 @@ mod tests {
         assert!(failed[0].1.starts_with("error: cannot start"), "{failed:?}");
         assert_eq!(outcome.counts.failed, 1);
         assert!(opts.out.join("summary.csv").exists());
+    }
+}
+
+#[cfg(test)]
+mod resume_tests {
+    use super::same_problem;
+    use serde_json::{json, Value};
+
+    fn config() -> Value {
+        serde_json::to_value(gaitopt_solve::Config::default()).unwrap()
+    }
+
+    #[test]
+    fn a_setting_added_later_matches_only_at_its_default() {
+        let expected = config();
+        let mut older = expected.clone();
+        older["strategy"]
+            .as_object_mut()
+            .unwrap()
+            .remove("hessian_threads");
+        assert!(same_problem(&older, &expected));
+        let mut changed = expected.clone();
+        changed["strategy"]["hessian_threads"] = json!(3);
+        assert!(!same_problem(&older, &changed));
+        // a value that differs is stale, and so is a key the expected config lacks
+        let mut other = expected.clone();
+        other["lambda"] = json!(0.5);
+        assert!(!same_problem(&other, &expected));
+        let mut extra = expected.clone();
+        extra["unknown"] = json!(1);
+        assert!(!same_problem(&extra, &expected));
     }
 }
