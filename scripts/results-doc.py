@@ -1,0 +1,350 @@
+#!/usr/bin/env python3
+"""Writes docs/results.md from a finished run of scripts/figures/all.sh.
+
+Reads every results/<sweep>/summary.json and results/figures/table-s5.md, copies the
+figures' PNGs to docs/figures/, and writes the run's tables and the findings of MODEL.md
+section 7 with the numbers that decide them. Nothing in the output is typed by hand: run
+
+    scripts/results-doc.py --wall-seconds S [--commit C] [--results results] [--docs docs]
+
+after `scripts/figures/all.sh` (S: the wall time all.sh took, C: the commit it ran at;
+only the caller knows them).
+"""
+
+import argparse
+import json
+import shutil
+import statistics
+import subprocess
+from pathlib import Path
+
+SWEEPS = [
+    ("fig3a", "Fig. 3A, 3B, S5: lambda x symmetry"),
+    ("fig3a-passive", "Fig. 3A: passive prostheses"),
+    ("fig3a-non-amputee", "Fig. 3A, Fig. 2: non-amputee"),
+    ("fig4a", "Fig. 4A, S4: prosthesis mass x lambda"),
+    ("fig4b", "Fig. 4B: speed x lambda"),
+    ("figS3", "Fig. S3, Table S5: cost model x lambda"),
+    ("figS3-non-amputee", "Table S5: non-amputee per cost model"),
+]
+FIGURES = [
+    ("fig2", "Fig. 2: gaits at lambda = 0.95 (asymmetric, symmetric) and the non-amputee"),
+    ("fig3a", "Fig. 3A: Pareto fronts, passive prostheses, non-amputee and replacement levels"),
+    ("fig3b", "Fig. 3B: prosthesis torque over a stride"),
+    ("fig4a", "Fig. 4A: Pareto fronts per prosthesis mass"),
+    ("s4", "Fig. S4: costs against prosthesis mass, linear fits"),
+    ("fig4b", "Fig. 4B: Pareto fronts per speed"),
+    ("s3", "Fig. S3: Pareto fronts per cost model"),
+    ("s5", "Fig. S5: duty factors"),
+]
+
+
+def load(results, name):
+    path = results / name / "summary.json"
+    if not path.exists():
+        return None
+    return json.loads(path.read_text())
+
+
+def f(x, digits=4):
+    return "" if x is None else f"{x:.{digits}f}"
+
+
+def minutes(s):
+    return f"{int(s // 60)} min {int(round(s % 60))} s"
+
+
+def rows_by(summary, *keys):
+    return {tuple(r.get(k) for k in keys): r for r in summary["rows"]}
+
+
+def first_ankle_share(row):
+    for k in ("ankle_share_right", "ankle_share_bio"):
+        if k in row:
+            return row[k]
+    return None
+
+
+def run_table(results):
+    out = [
+        "| sweep | jobs | converged | not converged | job time (sum) | cold jobs: median s | "
+        "warm-started: median s (range) | iterations (range) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    failures = []
+    total_job = 0.0
+    for name, _ in SWEEPS:
+        s = load(results, name)
+        if s is None:
+            out.append(f"| {name} | not run | | | | | | |")
+            continue
+        rows = s["rows"]
+        done = [r for r in rows if r.get("converged")]
+        bad = [r for r in rows if not r.get("converged")]
+        failures += [(name, r["job"], r["status"]) for r in bad]
+        missing = [j for j in s["jobs"] if j not in {r["job"] for r in rows}]
+        failures += [(name, j, "not run") for j in missing]
+        cold = [r["wall_seconds"] for r in rows if not r.get("init")]
+        warm = [r["wall_seconds"] for r in rows if r.get("init")]
+        its = [r["iterations"] for r in rows if r.get("iterations") is not None]
+        job = sum(r["wall_seconds"] for r in rows)
+        total_job += job
+        warm_txt = (
+            f"{statistics.median(warm):.1f} ({min(warm):.0f}-{max(warm):.0f})" if warm else "-"
+        )
+        out.append(
+            f"| {name} | {len(s['jobs'])} | {len(done)} | {len(bad) + len(missing)} | "
+            f"{minutes(job)} | {statistics.median(cold):.1f} ({len(cold)}) | {warm_txt} | "
+            f"{min(its)}-{max(its)} |"
+        )
+    return out, failures, total_job
+
+
+def job_table(summary):
+    varied = summary["varied"]
+    amputee = any("duty_factor_bio" in r for r in summary["rows"])
+    legs = ("bio", "pros") if amputee else ("right", "left")
+    head = varied + [
+        "status", "iterations", "wall s", "start", "human cost rate",
+        "prosthesis cost rate", f"duty {legs[0]} / {legs[1]}", "stride time", "peak torque",
+    ]
+    out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in summary["rows"]:
+        cells = [str(r.get(k)) for k in varied] + [
+            r["status"],
+            str(r.get("iterations")),
+            f"{r['wall_seconds']:.0f}",
+            "warm" if r.get("init") else "cold",
+            f(r.get("human_cost_rate")),
+            f(r.get("prosthesis_cost_rate")) if amputee else "-",
+            f"{f(r.get('duty_factor_' + legs[0]), 3)} / {f(r.get('duty_factor_' + legs[1]), 3)}",
+            f(r.get("stride_time"), 3),
+            f(r.get("prosthesis_peak_torque"), 3) if amputee else "-",
+        ]
+        out.append("| " + " | ".join(cells) + " |")
+    return out
+
+
+def dominated(p, front):
+    """Whether point p (human, prosthesis) is dominated by some point of front."""
+    return any(q[0] <= p[0] and q[1] <= p[1] and q != p for q in front)
+
+
+def linfit(xs, ys):
+    n = len(xs)
+    mx, my = sum(xs) / n, sum(ys) / n
+    sxx = sum((x - mx) ** 2 for x in xs)
+    sxy = sum((x - mx) * (y - my) for x, y in zip(xs, ys))
+    slope = sxy / sxx
+    icpt = my - slope * mx
+    ss_res = sum((y - (icpt + slope * x)) ** 2 for x, y in zip(xs, ys))
+    ss_tot = sum((y - my) ** 2 for y in ys)
+    return slope, icpt, (1 - ss_res / ss_tot) if ss_tot > 0 else 1.0
+
+
+def findings(results):
+    out = ["| finding (MODEL.md section 7) | reproduced | the numbers |", "|---|---|---|"]
+    fig3a = load(results, "fig3a")
+    ok = lambda r: r is not None and r.get("converged")
+    if fig3a:
+        by = rows_by(fig3a, "lambda", "symmetry")
+        lams = sorted({k[0] for k in by})
+        asym = [by.get((l, False)) for l in lams]
+        sym = [by.get((l, True)) for l in lams]
+        gaps = [
+            (l, a["duty_factor_bio"], a["duty_factor_pros"])
+            for l, a in zip(lams, asym)
+            if ok(a)
+        ]
+        n_asym = sum(1 for _, b, p in gaps if abs(b - p) > 0.02)
+        longer = sum(1 for _, b, p in gaps if p > b + 0.02)
+        front = [(a["human_cost_rate"], a["prosthesis_cost_rate"]) for a in asym if ok(a)]
+        sym_pts = [(s["human_cost_rate"], s["prosthesis_cost_rate"]) for s in sym if ok(s)]
+        n_dom = sum(1 for p in sym_pts if dominated(p, front))
+        rng = ", ".join(f"{l}: {b:.3f}/{p:.3f}" for l, b, p in gaps)
+        out.append(
+            f"| every Pareto-optimal gait is asymmetric | {'yes' if n_asym == len(gaps) else 'partly'}"
+            f" (but the longer stance is on the other leg in {len(gaps) - longer} of {len(gaps)}) | "
+            f"{n_asym} of {len(gaps)} unconstrained optima have duty factors differing by more "
+            f"than 0.02 (bio/pros at each lambda: {rng}); {n_dom} of {len(sym_pts)} symmetric "
+            f"optima are dominated by an asymmetric one (paper: the prosthesis leg is in stance "
+            f"longer; here it is so at {longer} of {len(gaps)} lambdas) |"
+        )
+        pairs = [(l, a, s) for l, a, s in zip(lams, asym, sym) if ok(a) and ok(s)]
+        more = [(l, a, s) for l, a, s in pairs if s["total_cost_rate"] > a["total_cost_rate"]]
+        txt = ", ".join(
+            f"{l}: {a['total_cost_rate']:.4f} vs {s['total_cost_rate']:.4f}" for l, a, s in pairs
+        )
+        out.append(
+            f"| the symmetric gait costs more at every lambda | "
+            f"{'yes' if len(more) == len(pairs) else f'at {len(more)} of {len(pairs)} lambdas'} | "
+            f"objective (total cost rate) asymmetric vs symmetric: {txt} |"
+        )
+    fig4a = load(results, "fig4a")
+    if fig4a:
+        by = rows_by(fig4a, "prosthesis.mass_factor", "lambda")
+        lams = sorted({k[1] for k in by})
+        masses = sorted({k[0] for k in by})
+        parts, rising, total, r2s = [], 0, 0, []
+        for l in lams:
+            pts = [(m, by[(m, l)]) for m in masses if ok(by.get((m, l)))]
+            if len(pts) < 3:
+                continue
+            xs = [m for m, _ in pts]
+            slope, _, r2 = linfit(xs, [r["human_cost_rate"] for _, r in pts])
+            total += 1
+            rising += slope > 0
+            r2s.append(r2)
+            parts.append(f"{l}: slope {slope:+.4f}, R² {r2:.2f}")
+        out.append(
+            f"| lighter prostheses cost less, roughly linearly in mass | "
+            f"{'yes' if rising == total and min(r2s) > 0.8 else f'slope positive at {rising} of {total} lambdas, R² {min(r2s):.2f}-{max(r2s):.2f}'} | "
+            f"human cost rate against mass factor, per lambda: {'; '.join(parts)} |"
+        )
+    fig4b = load(results, "fig4b")
+    if fig4b:
+        by = rows_by(fig4b, "speed", "lambda")
+        lams = sorted({k[1] for k in by})
+        speeds = sorted({k[0] for k in by})
+        mono, total, parts = 0, 0, []
+        for l in lams:
+            pts = [by[(v, l)] for v in speeds if ok(by.get((v, l)))]
+            if len(pts) < 2:
+                continue
+            hs = [r["human_cost_rate"] for r in pts]
+            total += 1
+            up = all(b > a for a, b in zip(hs, hs[1:]))
+            mono += up
+            parts.append(f"{l}: " + "/".join(f"{h:.3f}" for h in hs) + ("" if up else " (not monotonic)"))
+        out.append(
+            f"| human cost rises monotonically with speed | "
+            f"{'yes' if mono == total else f'at {mono} of {total} lambdas'} | "
+            f"human cost rate at {'/'.join(str(v) for v in speeds)} m/s: {'; '.join(parts)} |"
+        )
+    passive = load(results, "fig3a-passive")
+    if passive and fig3a:
+        by = rows_by(fig3a, "lambda", "symmetry")
+        pv = [r for r in passive["rows"] if ok(r)]
+        key = passive["varied"][0] if passive["varied"] else None
+        txt = ", ".join(f"K = {r.get(key)}: {r['human_cost_rate']:.4f}" for r in pv)
+        lo_l = min(k[0] for k in by)
+        sym_lo = by.get((lo_l, True))
+        asym_lo = by.get((lo_l, False))
+        hi_l = max(k[0] for k in by)
+        sym_hi = by.get((hi_l, True))
+        best = min(r["human_cost_rate"] for r in pv) if pv else None
+        sym_hs = [r["human_cost_rate"] for (l, s), r in by.items() if s and ok(r)]
+        inside = best is not None and min(sym_hs) <= best <= max(sym_hs)
+        out.append(
+            f"| passive prostheses cost about as much as a symmetric robotic one | "
+            f"{'yes' if inside else 'no'} (the best passive lies {'within' if inside else 'outside'} the symmetric front's human-cost range) | "
+            f"passive human cost rate {txt}; symmetric robotic {f(sym_lo['human_cost_rate']) if ok(sym_lo) else '-'} at lambda {lo_l} "
+            f"to {f(sym_hi['human_cost_rate']) if ok(sym_hi) else '-'} at lambda {hi_l}; asymmetric robotic at lambda {lo_l}: "
+            f"{f(asym_lo['human_cost_rate']) if ok(asym_lo) else '-'} |"
+        )
+    non = load(results, "fig3a-non-amputee")
+    if non and fig3a:
+        n = [r for r in non["rows"] if ok(r)]
+        if n:
+            h = n[0]["human_cost_rate"]
+            rep = h * (1 - first_ankle_share(n[0]))
+            by = rows_by(fig3a, "lambda", "symmetry")
+            a95 = by.get((0.95, False))
+            front = sorted(
+                ((l, r) for (l, s), r in by.items() if not s and ok(r)), key=lambda t: t[0]
+            )
+            below_n = [l for l, r in front if r["human_cost_rate"] < h]
+            below_r = [l for l, r in front if r["human_cost_rate"] < rep]
+            amp = a95["human_cost_rate"] if ok(a95) else None
+            yes = amp is not None and amp < rep
+            out.append(
+                f"| the amputee at lambda = 0.95 costs less than the non-amputee and less than the replacement strategy | "
+                f"{'yes' if yes else 'no'} | amputee at lambda 0.95: {f(amp)}; non-amputee {h:.4f}; "
+                f"replacement {rep:.4f} (ankle share {100 * first_ankle_share(n[0]):.1f}%, paper 41%); "
+                f"lambdas where the asymmetric amputee costs less than the non-amputee: "
+                f"{', '.join(map(str, below_n)) or 'none'}; less than the replacement: {', '.join(map(str, below_r)) or 'none'} "
+                f"(the label lambda depends on the prosthesis-cost scale r, docs/fidelity.md) |"
+            )
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", default="results", type=Path)
+    ap.add_argument("--docs", default="docs", type=Path)
+    ap.add_argument("--wall-seconds", type=float, required=True)
+    ap.add_argument("--commit", help="the commit all.sh ran at (default: HEAD)")
+    a = ap.parse_args()
+    res, docs = a.results, a.docs
+    commit = a.commit or subprocess.run(
+        ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
+    ).stdout.strip()
+    (docs / "figures").mkdir(parents=True, exist_ok=True)
+    for old in (docs / "figures").glob("*.png"):
+        old.unlink()
+    drawn = []
+    for name, title in FIGURES:
+        png = res / "figures" / f"{name}.png"
+        if png.exists():
+            shutil.copy(png, docs / "figures" / png.name)
+            drawn.append((name, title))
+    table, failures, total_job = run_table(res)
+    o = [
+        "# Results: every figure of the paper, from one run of `scripts/figures/all.sh`",
+        "",
+        "Every figure, table and number below comes from",
+        "",
+        "```sh",
+        "scripts/figures/all.sh                                   # sweeps and figures into results/",
+        f"scripts/results-doc.py --wall-seconds {a.wall_seconds:.0f} --commit {commit}   # this page; figures copied to docs/figures/",
+        "```",
+        "",
+        f"run at commit {commit} on the project's 2-core machine (Debian 12, Ipopt 3.11.9 with "
+        f"MUMPS), from an empty `results/`, 2 worker processes. `all.sh` took "
+        f"**{minutes(a.wall_seconds)}** wall time (target 60 min), including the Ipopt "
+        f"package installation and the release build; the jobs' own wall times add up to "
+        f"{minutes(total_job)}.",
+        "",
+        "Cost rates are non-dimensional (`M g^1.5 l^0.5`; 1 = 30.01 W/kg), the prosthesis "
+        "cost is taken with r = 0.05 m (`docs/fidelity.md`), torques in `M g l` "
+        "(1 = 691.6 N m).",
+        "",
+        "## The run",
+        "",
+        *table,
+        "",
+        "A cold job starts from the built-in guess; a warm-started job from the solution of "
+        "its neighbour along the lambda line (`init` in `summary.csv`).",
+        "",
+    ]
+    if failures:
+        o += ["Jobs that did not converge (not drawn):", ""]
+        o += [f"- {s} / {j}: {st}" for s, j, st in failures]
+    else:
+        o += ["Every job converged."]
+    o += [""]
+    o += ["## Findings", "", *findings(res), ""]
+    t = res / "figures" / "table-s5.md"
+    if t.exists():
+        o += ["## Table S5", "", t.read_text().strip(), ""]
+    o += ["## Figures", ""]
+    for name, title in drawn:
+        o += [f"### {title}", "", f"![{title}](figures/{name}.png)", ""]
+    o += [
+        "Animations of the three Fig. 2 walks (Video V1) are written as animated SVG to "
+        "`results/figures/*.svg` by `scripts/figures/fig2.sh` (not committed).",
+        "",
+        "## Every job",
+        "",
+    ]
+    for name, title in SWEEPS:
+        s = load(res, name)
+        if s is None:
+            continue
+        o += [f"### {title} (`configs/sweeps/{name}.toml`)", "", *job_table(s), ""]
+    (docs / "results.md").write_text("\n".join(o))
+    print(f"{docs / 'results.md'}: {len(drawn)} figures, {len(failures)} jobs not converged")
+
+
+if __name__ == "__main__":
+    main()
