@@ -54,6 +54,10 @@ def minutes(s):
     return f"{int(s // 60)} min {int(round(s % 60))} s"
 
 
+def cell(v):
+    return str(v).lower() if isinstance(v, bool) else str(v)
+
+
 def rows_by(summary, *keys):
     return {tuple(r.get(k) for k in keys): r for r in summary["rows"]}
 
@@ -65,18 +69,31 @@ def first_ankle_share(row):
     return None
 
 
+def sweep_span(folder, summary):
+    """Wall time of a sweep: from the first job's start (its command.txt is written when it
+    starts) to the last job's solution.json."""
+    starts, ends = [], []
+    for job in summary["rows"]:
+        d = folder / summary["dirs"].get(job["job"], job["job"])
+        if (d / "command.txt").exists():
+            starts.append((d / "command.txt").stat().st_mtime)
+        if (d / "solution.json").exists():
+            ends.append((d / "solution.json").stat().st_mtime)
+    return max(ends) - min(starts) if starts and ends else 0.0
+
+
 def run_table(results):
     out = [
-        "| sweep | jobs | converged | not converged | job time (sum) | cold jobs: median s | "
-        "warm-started: median s (range) | iterations (range) |",
-        "|---|---|---|---|---|---|---|---|",
+        "| sweep | jobs | converged | not converged | sweep wall time | job time (sum) | "
+        "cold jobs: median s (count) | warm-started: median s (range) | iterations (range) |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     failures = []
     total_job = 0.0
     for name, _ in SWEEPS:
         s = load(results, name)
         if s is None:
-            out.append(f"| {name} | not run | | | | | | |")
+            out.append(f"| {name} | not run | | | | | | | |")
             continue
         rows = s["rows"]
         done = [r for r in rows if r.get("converged")]
@@ -88,13 +105,14 @@ def run_table(results):
         warm = [r["wall_seconds"] for r in rows if r.get("init")]
         its = [r["iterations"] for r in rows if r.get("iterations") is not None]
         job = sum(r["wall_seconds"] for r in rows)
+        span = sweep_span(results / name, s)
         total_job += job
         warm_txt = (
             f"{statistics.median(warm):.1f} ({min(warm):.0f}-{max(warm):.0f})" if warm else "-"
         )
         out.append(
             f"| {name} | {len(s['jobs'])} | {len(done)} | {len(bad) + len(missing)} | "
-            f"{minutes(job)} | {statistics.median(cold):.1f} ({len(cold)}) | {warm_txt} | "
+            f"{minutes(span)} | {minutes(job)} | {statistics.median(cold):.1f} ({len(cold)}) | {warm_txt} | "
             f"{min(its)}-{max(its)} |"
         )
     return out, failures, total_job
@@ -110,7 +128,7 @@ def job_table(summary):
     ]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in summary["rows"]:
-        cells = [str(r.get(k)) for k in varied] + [
+        cells = [cell(r.get(k)) for k in varied] + [
             r["status"],
             str(r.get("iterations")),
             f"{r['wall_seconds']:.0f}",
@@ -164,7 +182,8 @@ def findings(results):
         rng = ", ".join(f"{l}: {b:.3f}/{p:.3f}" for l, b, p in gaps)
         out.append(
             f"| every Pareto-optimal gait is asymmetric | {'yes' if n_asym == len(gaps) else 'partly'}"
-            f" (but the longer stance is on the other leg in {len(gaps) - longer} of {len(gaps)}) | "
+            f"; but the biological leg, not the prosthesis, has the longer stance at "
+            f"{len(gaps) - longer} of {len(gaps)} lambdas | "
             f"{n_asym} of {len(gaps)} unconstrained optima have duty factors differing by more "
             f"than 0.02 (bio/pros at each lambda: {rng}); {n_dom} of {len(sym_pts)} symmetric "
             f"optima are dominated by an asymmetric one (paper: the prosthesis leg is in stance "
@@ -185,7 +204,7 @@ def findings(results):
         by = rows_by(fig4a, "prosthesis.mass_factor", "lambda")
         lams = sorted({k[1] for k in by})
         masses = sorted({k[0] for k in by})
-        parts, rising, total, r2s = [], 0, 0, []
+        parts, rising, total, r2s, linear = [], 0, 0, [], []
         for l in lams:
             pts = [(m, by[(m, l)]) for m in masses if ok(by.get((m, l)))]
             if len(pts) < 3:
@@ -195,11 +214,19 @@ def findings(results):
             total += 1
             rising += slope > 0
             r2s.append(r2)
+            if slope > 0 and r2 >= 0.8:
+                linear.append(l)
             parts.append(f"{l}: slope {slope:+.4f}, R² {r2:.2f}")
+        verdict = (
+            "yes"
+            if len(linear) == total
+            else f"at {len(linear)} of {total} lambdas ({', '.join(map(str, linear))}): "
+            f"slope positive and R² >= 0.8"
+        )
         out.append(
-            f"| lighter prostheses cost less, roughly linearly in mass | "
-            f"{'yes' if rising == total and min(r2s) > 0.8 else f'slope positive at {rising} of {total} lambdas, R² {min(r2s):.2f}-{max(r2s):.2f}'} | "
-            f"human cost rate against mass factor, per lambda: {'; '.join(parts)} |"
+            f"| lighter prostheses cost less, roughly linearly in mass | {verdict} | "
+            f"human cost rate against mass factor (0.5-1.5 x foot), least-squares line per "
+            f"lambda: {'; '.join(parts)} |"
         )
     fig4b = load(results, "fig4b")
     if fig4b:
@@ -227,21 +254,24 @@ def findings(results):
         pv = [r for r in passive["rows"] if ok(r)]
         key = passive["varied"][0] if passive["varied"] else None
         txt = ", ".join(f"K = {r.get(key)}: {r['human_cost_rate']:.4f}" for r in pv)
-        lo_l = min(k[0] for k in by)
-        sym_lo = by.get((lo_l, True))
-        asym_lo = by.get((lo_l, False))
         hi_l = max(k[0] for k in by)
-        sym_hi = by.get((hi_l, True))
-        best = min(r["human_cost_rate"] for r in pv) if pv else None
-        sym_hs = [r["human_cost_rate"] for (l, s), r in by.items() if s and ok(r)]
-        inside = best is not None and min(sym_hs) <= best <= max(sym_hs)
-        out.append(
-            f"| passive prostheses cost about as much as a symmetric robotic one | "
-            f"{'yes' if inside else 'no'} (the best passive lies {'within' if inside else 'outside'} the symmetric front's human-cost range) | "
-            f"passive human cost rate {txt}; symmetric robotic {f(sym_lo['human_cost_rate']) if ok(sym_lo) else '-'} at lambda {lo_l} "
-            f"to {f(sym_hi['human_cost_rate']) if ok(sym_hi) else '-'} at lambda {hi_l}; asymmetric robotic at lambda {lo_l}: "
-            f"{f(asym_lo['human_cost_rate']) if ok(asym_lo) else '-'} |"
-        )
+        sym_hi, asym_hi = by.get((hi_l, True)), by.get((hi_l, False))
+        best = min(pv, key=lambda r: r["human_cost_rate"]) if pv else None
+        if best and ok(sym_hi) and ok(asym_hi):
+            b = best["human_cost_rate"]
+            vs_sym = b / sym_hi["human_cost_rate"] - 1
+            vs_asym = b / asym_hi["human_cost_rate"] - 1
+            close = abs(vs_sym) <= 0.15
+            sym_range = [r["human_cost_rate"] for (l, s), r in by.items() if s and ok(r)]
+            out.append(
+                f"| passive prostheses cost about as much as a symmetric robotic one | "
+                f"{'yes' if close else 'no'} (the best passive within 15% of the symmetric "
+                f"robotic gait at lambda {hi_l}: {100 * vs_sym:+.0f}%) | "
+                f"passive human cost rate {txt}; robotic at lambda {hi_l}: symmetric "
+                f"{sym_hi['human_cost_rate']:.4f}, asymmetric {asym_hi['human_cost_rate']:.4f} "
+                f"(the best passive {100 * vs_asym:+.0f}% against it); the symmetric front "
+                f"spans {min(sym_range):.4f}-{max(sym_range):.4f} |"
+            )
     non = load(results, "fig3a-non-amputee")
     if non and fig3a:
         n = [r for r in non["rows"] if ok(r)]
@@ -264,6 +294,54 @@ def findings(results):
                 f"lambdas where the asymmetric amputee costs less than the non-amputee: "
                 f"{', '.join(map(str, below_n)) or 'none'}; less than the replacement: {', '.join(map(str, below_r)) or 'none'} "
                 f"(the label lambda depends on the prosthesis-cost scale r, docs/fidelity.md) |"
+            )
+    return out
+
+
+def differences(results):
+    """The run's numbers where they differ from the paper's, with the reason."""
+    out = []
+    fig3a = load(results, "fig3a")
+    ok = lambda r: r is not None and r.get("converged")
+    if fig3a:
+        a = rows_by(fig3a, "lambda", "symmetry").get((0.95, False))
+        if ok(a):
+            h = a["human_cost_rate"]
+            out.append(
+                f"- **Human cost at lambda = 0.95**: {h:.4f} against the paper's 0.0312 "
+                f"({h / 0.0312:.1f}x), with the torque at {a['prosthesis_peak_torque']:.3f} "
+                f"M g l (bound 0.253). The prosthesis-cost scale r (0.05 m here, not given "
+                f"by the paper) only relabels lambda along the front; `docs/fidelity.md` "
+                f"measures the same point at r = 0.1-0.5 m (0.079-0.029, torque at or near the "
+                f"bound, prosthesis stance 71-74%: the paper's pattern)."
+            )
+    fig4a = load(results, "fig4a")
+    if fig4a:
+        by = rows_by(fig4a, "prosthesis.mass_factor", "lambda")
+        pts = sorted((m, r["human_cost_rate"]) for (m, l), r in by.items() if l == 0.95 and ok(r))
+        if pts:
+            txt = ", ".join(f"{m}: {h:.4f}" for m, h in pts)
+            out.append(
+                f"- **Local optima.** One seed per job, warm-started along each chain, "
+                f"finds local optima: at lambda = 0.95 the human cost against foot mass is "
+                f"{txt}, not monotonic. The chains that end at lambda = 0.95 from "
+                f"different masses land in different optima; the front of one chain is an "
+                f"upper bound on the global front."
+            )
+    non = load(results, "fig3a-non-amputee")
+    if non:
+        n = [r for r in non["rows"] if ok(r)]
+        if n:
+            r = n[0]
+            out.append(
+                f"- **Non-amputee**: {r['human_cost_rate']:.4f} against the paper's 0.1054, "
+                f"{r.get('seeds_reaching_best')} of {r.get('seeds_tried')} seeds reaching the "
+                f"best, duty factors {r.get('duty_factor_right', 0):.3f} / "
+                f"{r.get('duty_factor_left', 0):.3f} (the paper's is symmetric), share of "
+                f"the muscles crossing each ankle {100 * r.get('ankle_share_right', 0):.1f}% / "
+                f"{100 * r.get('ankle_share_left', 0):.1f}% (paper 41%). The rigid-tendon "
+                f"variant finds a symmetric optimum at 0.1528 with a 36% ankle share "
+                f"(`docs/fidelity.md`)."
             )
     return out
 
@@ -324,6 +402,9 @@ def main():
         o += ["Every job converged."]
     o += [""]
     o += ["## Findings", "", *findings(res), ""]
+    diff = differences(res)
+    if diff:
+        o += ["## Differences from the paper", "", *diff, ""]
     t = res / "figures" / "table-s5.md"
     if t.exists():
         o += ["## Table S5", "", t.read_text().strip(), ""]
