@@ -16,7 +16,7 @@ use serde_json::{json, Value};
 use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 use thiserror::Error;
@@ -224,6 +224,9 @@ pub fn run(
     observer.planned(&counts);
 
     let workers = opts.workers.min(queue.len());
+    // chains queued or running: when fewer than the workers are left, a job shares the
+    // cores with fewer processes and its solve takes more Hessian threads
+    let live = AtomicUsize::new(queue.len());
     let queue = Mutex::new(queue);
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<Event>();
@@ -231,8 +234,8 @@ pub fn run(
     std::thread::scope(|s| {
         for _ in 0..workers {
             let tx = tx.clone();
-            let (queue, abort) = (&queue, &abort);
-            s.spawn(move || worker(sweep, opts, queue, abort, tx));
+            let (queue, abort, live) = (&queue, &abort, &live);
+            s.spawn(move || worker(sweep, opts, queue, abort, live, tx));
         }
         drop(tx);
         for event in rx {
@@ -262,37 +265,56 @@ pub fn run(
     Ok(Outcome { summary, counts })
 }
 
-/// Runs chains from the queue until it is empty.
+/// Runs chains from the queue until it is empty. `live` counts the chains not finished
+/// (queued or running); this worker takes one off when its chain ends.
 fn worker(
     sweep: &Sweep,
     opts: &RunOptions,
     queue: &Mutex<VecDeque<Vec<Task>>>,
     abort: &AtomicBool,
+    live: &AtomicUsize,
     tx: mpsc::Sender<Event>,
 ) {
     loop {
         let Some(chain) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None) else {
             return;
         };
-        // the previous job of the chain and whether it converged
-        let mut previous: Option<(&str, bool)> = None;
-        for task in chain {
-            if let Some(converged) = task.resumed {
-                previous = Some((&task.job.name, converged));
-                continue;
-            }
-            if abort.load(Ordering::Relaxed) {
-                return;
-            }
-            let init = previous.filter(|(_, c)| *c).map(|(name, _)| name);
-            let _ = tx.send(Event::Started {
-                job: task.job.index,
-                init: init.map(str::to_string),
-            });
-            let row = run_job(sweep, opts, task.job, init);
-            previous = Some((&task.job.name, row.converged()));
-            let _ = tx.send(Event::Finished(row));
+        run_chain(sweep, opts, chain, abort, live, &tx);
+        live.fetch_sub(1, Ordering::SeqCst);
+        if abort.load(Ordering::Relaxed) {
+            return;
         }
+    }
+}
+
+/// Runs the jobs of one chain in order, each warm-started from its converged predecessor.
+fn run_chain(
+    sweep: &Sweep,
+    opts: &RunOptions,
+    chain: Vec<Task>,
+    abort: &AtomicBool,
+    live: &AtomicUsize,
+    tx: &mpsc::Sender<Event>,
+) {
+    // the previous job of the chain and whether it converged
+    let mut previous: Option<(&str, bool)> = None;
+    for task in chain {
+        if let Some(converged) = task.resumed {
+            previous = Some((&task.job.name, converged));
+            continue;
+        }
+        if abort.load(Ordering::Relaxed) {
+            return;
+        }
+        let init = previous.filter(|(_, c)| *c).map(|(name, _)| name);
+        let _ = tx.send(Event::Started {
+            job: task.job.index,
+            init: init.map(str::to_string),
+        });
+        let sharing = opts.workers.min(live.load(Ordering::SeqCst)).max(1);
+        let row = run_job(sweep, opts, task.job, init, sharing);
+        previous = Some((&task.job.name, row.converged()));
+        let _ = tx.send(Event::Finished(row));
     }
 }
 
@@ -381,7 +403,9 @@ fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
 }
 
 /// Runs one child and makes its row; every failure becomes the row's status.
-fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>) -> Row {
+/// Runs one job; `sharing` is the number of worker processes running at once (told to the
+/// solve, which divides the cores among them).
+fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, sharing: usize) -> Row {
     let dir = opts.out.join(&job.name);
     let start = Instant::now();
     let mut facts = JobFacts {
@@ -391,7 +415,7 @@ fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>) -> R
         wall_seconds: 0.0,
         init,
     };
-    let result = launch(sweep, opts, job, init, &dir);
+    let result = launch(sweep, opts, job, init, sharing, &dir);
     facts.wall_seconds = start.elapsed().as_secs_f64();
     match result {
         Err(message) => error_row(&facts, &message),
@@ -420,6 +444,7 @@ fn launch(
     opts: &RunOptions,
     job: &Job,
     init: Option<&str>,
+    sharing: usize,
     dir: &Path,
 ) -> Result<std::process::ExitStatus, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -471,7 +496,7 @@ fn launch(
     Command::new(&opts.program)
         .args(&args)
         // the solve shares the cores among this many processes (Hessian threads)
-        .env(gaitopt_solve::WORKERS_ENV, opts.workers.to_string())
+        .env(gaitopt_solve::WORKERS_ENV, sharing.to_string())
         .stdin(Stdio::null())
         .stdout(log)
         .stderr(log_err)

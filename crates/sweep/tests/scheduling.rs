@@ -21,6 +21,7 @@ while [ $# -gt 0 ]; do
 done
 echo "$out" >> "$(dirname "$out")/runs.txt"
 echo "init=$init"
+echo "workers=$GAITOPT_WORKERS"
 if [ "$lambda" = "0.5" ]; then kill -9 $$; fi
 status=Solve_Succeeded; converged=true; code=0
 if [ "$lambda" = "0.3" ]; then status=Maximum_Iterations_Exceeded; converged=false; code=2; fi
@@ -130,6 +131,41 @@ fn continuation_warm_starts_only_from_a_converged_neighbour() {
     assert_eq!(cell(s, "lambda=0.5", "exit_code"), "");
     assert_eq!(outcome.counts.failed, 2);
     assert_eq!(outcome.counts.done, 6);
+}
+
+#[test]
+fn a_lone_chain_tells_its_solves_they_have_the_machine_to_themselves() {
+    // one chain along lambda: with 2 workers allowed, only one process ever runs, so each
+    // solve may use every core for its Hessian threads
+    let f = fixture("lambda = [0.1, 0.2]\n");
+    let opts = f.options("out");
+    run(&f.sweep, &opts, &mut Silent).unwrap();
+    for job in ["lambda=0.1", "lambda=0.2"] {
+        let log = std::fs::read_to_string(opts.out.join(job).join("solve.log")).unwrap();
+        assert!(log.contains("workers=1\n"), "{job}: {log}");
+    }
+}
+
+#[test]
+fn parallel_chains_tell_their_solves_how_many_share_the_machine() {
+    // two chains of one job each; the jobs start together (or one after the other, when
+    // the first has finished): never more sharing than workers, never less than 1
+    let f = fixture("lambda = [0.1]\nspeed = [1.1, 1.3]\n");
+    let opts = f.options("out");
+    run(&f.sweep, &opts, &mut Silent).unwrap();
+    let mut told = Vec::new();
+    for job in ["lambda=0.1_speed=1.1", "lambda=0.1_speed=1.3"] {
+        let log = std::fs::read_to_string(opts.out.join(job).join("solve.log")).unwrap();
+        let n: usize = log
+            .lines()
+            .find_map(|l| l.strip_prefix("workers="))
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| panic!("{job}: {log}"));
+        told.push(n);
+    }
+    assert!(told.iter().all(|&n| (1..=2).contains(&n)), "{told:?}");
+    // no chain ends before the first job has started, so the first to start saw both
+    assert_eq!(told.iter().max(), Some(&2), "{told:?}");
 }
 
 #[test]

@@ -14,6 +14,9 @@ use std::time::{Duration, Instant};
 
 mod exact;
 
+/// One segment's dense Hessian block: the segment index and its `np x np` values.
+type SegmentBlock = (usize, Vec<f64>);
+
 /// Largest number of coordinates the point-height derivatives support.
 const MAX_NQ: usize = 16;
 
@@ -476,29 +479,28 @@ impl GaitNlp {
         }
         // segments dealt round-robin to the threads; each returns its dense blocks
         let this = &*self;
-        let results: Vec<Result<Vec<(usize, Vec<f64>)>, EvalFailure>> =
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = workers
-                    .iter_mut()
-                    .take(threads)
-                    .enumerate()
-                    .map(|(t, worker)| {
-                        scope.spawn(move || {
-                            let mut blocks = Vec::new();
-                            for s in (t..n).step_by(threads) {
-                                let mut dense = vec![0.0; np * np];
-                                this.element_hessian(worker, s, sigma, lambda, &mut dense)?;
-                                blocks.push((s, dense));
-                            }
-                            Ok(blocks)
-                        })
+        let results: Vec<Result<Vec<SegmentBlock>, EvalFailure>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = workers
+                .iter_mut()
+                .take(threads)
+                .enumerate()
+                .map(|(t, worker)| {
+                    scope.spawn(move || {
+                        let mut blocks = Vec::new();
+                        for s in (t..n).step_by(threads) {
+                            let mut dense = vec![0.0; np * np];
+                            this.element_hessian(worker, s, sigma, lambda, &mut dense)?;
+                            blocks.push((s, dense));
+                        }
+                        Ok(blocks)
                     })
-                    .collect();
-                handles
-                    .into_iter()
-                    .map(|h| h.join().expect("Hessian thread panicked"))
-                    .collect()
-            });
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("Hessian thread panicked"))
+                .collect()
+        });
         self.hess_workers = workers;
         // summed in segment order whatever the thread count: the same values bit for bit
         let mut blocks: Vec<(usize, Vec<f64>)> = Vec::with_capacity(n);
