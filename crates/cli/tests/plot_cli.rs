@@ -226,7 +226,7 @@ fn fig3a_from_a_hand_written_summary() {
             "passive prosthesis (stiffness K)",
             "K = 1.5",
             // the job that did not converge is named, not drawn
-            "Not drawn (1 did not converge)",
+            "Not drawn (1 did not converge or did not run)",
             "lambda=0.5,symmetry=true",
         ],
     );

@@ -187,7 +187,7 @@ impl Figure for DutyFigure {
         } else {
             lines.extend(wrap(
                 &format!(
-                    "Not drawn ({} did not converge): ",
+                    "Not drawn ({} did not converge or did not run): ",
                     self.not_converged.len()
                 ),
                 &self.not_converged,

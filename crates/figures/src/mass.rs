@@ -223,7 +223,7 @@ impl Figure for MassFigure {
         } else {
             lines.extend(wrap(
                 &format!(
-                    "Not drawn ({} did not converge): ",
+                    "Not drawn ({} did not converge or did not run): ",
                     self.not_converged.len()
                 ),
                 &self.not_converged,

@@ -344,7 +344,7 @@ impl Figure for ParetoFigure {
         } else {
             lines.extend(wrap(
                 &format!(
-                    "Not drawn ({} did not converge): ",
+                    "Not drawn ({} did not converge or did not run): ",
                     self.not_converged.len()
                 ),
                 &self.not_converged,

@@ -148,6 +148,8 @@ pub struct Sweeps {
     /// Per sweep: job name to the folder of its solution.json (from summary.json's
     /// `dirs`, relative to the sweep folder unless absolute).
     dirs: Vec<BTreeMap<String, String>>,
+    /// Jobs of the sweeps (summary.json's `jobs`) that have no row: not run yet.
+    not_run: Vec<String>,
 }
 
 impl Sweeps {
@@ -211,6 +213,7 @@ impl Sweeps {
                 .as_ref()
                 .is_some_and(|v| !v.iter().any(|k| k == "speed"));
         let source = self.sources.len();
+        let first_row = self.rows.len();
         for record in reader.records() {
             let record = record.map_err(csv_err)?;
             let mut fields: BTreeMap<String, String> = header
@@ -239,6 +242,15 @@ impl Sweeps {
                 fields,
             });
         }
+        let done: Vec<&str> = self.rows[first_row..]
+            .iter()
+            .map(|r| r.job.as_str())
+            .collect();
+        self.not_run.extend(
+            meta.jobs
+                .into_iter()
+                .filter(|j| !done.contains(&j.as_str())),
+        );
         self.sources.push(path);
         self.dirs.push(meta.dirs);
         Ok(())
@@ -249,6 +261,7 @@ impl Sweeps {
         let offset = self.sources.len();
         self.sources.extend(other.sources.iter().cloned());
         self.dirs.extend(other.dirs.iter().cloned());
+        self.not_run.extend(other.not_run.iter().cloned());
         self.rows.extend(other.rows.iter().cloned().map(|mut r| {
             r.source += offset;
             r
@@ -277,7 +290,8 @@ impl Sweeps {
         Ok(Solution::load(&self.solution_path(row))?)
     }
 
-    /// Splits the rows by `pred` into (matching, others), both keeping the sources.
+    /// Splits the rows by `pred` into (matching, others), both keeping the sources and the
+    /// list of jobs not run.
     pub fn split(&self, pred: impl Fn(&Row) -> bool) -> (Sweeps, Sweeps) {
         let (a, b): (Vec<Row>, Vec<Row>) = self.rows.iter().cloned().partition(|r| pred(r));
         (
@@ -285,11 +299,13 @@ impl Sweeps {
                 sources: self.sources.clone(),
                 rows: a,
                 dirs: self.dirs.clone(),
+                not_run: self.not_run.clone(),
             },
             Sweeps {
                 sources: self.sources.clone(),
                 rows: b,
                 dirs: self.dirs.clone(),
+                not_run: self.not_run.clone(),
             },
         )
     }
@@ -311,12 +327,14 @@ impl Sweeps {
         self.rows.iter().filter(|r| r.converged)
     }
 
-    /// Names of the rows that did not converge.
+    /// Names of the rows that did not converge, then the jobs of an unfinished sweep
+    /// that have no row, as `<job> (not run)`.
     pub fn not_converged(&self) -> Vec<String> {
         self.rows
             .iter()
             .filter(|r| !r.converged)
             .map(|r| r.job.clone())
+            .chain(self.not_run.iter().map(|j| format!("{j} (not run)")))
             .collect()
     }
 
@@ -405,6 +423,8 @@ impl Sweeps {
 struct Meta {
     varied: Option<Vec<String>>,
     dirs: BTreeMap<String, String>,
+    /// Every job of the sweep (`jobs`), in grid order.
+    jobs: Vec<String>,
 }
 
 fn read_meta(csv_path: &Path) -> Meta {
@@ -429,7 +449,16 @@ fn read_meta(csv_path: &Path) -> Meta {
                 .collect()
         })
         .unwrap_or_default();
-    Meta { varied, dirs }
+    let jobs = doc
+        .get("jobs")
+        .and_then(Value::as_array)
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    Meta { varied, dirs, jobs }
 }
 
 /// A key's value in a solution document: `problem.<key>`, else `summary` flattened.
@@ -524,6 +553,31 @@ mod tests {
             s.solution_path(&s.rows[0]),
             dir.path().join("a/solution.json")
         );
+    }
+
+    /// An unfinished sweep: the jobs without a row are listed as not run, after those
+    /// that did not converge, and survive a split and a merge.
+    #[test]
+    fn jobs_of_an_unfinished_sweep_are_listed_as_not_run() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("summary.csv"),
+            "job,status,converged,lambda\na,ok,true,0.1\nb,Maximum_Iterations_Exceeded,false,0.2\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.path().join("summary.json"),
+            r#"{"varied": ["lambda"], "jobs": ["a", "b", "c", "d"], "dirs": {}}"#,
+        )
+        .unwrap();
+        let s = Sweeps::load(&[dir.path().to_path_buf()]).unwrap();
+        let listed = ["b", "c (not run)", "d (not run)"];
+        assert_eq!(s.not_converged(), listed);
+        let (_, rest) = s.split(|r| r.job == "a");
+        assert_eq!(rest.not_converged(), listed);
+        let mut merged = Sweeps::default();
+        merged.merge(&s);
+        assert_eq!(merged.not_converged(), listed);
     }
 
     #[test]
