@@ -15,7 +15,9 @@ import argparse
 import json
 import shutil
 import statistics
+import shlex
 import subprocess
+import sys
 from pathlib import Path
 
 SWEEPS = [
@@ -26,7 +28,10 @@ SWEEPS = [
     ("fig4b", "Fig. 4B: speed x lambda"),
     ("figS3", "Fig. S3, Table S5: cost model x lambda"),
     ("figS3-non-amputee", "Table S5: non-amputee per cost model"),
+    ("tableS5-amputee", "Table S5: amputee at lambda = 0.95 per cost model"),
 ]
+# sweeps of all.sh; tableS5-amputee is not one of them (a shorter path to Table S5)
+ALL_SH = [name for name, _ in SWEEPS if name != "tableS5-amputee"]
 FIGURES = [
     ("fig2", "Fig. 2: gaits at lambda = 0.95 (asymmetric, symmetric) and the non-amputee"),
     ("fig3a", "Fig. 3A: Pareto fronts, passive prostheses, non-amputee and replacement levels"),
@@ -82,9 +87,25 @@ def sweep_span(folder, summary):
     return max(ends) - min(starts) if starts and ends else 0.0
 
 
+def unfinished(results):
+    """Lines naming the sweeps of all.sh that did not run to their end."""
+    out = []
+    for name in ALL_SH:
+        s = load(results, name)
+        if s is None:
+            out.append(f"- `{name}`: not run")
+        else:
+            done = len({r["job"] for r in s["rows"]})
+            if done < len(s["jobs"]):
+                out.append(f"- `{name}`: {done} of {len(s['jobs'])} jobs run")
+    if out:
+        out = ["Not every sweep of `all.sh` ran to its end:", "", *out, ""]
+    return out
+
+
 def run_table(results):
     out = [
-        "| sweep | jobs | converged | not converged | sweep wall time | job time (sum) | "
+        "| sweep | jobs | converged | not converged or not run | sweep wall time | job time (sum) | "
         "cold jobs: median s (count) | warm-started: median s (range) | iterations (range) |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
@@ -352,6 +373,13 @@ def main():
     ap.add_argument("--docs", default="docs", type=Path)
     ap.add_argument("--wall-seconds", type=float, required=True)
     ap.add_argument("--commit", help="the commit all.sh ran at (default: HEAD)")
+    ap.add_argument(
+        "--extra",
+        action="append",
+        default=[],
+        help="a command run by hand besides all.sh (listed with the others; repeatable)",
+    )
+    ap.add_argument("--stopped", help="why all.sh was stopped before its end, if it was")
     a = ap.parse_args()
     res, docs = a.results, a.docs
     commit = a.commit or subprocess.run(
@@ -368,21 +396,27 @@ def main():
             drawn.append((name, title))
     table, failures, total_job = run_table(res)
     o = [
-        "# Results: every figure of the paper, from one run of `scripts/figures/all.sh`",
+        "# Results: the paper's figures, from a run of `scripts/figures/all.sh`",
         "",
         "Every figure, table and number below comes from",
         "",
         "```sh",
         "scripts/figures/all.sh                                   # sweeps and figures into results/",
-        f"scripts/results-doc.py --wall-seconds {a.wall_seconds:.0f} --commit {commit}   # this page; figures copied to docs/figures/",
+        *a.extra,
+        "scripts/results-doc.py " + " ".join(shlex.quote(x) for x in sys.argv[1:]),
         "```",
         "",
         f"run at commit {commit} on the project's 2-core machine (Debian 12, Ipopt 3.11.9 with "
-        f"MUMPS), from an empty `results/`, 2 worker processes. `all.sh` took "
-        f"**{minutes(a.wall_seconds)}** wall time (target 60 min), including the Ipopt "
-        f"package installation and the release build; the jobs' own wall times add up to "
-        f"{minutes(total_job)}.",
+        f"MUMPS), from an empty `results/`, 2 worker processes. `all.sh` "
+        + (
+            f"was stopped after **{minutes(a.wall_seconds)}** ({a.stopped}), "
+            if a.stopped
+            else f"took **{minutes(a.wall_seconds)}** wall time (target 60 min), "
+        )
+        + f"including the Ipopt package installation and the release build; the jobs' own "
+        f"wall times add up to {minutes(total_job)}.",
         "",
+        *unfinished(res),
         "Cost rates are non-dimensional (`M g^1.5 l^0.5`; 1 = 30.01 W/kg), the prosthesis "
         "cost is taken with r = 0.05 m (`docs/fidelity.md`), torques in `M g l` "
         "(1 = 691.6 N m).",
@@ -396,7 +430,7 @@ def main():
         "",
     ]
     if failures:
-        o += ["Jobs that did not converge (not drawn):", ""]
+        o += ["Jobs that did not converge or did not run (not drawn):", ""]
         o += [f"- {s} / {j}: {st}" for s, j, st in failures]
     else:
         o += ["Every job converged."]

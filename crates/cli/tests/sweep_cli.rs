@@ -408,6 +408,7 @@ fn every_shipped_sweep_file_checks_out() {
         ("fig4b.toml", 45, 5),
         ("figS3.toml", 30, 3),
         ("figS3-non-amputee.toml", 3, 3),
+        ("tableS5-amputee.toml", 3, 3),
     ];
     let mut files: Vec<String> = std::fs::read_dir(repo().join("configs/sweeps"))
         .unwrap()
