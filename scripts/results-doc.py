@@ -253,21 +253,34 @@ def findings(results):
     if fig4b:
         by = rows_by(fig4b, "speed", "lambda")
         lams = sorted({k[1] for k in by})
+        # the default speed (1.3 m/s) along lambda is fig3a's asymmetric chain: the same
+        # problem, used where fig4b's own job did not run
+        borrowed = []
+        if fig3a:
+            for (l, sym), r in rows_by(fig3a, "lambda", "symmetry").items():
+                if not sym and l in lams and not ok(by.get((1.3, l))) and ok(r):
+                    by[(1.3, l)] = r
+                    borrowed.append(l)
         speeds = sorted({k[0] for k in by})
         mono, total, parts = 0, 0, []
         for l in lams:
-            pts = [by[(v, l)] for v in speeds if ok(by.get((v, l)))]
+            pts = [(v, by[(v, l)]) for v in speeds if ok(by.get((v, l)))]
             if len(pts) < 2:
                 continue
-            hs = [r["human_cost_rate"] for r in pts]
+            hs = [r["human_cost_rate"] for _, r in pts]
             total += 1
             up = all(b > a for a, b in zip(hs, hs[1:]))
             mono += up
-            parts.append(f"{l}: " + "/".join(f"{h:.3f}" for h in hs) + ("" if up else " (not monotonic)"))
+            parts.append(
+                f"lambda {l}: " + ", ".join(f"{h:.3f} at {v}" for (v, _), h in zip(pts, hs))
+                + ("" if up else " (not monotonic)")
+            )
         out.append(
             f"| human cost rises monotonically with speed | "
             f"{'yes' if mono == total else f'at {mono} of {total} lambdas'} | "
-            f"human cost rate at {'/'.join(str(v) for v in speeds)} m/s: {'; '.join(parts)} |"
+            f"human cost rate at speed (m/s), converged jobs only: {'; '.join(parts)}"
+            + (f" (1.3 m/s from `fig3a`, the same problem, at lambda {', '.join(map(str, sorted(borrowed)))})" if borrowed else "")
+            + " |"
         )
     passive = load(results, "fig3a-passive")
     if passive and fig3a:
