@@ -426,8 +426,8 @@ def main():
             if a.stopped
             else f"took **{minutes(a.wall_seconds)}** wall time (target 60 min), "
         )
-        + f"including the Ipopt package installation and the release build; the jobs' own "
-        f"wall times add up to {minutes(total_job)}.",
+        + f"including the Ipopt package installation and the release build; the own "
+        f"wall times of the jobs of every sweep below add up to {minutes(total_job)}.",
         "",
         *unfinished(res),
         "Cost rates are non-dimensional (`M g^1.5 l^0.5`; 1 = 30.01 W/kg), the prosthesis "
