@@ -447,12 +447,21 @@ pub(crate) fn wrap(prefix: &str, items: &[String], width: usize) -> Vec<String> 
         if cur.len() + piece.len() > width && cur.len() > prefix.len() {
             lines.push(cur.trim_end().to_string());
             cur = "    ".into();
+            if lines.len() + 1 == MAX_NOTE_LINES {
+                // the note has room for so many lines: the rest is counted, not named
+                let rest = items.len() - k;
+                cur.push_str(&format!("and {rest} more (every job: summary.csv)"));
+                break;
+            }
         }
         cur.push_str(&piece);
     }
     lines.push(cur);
     lines
 }
+
+/// Most lines a wrapped list takes in a figure's note.
+const MAX_NOTE_LINES: usize = 3;
 
 /// An axis range covering `values` with a margin of `pad` of the span on each side;
 /// `floor_zero` starts it at 0 when every value is non-negative.
@@ -527,5 +536,15 @@ mod tests {
         let lines = wrap("not converged: ", &items, 40);
         assert!(lines.len() > 1);
         assert!(lines.iter().all(|l| l.len() <= 48));
+        // a list too long for the note ends with a count of the jobs not named
+        let items: Vec<String> = (0..60).map(|k| format!("job-{k}")).collect();
+        let lines = wrap("not converged: ", &items, 40);
+        assert_eq!(lines.len(), MAX_NOTE_LINES);
+        let last = lines.last().unwrap();
+        let named = lines.join(" ").matches("job-").count();
+        assert!(
+            last.ends_with(&format!("and {} more (every job: summary.csv)", 60 - named)),
+            "{last}"
+        );
     }
 }

@@ -268,7 +268,12 @@ impl ParetoFigure {
             });
         }
         let mut not_converged = rob.not_converged();
-        not_converged.extend(pas.not_converged());
+        // the robotic and passive parts of one sweep share its list of jobs not run
+        for job in pas.not_converged() {
+            if !not_converged.contains(&job) {
+                not_converged.push(job);
+            }
+        }
         let units = sweeps.units();
         Ok(Self {
             opts,
