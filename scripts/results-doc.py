@@ -329,6 +329,27 @@ def findings(results):
                 f"{', '.join(map(str, below_n)) or 'none'}; less than the replacement: {', '.join(map(str, below_r)) or 'none'} "
                 f"(the label lambda depends on the prosthesis-cost scale r, docs/fidelity.md) |"
             )
+    amp, nons = load(results, "tableS5-amputee"), load(results, "figS3-non-amputee")
+    if amp and nons:
+        a_by = rows_by(amp, "cost_model")
+        parts, yes, total = [], 0, 0
+        for (model,), n in rows_by(nons, "cost_model").items():
+            a = a_by.get((model,))
+            if not (ok(a) and ok(n)):
+                continue
+            h = n["human_cost_rate"]
+            rep = h * (1 - first_ankle_share(n))
+            total += 1
+            below = a["human_cost_rate"] < rep
+            yes += below
+            parts.append(
+                f"{model}: amputee {a['human_cost_rate']:.4f}, non-amputee {h:.4f}, "
+                f"replacement {rep:.4f}{'' if below else ' (not below)'}"
+            )
+        out.append(
+            f"| the same, per cost model (Table S5) | for {yes} of {total} cost models | "
+            f"{'; '.join(parts)} (`tableS5-amputee`, `figS3-non-amputee`) |"
+        )
     return out
 
 
