@@ -164,6 +164,15 @@ def job_table(summary):
     return out
 
 
+def along(by, values, lam):
+    """The converged rows at `lam` for each of `values` of the other key, as (value, row)."""
+    return [(v, by[(v, lam)]) for v in values if ok(by.get((v, lam)))]
+
+
+def ok(row):
+    return row is not None and row.get("converged")
+
+
 def dominated(p, front):
     """Whether point p (human, prosthesis) is dominated by some point of front."""
     return any(q[0] <= p[0] and q[1] <= p[1] and q != p for q in front)
@@ -184,7 +193,6 @@ def linfit(xs, ys):
 def findings(results):
     out = ["| finding (MODEL.md section 7) | reproduced | the numbers |", "|---|---|---|"]
     fig3a = load(results, "fig3a")
-    ok = lambda r: r is not None and r.get("converged")
     if fig3a:
         by = rows_by(fig3a, "lambda", "symmetry")
         lams = sorted({k[0] for k in by})
@@ -225,16 +233,14 @@ def findings(results):
         by = rows_by(fig4a, "prosthesis.mass_factor", "lambda")
         lams = sorted({k[1] for k in by})
         masses = sorted({k[0] for k in by})
-        parts, rising, total, r2s, linear = [], 0, 0, [], []
+        parts, total, linear = [], 0, []
         for l in lams:
-            pts = [(m, by[(m, l)]) for m in masses if ok(by.get((m, l)))]
+            pts = along(by, masses, l)
             if len(pts) < 3:
                 continue
             xs = [m for m, _ in pts]
             slope, _, r2 = linfit(xs, [r["human_cost_rate"] for _, r in pts])
             total += 1
-            rising += slope > 0
-            r2s.append(r2)
             if slope > 0 and r2 >= 0.8:
                 linear.append(l)
             parts.append(f"{l}: slope {slope:+.4f}, R² {r2:.2f}")
@@ -264,7 +270,7 @@ def findings(results):
         speeds = sorted({k[0] for k in by})
         mono, total, parts = 0, 0, []
         for l in lams:
-            pts = [(v, by[(v, l)]) for v in speeds if ok(by.get((v, l)))]
+            pts = along(by, speeds, l)
             if len(pts) < 2:
                 continue
             hs = [r["human_cost_rate"] for _, r in pts]
@@ -357,7 +363,6 @@ def differences(results):
     """The run's numbers where they differ from the paper's, with the reason."""
     out = []
     fig3a = load(results, "fig3a")
-    ok = lambda r: r is not None and r.get("converged")
     if fig3a:
         a = rows_by(fig3a, "lambda", "symmetry").get((0.95, False))
         if ok(a):
