@@ -456,13 +456,13 @@ impl ParetoFigure {
             line(&mut c, pts.clone(), GREY, 2, Dash::Dashed)?;
             markers(&mut c, &pts, 8, GREY)?;
             for (label, x, y) in &p.passive {
-                text_at(
-                    &mut c,
-                    (*x, *y),
-                    &format!("{label}    "),
-                    GREY,
-                    Pos::new(HPos::Right, VPos::Center),
-                )?;
+                // left of its point, unless that would run off the plot's left edge
+                let (text, pos) = if (x - x0) < 0.15 * (x1 - x0) {
+                    (format!("    {label}"), Pos::new(HPos::Left, VPos::Center))
+                } else {
+                    (format!("{label}    "), Pos::new(HPos::Right, VPos::Center))
+                };
+                text_at(&mut c, (*x, *y), &text, GREY, pos)?;
             }
         }
         for s in &p.series {
