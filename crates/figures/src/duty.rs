@@ -4,7 +4,7 @@
 use crate::canvas::{DrawResult, Figure};
 use crate::gait::leg_colour;
 use crate::legend::{
-    chart, draw_legend, line, markers, note, range, title_font, wrap, Axes, Dash, Entry,
+    chart, draw_legend, line, markers, not_drawn, note, range, title_font, Axes, Dash, Entry,
 };
 use crate::sweep::{SweepError, Sweeps};
 use plotters::coord::Shift;
@@ -182,18 +182,7 @@ impl Figure for DutyFigure {
         }
         draw_legend(&legend, 20, &entries)?;
         let mut lines = vec!["Solid: without the symmetry constraint; dashed: with it. Only converged optima are drawn.".to_string()];
-        if self.not_converged.is_empty() {
-            lines.push("Every job converged.".into());
-        } else {
-            lines.extend(wrap(
-                &format!(
-                    "Not drawn ({} did not converge or did not run): ",
-                    self.not_converged.len()
-                ),
-                &self.not_converged,
-                120,
-            ));
-        }
+        lines.extend(not_drawn(&self.not_converged, 120));
         note(&foot, (15, 10), &lines)?;
         Ok(())
     }

@@ -460,6 +460,19 @@ pub(crate) fn wrap(prefix: &str, items: &[String], width: usize) -> Vec<String> 
     lines
 }
 
+/// A figure note's lines on the jobs it does not draw: "Every job converged." or the
+/// names, wrapped at `width` characters.
+pub(crate) fn not_drawn(jobs: &[String], width: usize) -> Vec<String> {
+    if jobs.is_empty() {
+        return vec!["Every job converged.".into()];
+    }
+    let prefix = format!(
+        "Not drawn ({} did not converge or did not run): ",
+        jobs.len()
+    );
+    wrap(&prefix, jobs, width)
+}
+
 /// Most lines a wrapped list takes in a figure's note.
 const MAX_NOTE_LINES: usize = 3;
 

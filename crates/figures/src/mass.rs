@@ -3,7 +3,7 @@
 
 use crate::canvas::{DrawResult, Figure};
 use crate::legend::{
-    chart, draw_legend, line, markers, note, range, sequential, title_font, wrap, Axes, Dash,
+    chart, draw_legend, line, markers, not_drawn, note, range, sequential, title_font, Axes, Dash,
     Entry, LEGEND_ROW,
 };
 use crate::solution::fmt_num;
@@ -218,18 +218,7 @@ impl Figure for MassFigure {
                 self.skipped_symmetric
             ));
         }
-        if self.not_converged.is_empty() {
-            lines.push("Every job converged.".into());
-        } else {
-            lines.extend(wrap(
-                &format!(
-                    "Not drawn ({} did not converge or did not run): ",
-                    self.not_converged.len()
-                ),
-                &self.not_converged,
-                150,
-            ));
-        }
+        lines.extend(not_drawn(&self.not_converged, 150));
         note(&foot, (15, 10), &lines)?;
         Ok(())
     }

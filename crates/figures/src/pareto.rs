@@ -9,8 +9,8 @@ use crate::keys::{
     cost_model_label, human_cost_is_energy, same_value, sorted_distinct, value_label,
 };
 use crate::legend::{
-    chart, draw_legend, line, markers, note, palette, range, sequential, text_at, title_font, wrap,
-    Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
+    chart, draw_legend, line, markers, not_drawn, note, palette, range, sequential, text_at,
+    title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
 };
 use crate::solution::{fmt_num, Solution};
 use crate::sweep::{SweepError, Sweeps};
@@ -267,13 +267,9 @@ impl ParetoFigure {
                 levels,
             });
         }
-        let mut not_converged = rob.not_converged();
-        // the robotic and passive parts of one sweep share its list of jobs not run
-        for job in pas.not_converged() {
-            if !not_converged.contains(&job) {
-                not_converged.push(job);
-            }
-        }
+        // from the sweeps before the split: their jobs not run belong to neither part
+        let mut not_converged = all.not_converged();
+        not_converged.extend(passive.map(Sweeps::not_converged).unwrap_or_default());
         let units = sweeps.units();
         Ok(Self {
             opts,
@@ -344,18 +340,7 @@ impl Figure for ParetoFigure {
             "Cost rates are non-dimensional (per M g^1.5 l^0.5); only converged optima are drawn."
                 .to_string(),
         ];
-        if self.not_converged.is_empty() {
-            lines.push("Every job converged.".into());
-        } else {
-            lines.extend(wrap(
-                &format!(
-                    "Not drawn ({} did not converge or did not run): ",
-                    self.not_converged.len()
-                ),
-                &self.not_converged,
-                150,
-            ));
-        }
+        lines.extend(not_drawn(&self.not_converged, 150));
         note(&foot, (15, 10), &lines)?;
         Ok(())
     }

@@ -4,7 +4,7 @@
 use crate::canvas::{DrawResult, Figure};
 use crate::keys::{same_value, sorted_distinct, value_label};
 use crate::legend::{
-    chart, draw_legend, line, note, range, sequential, title_font, wrap, Axes, Dash, Entry,
+    chart, draw_legend, line, not_drawn, note, range, sequential, title_font, Axes, Dash, Entry,
 };
 use crate::solution::fmt_num;
 use crate::sweep::{SweepError, Sweeps};
@@ -189,18 +189,7 @@ impl Figure for TorqueFigure {
         let mut lines = vec![
             "Torque on the prosthetic foot, counter-clockwise (dorsiflexing) positive; only converged optima are drawn.".to_string(),
         ];
-        if self.not_converged.is_empty() {
-            lines.push("Every job converged.".into());
-        } else {
-            lines.extend(wrap(
-                &format!(
-                    "Not drawn ({} did not converge or did not run): ",
-                    self.not_converged.len()
-                ),
-                &self.not_converged,
-                150,
-            ));
-        }
+        lines.extend(not_drawn(&self.not_converged, 150));
         note(&foot, (15, 10), &lines)?;
         Ok(())
     }
