@@ -157,3 +157,63 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
         .arg(dir.path().join("solution.json")));
     assert_eq!(vcode, 0, "{vout}");
 }
+
+/// Iterations a solution file reports.
+fn iterations(path: &Path) -> u64 {
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(doc["status"]["converged"], true, "{}", path.display());
+    doc["status"]["iterations"].as_u64().unwrap()
+}
+
+/// A solution file stores its multipliers, and `--init` from it re-solves a neighbouring
+/// problem directly (the "warm" stage), in fewer iterations than the same start without
+/// them (which goes the cold way: one-sub-step stage, then the full problem).
+#[test]
+fn warm_start_with_multipliers_skips_the_cold_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 3\nsubsteps = 4\n");
+    let solve = |out: &str, lambda: &str, init: Option<&Path>| {
+        let mut cmd = gaitopt();
+        cmd.arg("solve")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join(out))
+            .args(["--set", lambda]);
+        if let Some(p) = init {
+            cmd.arg("--init").arg(p);
+        }
+        let (code, out, err) = run(&mut cmd);
+        assert_eq!(code, 0, "{out}\n{err}");
+        err
+    };
+    solve("a", "lambda=0.5", None);
+    let first = dir.path().join("a/solution.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&first).unwrap()).unwrap();
+    let n = doc["decision_vector"].as_array().unwrap().len();
+    let m = &doc["multipliers"];
+    assert_eq!(m["lower_bounds"].as_array().unwrap().len(), n);
+    assert_eq!(m["upper_bounds"].as_array().unwrap().len(), n);
+    assert!(!m["constraints"].as_array().unwrap().is_empty());
+
+    let err = solve("b", "lambda=0.6", Some(&first));
+    assert!(err.contains("warm done"), "{err}");
+    assert!(!err.contains("coarse"), "{err}");
+
+    // the same point without its multipliers
+    let mut point_only = doc.clone();
+    point_only.as_object_mut().unwrap().remove("multipliers");
+    let bare = dir.path().join("bare.json");
+    std::fs::write(&bare, point_only.to_string()).unwrap();
+    let err = solve("c", "lambda=0.6", Some(&bare));
+    assert!(!err.contains("warm done"), "{err}");
+    let (warm, cold) = (
+        iterations(&dir.path().join("b/solution.json")),
+        iterations(&dir.path().join("c/solution.json")),
+    );
+    assert!(
+        warm < cold,
+        "warm {warm} iterations, without multipliers {cold}"
+    );
+}

@@ -146,6 +146,10 @@ pub struct StrategyConfig {
     pub continuation: bool,
     /// Iteration limit of the one-sub-step stage.
     pub coarse_max_iter: u32,
+    /// Iteration limit of the direct re-solve of the full problem from a warm start that
+    /// carries multipliers (a solved neighbour); when it does not converge, the seed falls
+    /// back to the cold path (one-sub-step stage, then the full problem). 0 = never try.
+    pub warm_max_iter: u32,
     /// A seed "reaches" the best when its cost is within this relative margin.
     pub reach_tolerance: f64,
     /// Iteration limit of the warm re-solve after an acceptable-level stop (0 = none).
@@ -162,6 +166,7 @@ impl Default for StrategyConfig {
         Self {
             continuation: true,
             coarse_max_iter: 1000,
+            warm_max_iter: 300,
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
             hessian: HessianChoice::Shared,

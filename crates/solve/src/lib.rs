@@ -13,4 +13,4 @@ pub mod solution;
 pub mod verify;
 
 pub use config::{load, Config, ConfigError};
-pub use run::{solve, Progress, Quiet, RunError, RunOutcome, WORKERS_ENV};
+pub use run::{solve, Progress, Quiet, RunError, RunOutcome, WarmStart, WORKERS_ENV};

@@ -227,10 +227,30 @@ fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     }
 }
 
+/// A start from a solved neighbour: its decision vector and, when its file has them, its
+/// multipliers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WarmStart {
+    /// Decision vector.
+    pub x: Vec<f64>,
+    /// Constraint and bound multipliers of the neighbour's solution.
+    pub multipliers: Option<Multipliers>,
+}
+
+impl WarmStart {
+    /// A start point without multipliers.
+    pub fn point(x: Vec<f64>) -> Self {
+        Self {
+            x,
+            multipliers: None,
+        }
+    }
+}
+
 /// Solves `config` from `seeds` starts (or from `init`, perturbed for seeds > 0).
 pub fn solve(
     config: &Config,
-    init: Option<Vec<f64>>,
+    init: Option<WarmStart>,
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
     let all: Vec<u32> = (0..config.seeds).collect();
@@ -241,25 +261,34 @@ pub fn solve(
 /// one seed; the parent combines the results with [`summarize`]).
 pub fn solve_seeds(
     config: &Config,
-    init: Option<Vec<f64>>,
+    init: Option<WarmStart>,
     seed_list: &[u32],
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
     let t0 = Instant::now();
     let problem = config.problem()?;
     let layout = problem.layout();
-    if let Some(z) = &init {
-        if z.len() != layout.len() {
+    if let Some(w) = &init {
+        if w.x.len() != layout.len() {
             return Err(RunError::Init(format!(
                 "the warm start has {} unknowns, this problem has {} (segments or model differ)",
-                z.len(),
+                w.x.len(),
                 layout.len()
             )));
         }
     }
     let warm_started = init.is_some();
-    let base = init.unwrap_or_else(|| initial_guess(&problem, &layout));
+    let (base, init_mult) = match init {
+        Some(w) => (w.x, w.multipliers),
+        None => (initial_guess(&problem, &layout), None),
+    };
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
+    // multipliers of a differently shaped problem (e.g. another symmetry setting) are
+    // dropped: the point alone still starts the solve
+    let n_rows = full.rows().lower.len();
+    let init_mult = init_mult.filter(|m| {
+        m.g.len() == n_rows && m.x_l.len() == layout.len() && m.x_u.len() == layout.len()
+    });
     let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
     let threads = hessian_threads(config);
     if own_hessian {
@@ -281,70 +310,69 @@ pub fn solve_seeds(
     } else {
         None
     };
+    let start = Start {
+        point: &base,
+        warm_started,
+        multipliers: init_mult.as_ref(),
+    };
     let seeds = seed_list
         .iter()
-        .map(|&seed| {
-            solve_seed(
-                config,
-                seed,
-                warm_started,
-                &base,
-                &mut full,
-                coarse.as_mut(),
-                progress,
-            )
-        })
+        .map(|&seed| solve_seed(config, seed, &start, &mut full, coarse.as_mut(), progress))
         .collect();
     Ok(summarize(config, seeds, t0.elapsed()))
 }
 
-/// One seed: optional one-sub-step stage, the full problem, and a polish stage after an
-/// acceptable-level stop.
-#[allow(clippy::too_many_arguments)]
+/// Where every seed starts.
+struct Start<'a> {
+    /// The built-in guess or the warm start's point.
+    point: &'a [f64],
+    /// `point` is a solved neighbour's.
+    warm_started: bool,
+    /// The neighbour's multipliers, when it has them and they fit.
+    multipliers: Option<&'a Multipliers>,
+}
+
+/// One seed. From a warm start with multipliers, seed 0 first re-solves the full problem
+/// directly (a few dozen iterations for a nearby neighbour); otherwise, or when that does
+/// not converge, an optional one-sub-step stage and the full problem. A polish stage
+/// follows an acceptable-level stop.
 fn solve_seed(
     config: &Config,
     seed: u32,
-    warm_started: bool,
-    base: &[f64],
+    start: &Start,
     full: &mut GaitNlp,
     coarse: Option<&mut GaitNlp>,
     progress: &mut dyn Progress,
 ) -> SeedResult {
-    let layout = full.layout;
-    let nm = full.problem.model.muscles().len();
     let tol = config.solver.constr_viol_tol;
-    let start = {
-        let (lo, hi) = full.variable_bounds();
-        perturb(base, &layout, (lo, hi), u64::from(seed), nm)
-    };
     let (mut iterations, mut wall) = (0, Duration::ZERO);
-    let mut from = start;
-    let mut warm: Option<Multipliers> = None;
     full.reset_hessian();
-    if let Some(c) = coarse {
-        c.reset_hessian();
-        c.set_start(from.clone());
-        let opts = gaitopt_ipopt::Options {
-            max_iter: config.strategy.coarse_max_iter,
-            ..config.solver.clone()
-        };
-        let r = run_stage(c, &opts, None, progress, seed, "coarse");
-        iterations += r.iterations;
-        wall += r.wall;
-        if !r.x.is_empty() && r.violation.is_finite() {
-            from = r.x.clone();
-            warm = r.multipliers.clone();
+    let direct = match start.multipliers {
+        Some(m) if seed == 0 && config.strategy.warm_max_iter > 0 => {
+            full.set_start(start.point.to_vec());
+            let opts = gaitopt_ipopt::Options {
+                max_iter: config.strategy.warm_max_iter,
+                ..warm_options(&config.solver, true)
+            };
+            let r = run_stage(full, &opts, Some(m), progress, seed, "warm");
+            iterations += r.iterations;
+            wall += r.wall;
+            let usable = !r.x.is_empty() && r.violation.is_finite();
+            let good = r.status == "Solve_Succeeded" && r.violation <= tol;
+            let acceptable = r.status == "Solved_To_Acceptable_Level" && usable;
+            (good || acceptable).then_some(r)
         }
-    }
-    full.set_start(from);
-    let opts = if warm.is_some() || warm_started {
-        warm_options(&config.solver, warm.is_some())
-    } else {
-        config.solver.clone()
+        _ => None,
     };
-    let mut r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
-    iterations += r.iterations;
-    wall += r.wall;
+    let mut r = match direct {
+        Some(r) => r,
+        None => {
+            let (r, its, w) = cold_path(config, seed, start, full, coarse, progress);
+            iterations += its;
+            wall += w;
+            r
+        }
+    };
     // Polish: a point that stopped at Ipopt's acceptable level (or that drifted from the
     // values Ipopt last saw) is re-solved warm, to a full Solve_Succeeded when it can.
     let stopped_early = r.status == "Solved_To_Acceptable_Level"
@@ -383,6 +411,53 @@ fn solve_seed(
         iterations,
         wall,
     }
+}
+
+/// The path without the neighbour's multipliers: the (perturbed) start, an optional
+/// one-sub-step stage, then the full problem. Returns the full stage with the iterations
+/// and wall time of both stages.
+fn cold_path(
+    config: &Config,
+    seed: u32,
+    start: &Start,
+    full: &mut GaitNlp,
+    coarse: Option<&mut GaitNlp>,
+    progress: &mut dyn Progress,
+) -> (StageResult, usize, Duration) {
+    let layout = full.layout;
+    let nm = full.problem.model.muscles().len();
+    let mut from = {
+        let (lo, hi) = full.variable_bounds();
+        perturb(start.point, &layout, (lo, hi), u64::from(seed), nm)
+    };
+    let (mut iterations, mut wall) = (0, Duration::ZERO);
+    let mut warm: Option<Multipliers> = None;
+    full.reset_hessian();
+    if let Some(c) = coarse {
+        c.reset_hessian();
+        c.set_start(from.clone());
+        let opts = gaitopt_ipopt::Options {
+            max_iter: config.strategy.coarse_max_iter,
+            ..config.solver.clone()
+        };
+        let r = run_stage(c, &opts, None, progress, seed, "coarse");
+        iterations += r.iterations;
+        wall += r.wall;
+        if !r.x.is_empty() && r.violation.is_finite() {
+            from = r.x.clone();
+            warm = r.multipliers.clone();
+        }
+    }
+    full.set_start(from);
+    let opts = if warm.is_some() || start.warm_started {
+        warm_options(&config.solver, warm.is_some())
+    } else {
+        config.solver.clone()
+    };
+    let r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
+    iterations += r.iterations;
+    wall += r.wall;
+    (r, iterations, wall)
 }
 
 /// Combines seed results: the best converged seed and how many reach it.

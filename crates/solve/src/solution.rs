@@ -2,8 +2,9 @@
 //! written atomically.
 
 use crate::config::Config;
-use crate::run::RunOutcome;
+use crate::run::{RunOutcome, WarmStart};
 use gaitopt_costs::MuscleState;
+use gaitopt_ipopt::Multipliers;
 use gaitopt_model::{point_state, Axis};
 use gaitopt_transcription::dynamics::StageDynamics;
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
@@ -358,7 +359,27 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
         },
         "layout": {"phases": layout.phases, "segments": layout.segments, "nx": layout.nx, "nu": layout.nu},
         "decision_vector": z,
+        "multipliers": multipliers_json(best.result.multipliers.as_ref(), z.len()),
     })
+}
+
+/// The best seed's multipliers (for warm starts of a neighbour's solve), or null when the
+/// solver returned none or they do not belong to `z`.
+fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
+    match m {
+        Some(m)
+            if m.x_l.len() == n
+                && m.x_u.len() == n
+                && m.g
+                    .iter()
+                    .chain(&m.x_l)
+                    .chain(&m.x_u)
+                    .all(|v| v.is_finite()) =>
+        {
+            json!({"constraints": m.g, "lower_bounds": m.x_l, "upper_bounds": m.x_u})
+        }
+        _ => Value::Null,
+    }
 }
 
 /// JSON has no infinities: failed values become null.
@@ -370,8 +391,8 @@ fn finite(v: f64) -> Value {
     }
 }
 
-/// Reads the decision vector of a solution file (for `--init`).
-pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
+/// Reads a solution file as JSON, checking its format.
+fn read_document(path: &Path) -> Result<Value, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let v: Value =
@@ -379,25 +400,59 @@ pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
     if v.get("format").and_then(Value::as_str) != Some(FORMAT) {
         return Err(format!("{}: not a {FORMAT} file", path.display()));
     }
-    let z = v
-        .get("decision_vector")
-        .and_then(Value::as_array)
-        .ok_or_else(|| format!("{}: no decision_vector", path.display()))?;
-    z.iter()
+    Ok(v)
+}
+
+/// The numbers of the array `doc[key]...` (every key in turn), named in errors by `what`.
+fn numbers(doc: &Value, keys: &[&str], path: &Path) -> Result<Vec<f64>, String> {
+    let what = keys.join(".");
+    let mut v = doc;
+    for k in keys {
+        v = v
+            .get(k)
+            .ok_or_else(|| format!("{}: no {what}", path.display()))?;
+    }
+    let arr = v
+        .as_array()
+        .ok_or_else(|| format!("{}: {what} is not an array", path.display()))?;
+    arr.iter()
         .map(|x| {
             x.as_f64()
-                .ok_or_else(|| format!("{}: non-numeric decision_vector entry", path.display()))
+                .ok_or_else(|| format!("{}: non-numeric {what} entry", path.display()))
         })
         .collect()
 }
 
+/// Reads the decision vector of a solution file.
+pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
+    numbers(&read_document(path)?, &["decision_vector"], path)
+}
+
+/// Reads a solution file as a warm start (for `--init`): the decision vector, and the
+/// multipliers when the file has them (files written before they were stored, or by a
+/// solve that returned none, give the point alone).
+pub fn read_warm_start(path: &Path) -> Result<WarmStart, String> {
+    warm_start_of(&read_document(path)?, path)
+}
+
+/// The warm start held by the solution document `doc` read from `path`.
+fn warm_start_of(doc: &Value, path: &Path) -> Result<WarmStart, String> {
+    let x = numbers(doc, &["decision_vector"], path)?;
+    let multipliers = match doc.get("multipliers") {
+        None | Some(Value::Null) => None,
+        Some(_) => Some(Multipliers {
+            g: numbers(doc, &["multipliers", "constraints"], path)?,
+            x_l: numbers(doc, &["multipliers", "lower_bounds"], path)?,
+            x_u: numbers(doc, &["multipliers", "upper_bounds"], path)?,
+        }),
+    };
+    Ok(WarmStart { x, multipliers })
+}
+
 /// Reads the result of a one-seed worker's solution file back as a seed result.
 pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let v: Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
-    let x = read_decision_vector(path)?;
+    let v = read_document(path)?;
+    let WarmStart { x, multipliers } = warm_start_of(&v, path)?;
     let s = &v["status"]["seeds"][0];
     let num = |key: &str| s[key].as_f64().unwrap_or(f64::INFINITY);
     let status = s["status"].as_str().unwrap_or("unknown").to_string();
@@ -416,7 +471,7 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         wall,
         eval: std::time::Duration::ZERO,
         x,
-        multipliers: None,
+        multipliers,
     };
     Ok(crate::run::SeedResult {
         seed,

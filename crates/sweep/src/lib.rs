@@ -15,12 +15,14 @@
 
 pub mod grid;
 pub mod merge;
+pub mod reuse;
 pub mod run;
 pub mod spec;
 pub mod summary;
 
 pub use grid::{chains, expand, Job, Shard, ShardError};
 pub use merge::{merge, MergeError};
+pub use reuse::Reuse;
 pub use run::{plan, run, Counts, Observer, Outcome, Plan, RunError, RunOptions, Silent};
 pub use spec::{SpecError, Sweep};
 pub use summary::{Row, Summary, SummaryError};

@@ -10,6 +10,7 @@
 //! is rewritten after every finished job.
 
 use crate::grid::{chains, expand, Job, Shard};
+use crate::reuse::{decision_vector, Reuse};
 use crate::spec::{SpecError, Sweep};
 use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
 use serde_json::{json, Value};
@@ -66,6 +67,9 @@ pub struct RunOptions {
     pub shard: Option<Shard>,
     /// Skip jobs whose `solution.json` exists, reading their results back.
     pub resume: bool,
+    /// Other sweeps' output folders whose converged jobs stand in for this sweep's jobs
+    /// of the same problem started the same way ([`crate::reuse`]).
+    pub reuse: Vec<PathBuf>,
 }
 
 /// Progress of a run.
@@ -84,6 +88,8 @@ pub struct Counts {
     /// Found with a `solution.json` of a different config (the sweep or the base config
     /// changed since): run again.
     pub stale: usize,
+    /// Copied from another sweep's folder (`--reuse`) instead of solved.
+    pub reused: usize,
 }
 
 /// Receives progress on the thread that called [`run`].
@@ -146,13 +152,15 @@ pub fn plan(sweep: &Sweep, shard: Option<Shard>) -> Result<Plan, SpecError> {
 
 struct Task<'a> {
     job: &'a Job,
+    /// The job's resolved config.
+    problem: &'a Value,
     /// `Some(converged)` for a job resumed from an earlier run.
     resumed: Option<bool>,
 }
 
 enum Event {
     Started { job: usize, init: Option<String> },
-    Finished(Row),
+    Finished { row: Row, reused: bool },
 }
 
 /// Runs the sweep's jobs (those of `opts.shard`), writing `opts.out/summary.{csv,json}`
@@ -213,6 +221,7 @@ pub fn run(
             }
             tasks.push(Task {
                 job,
+                problem: &problems[i],
                 resumed: converged,
             });
         }
@@ -222,6 +231,7 @@ pub fn run(
     }
     summary.write(&opts.out)?;
     observer.planned(&counts);
+    let reuse = Reuse::load(&opts.reuse);
 
     let workers = opts.workers.min(queue.len());
     // chains queued or running: when fewer than the workers are left, a job shares the
@@ -234,8 +244,15 @@ pub fn run(
     std::thread::scope(|s| {
         for _ in 0..workers {
             let tx = tx.clone();
-            let (queue, abort, live) = (&queue, &abort, &live);
-            s.spawn(move || worker(sweep, opts, queue, abort, live, tx));
+            let (queue, abort, live, reuse) = (&queue, &abort, &live, &reuse);
+            let ctx = Context {
+                sweep,
+                opts,
+                reuse,
+                abort,
+                live,
+            };
+            s.spawn(move || worker(&ctx, queue, tx));
         }
         drop(tx);
         for event in rx {
@@ -244,9 +261,10 @@ pub fn run(
                     counts.running += 1;
                     observer.started(&jobs[job], init.as_deref(), &counts);
                 }
-                Event::Finished(row) => {
+                Event::Finished { row, reused } => {
                     counts.running -= 1;
                     counts.done += 1;
+                    counts.reused += usize::from(reused);
                     counts.failed += usize::from(!row.converged());
                     summary.dirs.insert(row.job.clone(), row.job.clone());
                     summary.insert(row.clone());
@@ -265,37 +283,34 @@ pub fn run(
     Ok(Outcome { summary, counts })
 }
 
-/// Runs chains from the queue until it is empty. `live` counts the chains not finished
-/// (queued or running); this worker takes one off when its chain ends.
-fn worker(
-    sweep: &Sweep,
-    opts: &RunOptions,
-    queue: &Mutex<VecDeque<Vec<Task>>>,
-    abort: &AtomicBool,
-    live: &AtomicUsize,
-    tx: mpsc::Sender<Event>,
-) {
+/// What every worker shares.
+struct Context<'a> {
+    sweep: &'a Sweep,
+    opts: &'a RunOptions,
+    reuse: &'a Reuse,
+    abort: &'a AtomicBool,
+    /// Chains not finished (queued or running).
+    live: &'a AtomicUsize,
+}
+
+/// Runs chains from the queue until it is empty, taking its chain off `live` when it ends.
+fn worker(ctx: &Context, queue: &Mutex<VecDeque<Vec<Task>>>, tx: mpsc::Sender<Event>) {
     loop {
         let Some(chain) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None) else {
             return;
         };
-        run_chain(sweep, opts, chain, abort, live, &tx);
-        live.fetch_sub(1, Ordering::SeqCst);
-        if abort.load(Ordering::Relaxed) {
+        run_chain(ctx, chain, &tx);
+        ctx.live.fetch_sub(1, Ordering::SeqCst);
+        if ctx.abort.load(Ordering::Relaxed) {
             return;
         }
     }
 }
 
-/// Runs the jobs of one chain in order, each warm-started from its converged predecessor.
-fn run_chain(
-    sweep: &Sweep,
-    opts: &RunOptions,
-    chain: Vec<Task>,
-    abort: &AtomicBool,
-    live: &AtomicUsize,
-    tx: &mpsc::Sender<Event>,
-) {
+/// Runs the jobs of one chain in order, each warm-started from its converged predecessor
+/// (or copied from another sweep, when it holds the same job).
+fn run_chain(ctx: &Context, chain: Vec<Task>, tx: &mpsc::Sender<Event>) {
+    let (opts, abort, live) = (ctx.opts, ctx.abort, ctx.live);
     // the previous job of the chain and whether it converged
     let mut previous: Option<(&str, bool)> = None;
     for task in chain {
@@ -311,10 +326,29 @@ fn run_chain(
             job: task.job.index,
             init: init.map(str::to_string),
         });
-        let sharing = opts.workers.min(live.load(Ordering::SeqCst)).max(1);
-        let row = run_job(sweep, opts, task.job, init, sharing);
+        let reused = if ctx.reuse.is_empty() {
+            None
+        } else {
+            let start =
+                init.and_then(|name| decision_vector(&opts.out.join(name).join(SOLUTION_FILE)));
+            if init.is_some() && start.is_none() {
+                None
+            } else {
+                ctx.reuse.find(task.problem, start.as_deref())
+            }
+        };
+        let row = match reused {
+            Some(src) => reuse_job(opts, task.job, init, src),
+            None => {
+                let sharing = opts.workers.min(live.load(Ordering::SeqCst)).max(1);
+                run_job(ctx.sweep, opts, task.job, init, sharing)
+            }
+        };
         previous = Some((&task.job.name, row.converged()));
-        let _ = tx.send(Event::Finished(row));
+        let _ = tx.send(Event::Finished {
+            row,
+            reused: reused.is_some(),
+        });
     }
 }
 
@@ -332,7 +366,7 @@ enum Resumed {
 /// name, so that a result folder still resumes after the repository moved. A key the
 /// record lacks is a setting added to gaitopt after the file was written; it matches when
 /// the expected value is that setting's default (what the older run used).
-fn same_problem(recorded: &Value, expected: &Value) -> bool {
+pub(crate) fn same_problem(recorded: &Value, expected: &Value) -> bool {
     let strip = |v: &Value| {
         let mut v = v.clone();
         if let Some(m) = v.get_mut("model") {
@@ -402,7 +436,6 @@ fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
     ))
 }
 
-/// Runs one child and makes its row; every failure becomes the row's status.
 /// Runs one job; `sharing` is the number of worker processes running at once (told to the
 /// solve, which divides the cores among them).
 fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, sharing: usize) -> Row {
@@ -435,6 +468,68 @@ fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, shar
                 None => error_row(&facts, &failure_message(&status, &dir.join(LOG_FILE))),
             }
         }
+    }
+}
+
+/// Fills the job folder from the same job `src` of another sweep: its `solution.json` and
+/// `command.txt` (how it was solved), a `solve.log` and a `job.json` naming the origin.
+/// A copy that fails becomes the row's status.
+fn reuse_job(opts: &RunOptions, job: &Job, init: Option<&str>, src: &Path) -> Row {
+    let dir = opts.out.join(&job.name);
+    let facts = JobFacts {
+        job: &job.name,
+        values: &job.values,
+        exit_code: Some(0),
+        wall_seconds: 0.0,
+        init,
+    };
+    let copy = || -> Result<Value, String> {
+        let fail = |what: &Path, e: std::io::Error| format!("reusing {}: {e}", what.display());
+        std::fs::create_dir_all(&dir).map_err(|e| fail(&dir, e))?;
+        let text = std::fs::read_to_string(src.join(SOLUTION_FILE))
+            .map_err(|e| fail(&src.join(SOLUTION_FILE), e))?;
+        let doc: Value =
+            serde_json::from_str(&text).map_err(|e| format!("reusing {}: {e}", src.display()))?;
+        let tmp = dir.join(format!("{SOLUTION_FILE}.tmp"));
+        std::fs::write(&tmp, &text).map_err(|e| fail(&tmp, e))?;
+        std::fs::rename(&tmp, dir.join(SOLUTION_FILE)).map_err(|e| fail(&tmp, e))?;
+        let solved_by = std::fs::read_to_string(src.join(COMMAND_FILE)).unwrap_or_default();
+        let notes = [
+            (
+                COMMAND_FILE,
+                format!(
+                    "# reused from {}; it was solved by:\n{solved_by}",
+                    src.display()
+                ),
+            ),
+            (
+                LOG_FILE,
+                format!(
+                    "reused from {}: the same problem, started the same way\n",
+                    src.display()
+                ),
+            ),
+            (
+                JOB_FILE,
+                format!(
+                    "{:#}\n",
+                    json!({
+                        "exit_code": 0,
+                        "init": init,
+                        "process_seconds": 0.0,
+                        "reused_from": src.display().to_string(),
+                    })
+                ),
+            ),
+        ];
+        for (name, body) in notes {
+            std::fs::write(dir.join(name), body).map_err(|e| fail(&dir.join(name), e))?;
+        }
+        Ok(doc)
+    };
+    match copy() {
+        Ok(doc) => row_from_solution(&facts, &doc),
+        Err(message) => error_row(&facts, &message),
     }
 }
 
@@ -576,6 +671,7 @@ mod tests {
             workers: 1,
             shard: None,
             resume: false,
+            reuse: Vec::new(),
         };
         let outcome = run(&sweep, &opts, &mut Silent).unwrap();
         let failed = outcome.summary.failed();

@@ -4,11 +4,12 @@
 
 #![cfg(unix)]
 
-use gaitopt_sweep::{merge, run, RunOptions, Shard, Silent, Summary, Sweep};
+use gaitopt_sweep::{merge, plan, run, RunOptions, Shard, Silent, Summary, Sweep};
 use std::path::{Path, PathBuf};
 
 /// Converges (exit 0) except at lambda = 0.3 (not converged, exit 2) and lambda = 0.5
-/// (killed by a signal, no solution.json). Appends its --out folder to ../runs.txt.
+/// (killed by a signal, no solution.json). Appends its --out folder to ../runs.txt. Its
+/// decision vector is `[lambda, 1 if warm-started else 0]`.
 const FAKE_SOLVE: &str = r#"#!/bin/sh
 out=""; init=""; lambda=""
 while [ $# -gt 0 ]; do
@@ -25,8 +26,10 @@ echo "workers=$GAITOPT_WORKERS"
 if [ "$lambda" = "0.5" ]; then kill -9 $$; fi
 status=Solve_Succeeded; converged=true; code=0
 if [ "$lambda" = "0.3" ]; then status=Maximum_Iterations_Exceeded; converged=false; code=2; fi
+started=0; if [ -n "$init" ]; then started=1; fi
 cat > "$out/solution.json" <<JSON
-{"status": {"solver_status": "$status", "converged": $converged, "iterations": 7,
+{"decision_vector": [$lambda, $started],
+ "status": {"solver_status": "$status", "converged": $converged, "iterations": 7,
   "constraint_violation": 1e-9, "seeds_tried": 1, "seeds_reaching_best": 1,
   "wall_seconds": 0.5},
  "summary": {"total_cost_rate": $lambda, "duty_factor": {"bio": 0.6, "pros": 0.58}}}
@@ -74,7 +77,16 @@ impl Fixture {
             workers: 2,
             shard: None,
             resume: false,
+            reuse: Vec::new(),
         }
+    }
+
+    /// A sweep along `lambda` in this fixture's folder.
+    fn line(&self, name: &str, lambdas: &str) -> Sweep {
+        let base = repo().join("configs/paper/amputee.toml");
+        let text =
+            format!("base = {base:?}\ncontinuation = \"lambda\"\n[vary]\nlambda = {lambdas}\n");
+        Sweep::parse(&text, &self.root.join(format!("{name}.toml"))).unwrap()
     }
 }
 
@@ -224,4 +236,52 @@ fn shards_hold_whole_chains_and_merge_to_the_whole() {
     };
     assert_eq!(strip(&merged), strip(&whole.summary));
     assert!(merged.dirs["symmetry=true_lambda=0.1_speed=1.1"].contains("shard-"));
+}
+
+#[test]
+fn reuse_copies_the_same_job_started_the_same_way_and_solves_the_rest() {
+    let f = fixture("lambda = [0.1, 0.2]\n");
+    let a = f.options("a");
+    run(&f.sweep, &a, &mut Silent).unwrap();
+    // the stand-in does not record its config: give each result the one gaitopt would
+    let p = plan(&f.sweep, None).unwrap();
+    for (job, problem) in p.jobs.iter().zip(&p.problems) {
+        let path = a.out.join(&job.name).join("solution.json");
+        let mut doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        doc["problem"] = problem.clone();
+        std::fs::write(&path, doc.to_string()).unwrap();
+    }
+
+    // 0.1 (cold) and 0.2 (from 0.1) are a's jobs; 0.4 is new
+    let b = RunOptions {
+        reuse: vec![a.out.clone(), f.root.join("not-there")],
+        ..f.options("b")
+    };
+    let outcome = run(&f.line("b", "[0.1, 0.2, 0.4]"), &b, &mut Silent).unwrap();
+    assert_eq!(runs(&b.out), ["lambda=0.4"]);
+    assert_eq!(outcome.counts.reused, 2);
+    assert_eq!(outcome.counts.done, 3);
+    let s = &outcome.summary;
+    assert_eq!(cell(s, "lambda=0.2", "status"), "Solve_Succeeded");
+    assert_eq!(cell(s, "lambda=0.2", "init"), "lambda=0.1");
+    assert_eq!(cell(s, "lambda=0.4", "init"), "lambda=0.2");
+    let facts = std::fs::read_to_string(b.out.join("lambda=0.2/job.json")).unwrap();
+    assert!(
+        facts.contains(&a.out.join("lambda=0.2").display().to_string()),
+        "{facts}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(b.out.join("lambda=0.2/solution.json")).unwrap(),
+        std::fs::read_to_string(a.out.join("lambda=0.2/solution.json")).unwrap()
+    );
+
+    // started from 0.05, the same lambdas are other jobs: nothing is copied
+    let c = RunOptions {
+        reuse: vec![a.out.clone()],
+        ..f.options("c")
+    };
+    let outcome = run(&f.line("c", "[0.05, 0.1, 0.2]"), &c, &mut Silent).unwrap();
+    assert_eq!(outcome.counts.reused, 0);
+    assert_eq!(runs(&c.out), ["lambda=0.05", "lambda=0.1", "lambda=0.2"]);
 }

@@ -70,7 +70,7 @@ impl Progress for Terminal {
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let config = load(&args.config, &args.sets)?;
     let init = match &args.init {
-        Some(p) => Some(solution::read_decision_vector(p).map_err(anyhow::Error::msg)?),
+        Some(p) => Some(solution::read_warm_start(p).map_err(anyhow::Error::msg)?),
         None => None,
     };
     let problem = config.problem()?;
@@ -103,7 +103,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     };
     let best = outcome.best();
     let z = if best.result.x.is_empty() {
-        init.unwrap_or_else(|| {
+        init.map(|w| w.x).unwrap_or_else(|| {
             let layout = problem.layout();
             gaitopt_transcription::guess::initial_guess(&problem, &layout)
         })

@@ -26,6 +26,10 @@ pub struct Args {
     /// Skip jobs whose solution.json exists and read their results back.
     #[arg(long)]
     pub resume: bool,
+    /// Another sweep's output folder (repeatable): a job that is the same problem as one
+    /// of its converged jobs, started the same way, is copied from it instead of solved.
+    #[arg(long, value_name = "DIR")]
+    pub reuse: Vec<PathBuf>,
     /// Check every job's config and list the jobs by chain, without solving.
     #[arg(long)]
     pub dry_run: bool,
@@ -140,6 +144,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         workers,
         shard: args.shard,
         resume: args.resume,
+        reuse: args.reuse.clone(),
     };
     let mut bar = Bar::new(args.quiet);
     let outcome = gaitopt_sweep::run(&sweep, &opts, &mut bar);
