@@ -45,10 +45,17 @@ FIGURES = [
 
 
 def load(results, name):
+    """A sweep's summary; each row gains `_reused`: the sweep its job was copied from
+    (`--reuse`, recorded in the job's job.json), or None for a job solved in this sweep."""
     path = results / name / "summary.json"
     if not path.exists():
         return None
-    return json.loads(path.read_text())
+    summary = json.loads(path.read_text())
+    for r in summary["rows"]:
+        job = results / name / summary["dirs"].get(r["job"], r["job"]) / "job.json"
+        src = json.loads(job.read_text()).get("reused_from") if job.exists() else None
+        r["_reused"] = Path(src).parent.name if src else None
+    return summary
 
 
 def f(x, digits=4):
@@ -105,16 +112,18 @@ def unfinished(results):
 
 def run_table(results):
     out = [
-        "| sweep | jobs | converged | not converged or not run | sweep wall time | job time (sum) | "
-        "cold jobs: median s (count) | warm-started: median s (range) | iterations (range) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| sweep | jobs | converged | not converged or not run | copied from another sweep | "
+        "sweep wall time | job time (sum) | cold jobs: median s (count) | "
+        "warm-started: median s (range) | iterations (range) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     failures = []
     total_job = 0.0
     for name, _ in SWEEPS:
         s = load(results, name)
         if s is None:
-            out.append(f"| {name} | not run | | | | | | | |")
+            if name in ALL_SH:
+                out.append(f"| {name} | not run | | | | | | | | |")
             continue
         rows = s["rows"]
         done = [r for r in rows if r.get("converged")]
@@ -122,19 +131,22 @@ def run_table(results):
         failures += [(name, r["job"], r["status"]) for r in bad]
         missing = [j for j in s["jobs"] if j not in {r["job"] for r in rows}]
         failures += [(name, j, "not run") for j in missing]
-        cold = [r["wall_seconds"] for r in rows if not r.get("init")]
-        warm = [r["wall_seconds"] for r in rows if r.get("init")]
-        its = [r["iterations"] for r in rows if r.get("iterations") is not None]
-        job = sum(r["wall_seconds"] for r in rows)
+        solved = [r for r in rows if not r["_reused"]]
+        cold = [r["wall_seconds"] for r in solved if not r.get("init")]
+        warm = [r["wall_seconds"] for r in solved if r.get("init")]
+        its = [r["iterations"] for r in solved if r.get("iterations") is not None]
+        job = sum(r["wall_seconds"] for r in solved)
         span = sweep_span(results / name, s)
-        total_job += job
+        total_job += job if name in ALL_SH else 0.0
         warm_txt = (
             f"{statistics.median(warm):.1f} ({min(warm):.0f}-{max(warm):.0f})" if warm else "-"
         )
+        cold_txt = f"{statistics.median(cold):.1f} ({len(cold)})" if cold else "-"
+        its_txt = f"{min(its)}-{max(its)}" if its else "-"
         out.append(
             f"| {name} | {len(s['jobs'])} | {len(done)} | {len(bad) + len(missing)} | "
-            f"{minutes(span)} | {minutes(job)} | {statistics.median(cold):.1f} ({len(cold)}) | {warm_txt} | "
-            f"{min(its)}-{max(its)} |"
+            f"{len(rows) - len(solved)} | {minutes(span)} | {minutes(job)} | {cold_txt} | "
+            f"{warm_txt} | {its_txt} |"
         )
     return out, failures, total_job
 
@@ -153,7 +165,7 @@ def job_table(summary):
             r["status"],
             str(r.get("iterations")),
             f"{r['wall_seconds']:.0f}",
-            "warm" if r.get("init") else "cold",
+            f"copied from {r['_reused']}" if r["_reused"] else "warm" if r.get("init") else "cold",
             f(r.get("human_cost_rate")),
             f(r.get("prosthesis_cost_rate")) if amputee else "-",
             f"{f(r.get('duty_factor_' + legs[0]), 3)} / {f(r.get('duty_factor_' + legs[1]), 3)}",
@@ -335,9 +347,21 @@ def findings(results):
                 f"{', '.join(map(str, below_n)) or 'none'}; less than the replacement: {', '.join(map(str, below_r)) or 'none'} "
                 f"(the label lambda depends on the prosthesis-cost scale r, docs/fidelity.md) |"
             )
-    amp, nons = load(results, "tableS5-amputee"), load(results, "figS3-non-amputee")
-    if amp and nons:
-        a_by = rows_by(amp, "cost_model")
+    # the amputee at lambda 0.95: the lower objective of figS3's chain point and the cold
+    # solve of tableS5-amputee (as the Table S5 of figS3.sh takes it)
+    nons = load(results, "figS3-non-amputee")
+    a_by, a_from = {}, {}
+    s3, cold = load(results, "figS3"), load(results, "tableS5-amputee")
+    sources = []
+    if s3:
+        sources.append(("figS3", {(m,): r for (m, l), r in rows_by(s3, "cost_model", "lambda").items() if l == 0.95}))
+    if cold:
+        sources.append(("tableS5-amputee", rows_by(cold, "cost_model")))
+    for name, by in sources:
+        for k, r in by.items():
+            if ok(r) and (k not in a_by or r["total_cost_rate"] < a_by[k]["total_cost_rate"]):
+                a_by[k], a_from[k] = r, name
+    if a_by and nons:
         parts, yes, total = [], 0, 0
         for (model,), n in rows_by(nons, "cost_model").items():
             a = a_by.get((model,))
@@ -349,12 +373,13 @@ def findings(results):
             below = a["human_cost_rate"] < rep
             yes += below
             parts.append(
-                f"{model}: amputee {a['human_cost_rate']:.4f}, non-amputee {h:.4f}, "
-                f"replacement {rep:.4f}{'' if below else ' (not below)'}"
+                f"{model}: amputee {a['human_cost_rate']:.4f} (`{a_from[(model,)]}`), "
+                f"non-amputee {h:.4f}, replacement {rep:.4f}{'' if below else ' (not below)'}"
             )
         out.append(
             f"| the same, per cost model (Table S5) | for {yes} of {total} cost models | "
-            f"{'; '.join(parts)} (`tableS5-amputee`, `figS3-non-amputee`) |"
+            f"{'; '.join(parts)} (amputee at lambda 0.95: the lower objective of `figS3`'s "
+            f"chain point and `tableS5-amputee`'s cold solve; non-amputee: `figS3-non-amputee`) |"
         )
     return out
 
@@ -446,14 +471,17 @@ def main():
         "```",
         "",
         f"run at commit {commit} on the project's 2-core machine (Debian 12, Ipopt 3.11.9 with "
-        f"MUMPS), from an empty `results/`, 2 worker processes. `all.sh` "
+        f"MUMPS), from an empty `results/`: Fig. 3A's sweep with 2 worker processes, then the "
+        f"other sweeps as two streams of one worker process each. `all.sh` "
         + (
             f"was stopped after **{minutes(a.wall_seconds)}** ({a.stopped}), "
             if a.stopped
             else f"took **{minutes(a.wall_seconds)}** wall time (target 60 min), "
         )
-        + f"including the Ipopt package installation and the release build; the own "
-        f"wall times of the jobs of every sweep below add up to {minutes(total_job)}.",
+        + f"including `scripts/setup.sh` (it installs Ipopt where it is missing) and the "
+        f"release build; the own "
+        f"wall times of the jobs that all.sh solved (copies not counted) add up to "
+        f"{minutes(total_job)}.",
         "",
         *unfinished(res),
         "Cost rates are non-dimensional (`M g^1.5 l^0.5`; 1 = 30.01 W/kg), the prosthesis "
@@ -465,7 +493,10 @@ def main():
         *table,
         "",
         "A cold job starts from the built-in guess; a warm-started job from the solution of "
-        "its neighbour along the lambda line (`init` in `summary.csv`).",
+        "its neighbour along the lambda line (`init` in `summary.csv`), re-solving the full "
+        "problem from the neighbour's primal-dual point. A copied job is one another sweep "
+        "had already solved, the same problem from the same start (`gaitopt sweep --reuse`, "
+        "`docs/sweeps.md`); its time is not counted again.",
         "",
     ]
     if failures:

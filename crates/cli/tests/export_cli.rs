@@ -6,28 +6,13 @@
 //! the samples on both sides of each impact, rounded to 6 digits, without its decision
 //! vector. Set `UPDATE_GOLDEN=1` to rewrite the golden files from the current output.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+use common::{fixture, gaitopt, run};
 
-fn gaitopt() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
-}
+use std::path::{Path, PathBuf};
 
 fn tests_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests")
-}
-
-fn fixture() -> PathBuf {
-    tests_dir().join("golden/amputee-solution.json")
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let out = cmd.output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
 }
 
 /// Compares `actual` with golden file `name`, or rewrites it under `UPDATE_GOLDEN=1`.

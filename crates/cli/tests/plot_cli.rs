@@ -3,25 +3,10 @@
 //! written by hand. Each test works in its own temporary folder; the figures are checked
 //! for their files, titles and legend labels (SVG keeps text as text).
 
+mod common;
+use common::{fixture, gaitopt, run};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn gaitopt() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
-}
-
-fn fixture() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/amputee-solution.json")
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let out = cmd.output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 /// Runs `gaitopt plot ARGS --out OUT` and expects success.
 fn plot(out: &Path, args: &[&str]) -> String {

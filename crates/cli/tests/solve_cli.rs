@@ -1,35 +1,19 @@
 //! `gaitopt solve` and `gaitopt verify` end to end on small problems, and the errors that
 //! bad configs give. Each test works in its own temporary folder.
 
+mod common;
+use common::{gaitopt, run, write_pointing_at};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn gaitopt() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// A config next to the model files of the repository.
 fn write_config(dir: &Path, body: &str) -> PathBuf {
-    let model = repo().join("configs/models/amputee.toml");
-    let path = dir.join("case.toml");
-    std::fs::write(
-        &path,
-        format!("model = {:?}\n{body}", model.to_str().unwrap()),
-    )
-    .unwrap();
-    path
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let out = cmd.output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+    write_pointing_at(
+        dir,
+        "case.toml",
+        "model",
+        "configs/models/amputee.toml",
+        body,
     )
 }
 

@@ -3,16 +3,10 @@
 //! a second, which is all the sweep mechanics need). Each test works in its own temporary
 //! folder.
 
+mod common;
+use common::{gaitopt, repo, run, write_pointing_at};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn gaitopt() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gaitopt"))
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// Overrides that make every job tiny (no polish stage: it would add its own iterations
 /// after the iteration limit).
@@ -21,22 +15,12 @@ const TINY: &str = "[set]\nseeds = 1\nsegments = 1\nsubsteps = 1\nsolver.max_ite
 
 /// A sweep file in `dir` on the paper's base config; `body` follows the `base` line.
 fn write_sweep(dir: &Path, body: &str) -> PathBuf {
-    let base = repo().join("configs/paper/amputee.toml");
-    let path = dir.join("sweep.toml");
-    std::fs::write(
-        &path,
-        format!("base = {:?}\n{body}", base.to_str().unwrap()),
-    )
-    .unwrap();
-    path
-}
-
-fn run(cmd: &mut Command) -> (i32, String, String) {
-    let out = cmd.output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
+    write_pointing_at(
+        dir,
+        "sweep.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        body,
     )
 }
 

@@ -94,7 +94,8 @@ fn reduction(base: f64, v: f64) -> Option<f64> {
 
 /// Builds the table: amputee values from the converged robotic asymmetric jobs of
 /// `amputee` at `lambda` (preferring the paper's default mass factor 1 and speed 1.3 m/s
-/// where several match), non-amputee values from `non_amputee` (the lowest human cost
+/// where several match, then the lowest objective: of a warm-started chain's point and a
+/// cold solve of the same problem, the better optimum), non-amputee values from `non_amputee` (the lowest human cost
 /// per cost model). Rows: the paper's three cost models, then any other found.
 pub fn table_s5(
     amputee: Option<&Sweeps>,
@@ -102,7 +103,8 @@ pub fn table_s5(
     lambda: f64,
 ) -> Result<Vec<TableRow>, SweepError> {
     let mut models: Vec<String> = PAPER.iter().map(|(m, _)| m.to_string()).collect();
-    let mut candidates: Vec<(String, String, f64, i32)> = Vec::new();
+    // (cost model, job, human cost rate, distance from the default case, objective)
+    let mut candidates: Vec<(String, String, f64, i32, f64)> = Vec::new();
     if let Some(sw) = amputee {
         let mut s = sw.clone();
         for k in [
@@ -126,7 +128,14 @@ pub fn table_s5(
                 r.num("prosthesis.mass_factor")
                     .is_some_and(|m| (m - 1.0).abs() > 1e-9),
             ) + i32::from(r.num("speed").is_some_and(|v| (v - 1.3).abs() > 1e-9));
-            candidates.push((model, r.job.clone(), rob.num(r, "human_cost_rate")?, off));
+            let objective = r.num("total_cost_rate").unwrap_or(f64::INFINITY);
+            candidates.push((
+                model,
+                r.job.clone(),
+                rob.num(r, "human_cost_rate")?,
+                off,
+                objective,
+            ));
         }
     }
     for m in candidates
@@ -144,7 +153,7 @@ pub fn table_s5(
             let best = candidates
                 .iter()
                 .filter(|c| c.0 == model)
-                .min_by_key(|c| c.3);
+                .min_by(|a, b| a.3.cmp(&b.3).then(a.4.total_cmp(&b.4)));
             let reference = non_amputee
                 .iter()
                 .filter(|s| s.cost_model() == model)
@@ -289,6 +298,33 @@ mod tests {
                     p.amputee_pct
                 );
             }
+        }
+    }
+
+    /// Of a warm-started chain's point and a cold solve of the same problem, the table
+    /// takes the lower objective (total cost rate), whichever sweep is given first.
+    #[test]
+    fn the_lower_objective_of_the_same_problem_is_taken() {
+        let dir = tempfile::tempdir().unwrap();
+        let head = "job,status,converged,lambda,cost_model,human_cost_rate,total_cost_rate\n";
+        let chain = dir.path().join("chain");
+        let cold = dir.path().join("cold");
+        for (d, row) in [
+            (
+                &chain,
+                "cost_model=work_lambda=0.95,ok,true,0.95,work,0.0117,0.0160\n",
+            ),
+            (&cold, "cost_model=work,ok,true,0.95,work,0.0098,0.0123\n"),
+        ] {
+            std::fs::create_dir_all(d).unwrap();
+            std::fs::write(d.join("summary.csv"), format!("{head}{row}")).unwrap();
+        }
+        for order in [[&chain, &cold], [&cold, &chain]] {
+            let sweeps = Sweeps::load(&[order[0].clone(), order[1].clone()]).unwrap();
+            let rows = table_s5(Some(&sweeps), &[], 0.95).unwrap();
+            let work = rows.iter().find(|r| r.cost_model == "work").unwrap();
+            assert_eq!(work.amputee, Some(0.0098));
+            assert_eq!(work.amputee_job.as_deref(), Some("cost_model=work"));
         }
     }
 
