@@ -237,16 +237,6 @@ pub struct WarmStart {
     pub multipliers: Option<Multipliers>,
 }
 
-impl WarmStart {
-    /// A start point without multipliers.
-    pub fn point(x: Vec<f64>) -> Self {
-        Self {
-            x,
-            multipliers: None,
-        }
-    }
-}
-
 /// Solves `config` from `seeds` starts (or from `init`, perturbed for seeds > 0).
 pub fn solve(
     config: &Config,

@@ -241,18 +241,18 @@ pub fn run(
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<Event>();
     let mut failure = None;
+    let ctx = Context {
+        sweep,
+        opts,
+        reuse: &reuse,
+        abort: &abort,
+        live: &live,
+    };
     std::thread::scope(|s| {
         for _ in 0..workers {
             let tx = tx.clone();
-            let (queue, abort, live, reuse) = (&queue, &abort, &live, &reuse);
-            let ctx = Context {
-                sweep,
-                opts,
-                reuse,
-                abort,
-                live,
-            };
-            s.spawn(move || worker(&ctx, queue, tx));
+            let (ctx, queue) = (&ctx, &queue);
+            s.spawn(move || worker(ctx, queue, tx));
         }
         drop(tx);
         for event in rx {

@@ -150,6 +150,12 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let outcome = gaitopt_sweep::run(&sweep, &opts, &mut bar);
     bar.bar.finish_and_clear();
     let outcome = outcome?;
+    if outcome.counts.reused > 0 {
+        println!(
+            "copied {} jobs from --reuse folders (the same problem, started the same way)",
+            outcome.counts.reused
+        );
+    }
     let failed = outcome.summary.failed();
     if !failed.is_empty() {
         let width = failed.iter().map(|(j, _)| j.len()).max().unwrap_or(0);
