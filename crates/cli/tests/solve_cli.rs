@@ -201,3 +201,44 @@ fn warm_start_with_multipliers_skips_the_cold_path() {
         "warm {warm} iterations, without multipliers {cold}"
     );
 }
+
+/// When the warm stage stops at its cap and the cold path fails too (here both are cut
+/// short on purpose), the warm stage goes on where it stopped and converges.
+#[test]
+fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 3\nsubsteps = 4\n");
+    let first = dir.path().join("a");
+    let (code, out, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&first)
+        .args(["--set", "lambda=0.5"]));
+    assert_eq!(code, 0, "{out}\n{err}");
+    let (code, out, err) = run(gaitopt()
+        .arg("solve")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path().join("b"))
+        .arg("--init")
+        .arg(first.join("solution.json"))
+        .args(["--set", "lambda=0.6"])
+        .args(["--set", "strategy.warm_max_iter=5"])
+        .args(["--set", "strategy.coarse_max_iter=1"])
+        .args(["--set", "solver.max_iter=60"]));
+    assert!(
+        err.contains("warm done: Maximum_Iterations_Exceeded"),
+        "{err}"
+    );
+    assert!(
+        err.contains("full done: Maximum_Iterations_Exceeded"),
+        "{err}"
+    );
+    assert!(err.contains("warm+ done: Solve_Succeeded"), "{err}");
+    assert_eq!(code, 0, "{out}\n{err}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("b/solution.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["status"]["converged"], true);
+}

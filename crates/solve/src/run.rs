@@ -324,8 +324,9 @@ struct Start<'a> {
 
 /// One seed. From a warm start with multipliers, seed 0 first re-solves the full problem
 /// directly (a few dozen iterations for a nearby neighbour); otherwise, or when that does
-/// not converge, an optional one-sub-step stage and the full problem. A polish stage
-/// follows an acceptable-level stop.
+/// not converge, an optional one-sub-step stage and the full problem. When that fails too
+/// and the direct re-solve was stopped only by its cap, the direct re-solve goes on. A
+/// polish stage follows an acceptable-level stop.
 fn solve_seed(
     config: &Config,
     seed: u32,
@@ -350,17 +351,50 @@ fn solve_seed(
             let usable = !r.x.is_empty() && r.violation.is_finite();
             let good = r.status == "Solve_Succeeded" && r.violation <= tol;
             let acceptable = r.status == "Solved_To_Acceptable_Level" && usable;
-            (good || acceptable).then_some(r)
+            if good || acceptable {
+                Ok(r)
+            } else {
+                Err(Some(r))
+            }
         }
-        _ => None,
+        _ => Err(None),
     };
     let mut r = match direct {
-        Some(r) => r,
-        None => {
+        Ok(r) => r,
+        Err(capped) => {
             let (r, its, w) = cold_path(config, seed, start, full, coarse, progress);
             iterations += its;
             wall += w;
-            r
+            let cold_ok = r.solver_success && r.violation <= tol;
+            // both ways failed: the warm stage stopped only by its cap goes on from where
+            // it stopped, up to the solver's own iteration limit (on this branch it may
+            // merely be slow, while the cold path lost its way)
+            let resumable = capped.filter(|c| {
+                c.status == "Maximum_Iterations_Exceeded"
+                    && c.multipliers.is_some()
+                    && !c.x.is_empty()
+                    && c.violation.is_finite()
+            });
+            match resumable {
+                Some(c) if !cold_ok => {
+                    full.set_start(c.x.clone());
+                    let opts = gaitopt_ipopt::Options {
+                        max_iter: config.solver.max_iter,
+                        ..warm_options(&config.solver, true)
+                    };
+                    let more =
+                        run_stage(full, &opts, c.multipliers.as_ref(), progress, seed, "warm+");
+                    iterations += more.iterations;
+                    wall += more.wall;
+                    let more_ok = more.solver_success && more.violation <= tol;
+                    if more_ok || (!r.solver_success && more.violation < r.violation) {
+                        more
+                    } else {
+                        r
+                    }
+                }
+                _ => r,
+            }
         }
     };
     // Polish: a point that stopped at Ipopt's acceptable level (or that drifted from the
