@@ -66,6 +66,18 @@ pub struct StageResult {
     pub multipliers: Option<Multipliers>,
 }
 
+impl StageResult {
+    /// The solver reported success and the returned point meets the constraint tolerance.
+    pub fn converged(&self, tol: f64) -> bool {
+        self.solver_success && self.violation <= tol
+    }
+
+    /// A point that another stage can start from.
+    fn usable(&self) -> bool {
+        !self.x.is_empty() && self.violation.is_finite()
+    }
+}
+
 /// One seed's final result.
 #[derive(Clone, Debug)]
 pub struct SeedResult {
@@ -340,17 +352,20 @@ fn solve_seed(
     full.reset_hessian();
     let direct = match start.multipliers {
         Some(m) if seed == 0 && config.strategy.warm_max_iter > 0 => {
-            full.set_start(start.point.to_vec());
-            let opts = gaitopt_ipopt::Options {
-                max_iter: config.strategy.warm_max_iter,
-                ..warm_options(&config.solver, true)
-            };
-            let r = run_stage(full, &opts, Some(m), progress, seed, "warm");
+            let r = warm_stage(
+                config,
+                full,
+                start.point,
+                m,
+                config.strategy.warm_max_iter,
+                progress,
+                seed,
+                "warm",
+            );
             iterations += r.iterations;
             wall += r.wall;
-            let usable = !r.x.is_empty() && r.violation.is_finite();
             let good = r.status == "Solve_Succeeded" && r.violation <= tol;
-            let acceptable = r.status == "Solved_To_Acceptable_Level" && usable;
+            let acceptable = r.status == "Solved_To_Acceptable_Level" && r.usable();
             if good || acceptable {
                 Ok(r)
             } else {
@@ -365,29 +380,23 @@ fn solve_seed(
             let (r, its, w) = cold_path(config, seed, start, full, coarse, progress);
             iterations += its;
             wall += w;
-            let cold_ok = r.solver_success && r.violation <= tol;
             // both ways failed: the warm stage stopped only by its cap goes on from where
             // it stopped, up to the solver's own iteration limit (on this branch it may
             // merely be slow, while the cold path lost its way)
             let resumable = capped.filter(|c| {
-                c.status == "Maximum_Iterations_Exceeded"
-                    && c.multipliers.is_some()
-                    && !c.x.is_empty()
-                    && c.violation.is_finite()
+                c.status == "Maximum_Iterations_Exceeded" && c.usable() && !r.converged(tol)
             });
             match resumable {
-                Some(c) if !cold_ok => {
-                    full.set_start(c.x.clone());
-                    let opts = gaitopt_ipopt::Options {
-                        max_iter: config.solver.max_iter,
-                        ..warm_options(&config.solver, true)
-                    };
-                    let more =
-                        run_stage(full, &opts, c.multipliers.as_ref(), progress, seed, "warm+");
+                Some(StageResult {
+                    x,
+                    multipliers: Some(m),
+                    ..
+                }) => {
+                    let max_iter = config.solver.max_iter;
+                    let more = warm_stage(config, full, &x, &m, max_iter, progress, seed, "warm+");
                     iterations += more.iterations;
                     wall += more.wall;
-                    let more_ok = more.solver_success && more.violation <= tol;
-                    if more_ok || (!r.solver_success && more.violation < r.violation) {
+                    if more.converged(tol) || (!r.solver_success && more.violation < r.violation) {
                         more
                     } else {
                         r
@@ -401,10 +410,7 @@ fn solve_seed(
     // values Ipopt last saw) is re-solved warm, to a full Solve_Succeeded when it can.
     let stopped_early = r.status == "Solved_To_Acceptable_Level"
         || (r.status == "Solve_Succeeded" && r.violation > tol);
-    let polish = config.strategy.polish_max_iter > 0
-        && !r.x.is_empty()
-        && r.violation.is_finite()
-        && stopped_early;
+    let polish = config.strategy.polish_max_iter > 0 && r.usable() && stopped_early;
     if polish {
         full.set_start(r.x.clone());
         let opts = gaitopt_ipopt::Options {
@@ -421,13 +427,11 @@ fn solve_seed(
         );
         iterations += p.iterations;
         wall += p.wall;
-        let p_ok = p.solver_success && p.violation <= tol;
-        let r_ok = r.solver_success && r.violation <= tol;
-        if p_ok || (!r_ok && p.violation < r.violation) {
+        if p.converged(tol) || (!r.converged(tol) && p.violation < r.violation) {
             r = p;
         }
     }
-    let converged = r.solver_success && r.violation <= tol;
+    let converged = r.converged(tol);
     SeedResult {
         seed,
         result: r,
@@ -435,6 +439,27 @@ fn solve_seed(
         iterations,
         wall,
     }
+}
+
+/// A re-solve of the full problem from `point` and its multipliers `m`, with the warm
+/// options and at most `max_iter` iterations.
+#[allow(clippy::too_many_arguments)]
+fn warm_stage(
+    config: &Config,
+    full: &mut GaitNlp,
+    point: &[f64],
+    m: &Multipliers,
+    max_iter: u32,
+    progress: &mut dyn Progress,
+    seed: u32,
+    stage: &str,
+) -> StageResult {
+    full.set_start(point.to_vec());
+    let opts = gaitopt_ipopt::Options {
+        max_iter,
+        ..warm_options(&config.solver, true)
+    };
+    run_stage(full, &opts, Some(m), progress, seed, stage)
 }
 
 /// The path without the neighbour's multipliers: the (perturbed) start, an optional
@@ -467,7 +492,7 @@ fn cold_path(
         let r = run_stage(c, &opts, None, progress, seed, "coarse");
         iterations += r.iterations;
         wall += r.wall;
-        if !r.x.is_empty() && r.violation.is_finite() {
+        if r.usable() {
             from = r.x.clone();
             warm = r.multipliers.clone();
         }
