@@ -10,7 +10,7 @@
 //! deterministic for the same build, so the copy is what solving again would give. Only
 //! converged jobs are taken. The copy's `job.json` names its origin (`reused_from`).
 
-use crate::run::{same_problem, JOB_FILE, SOLUTION_FILE};
+use crate::run::{read_json, same_problem, JOB_FILE, SOLUTION_FILE};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -29,11 +29,6 @@ struct Candidate {
 #[derive(Clone, Debug, Default)]
 pub struct Reuse {
     candidates: Vec<Candidate>,
-}
-
-/// Reads the JSON file at `path`, if it is readable JSON.
-fn read_json(path: &Path) -> Option<Value> {
-    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
 }
 
 /// The decision vector of the solution file at `path`.

@@ -352,6 +352,11 @@ fn run_chain(ctx: &Context, chain: Vec<Task>, tx: &mpsc::Sender<Event>) {
     }
 }
 
+/// The JSON file at `path`, if it is readable JSON.
+pub(crate) fn read_json(path: &Path) -> Option<Value> {
+    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
 /// What `--resume` finds in a job folder.
 enum Resumed {
     /// No readable `solution.json`.
@@ -400,19 +405,13 @@ fn matches_with_defaults(recorded: &Value, expected: &Value, defaults: &Value) -
 /// The row of a job finished by an earlier run, if its `solution.json` is readable and
 /// was made with the job's config (a file without `problem` is taken as it is).
 fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
-    let doc: Option<Value> = std::fs::read_to_string(dir.join(SOLUTION_FILE))
-        .ok()
-        .and_then(|text| serde_json::from_str(&text).ok());
-    let Some(doc) = doc else {
+    let Some(doc) = read_json(&dir.join(SOLUTION_FILE)) else {
         return Resumed::Missing;
     };
     if doc.get("problem").is_some() && !same_problem(&doc["problem"], problem) {
         return Resumed::Stale;
     }
-    let facts: Value = std::fs::read_to_string(dir.join(JOB_FILE))
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .unwrap_or(Value::Null);
+    let facts = read_json(&dir.join(JOB_FILE)).unwrap_or(Value::Null);
     // without job.json, the exit code `gaitopt solve` gives for this file
     let exit_code = match facts["exit_code"].as_i64() {
         Some(c) => i32::try_from(c).ok(),
@@ -460,10 +459,7 @@ fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, shar
                 "process_seconds": facts.wall_seconds,
             });
             let _ = std::fs::write(dir.join(JOB_FILE), format!("{record:#}\n"));
-            let doc = std::fs::read_to_string(dir.join(SOLUTION_FILE))
-                .ok()
-                .and_then(|t| serde_json::from_str::<Value>(&t).ok());
-            match doc {
+            match read_json(&dir.join(SOLUTION_FILE)) {
                 Some(doc) => row_from_solution(&facts, &doc),
                 None => error_row(&facts, &failure_message(&status, &dir.join(LOG_FILE))),
             }
