@@ -103,7 +103,7 @@ fn other_invalid_values() {
         &["leg 'pros'.heel", "foot_pros"],
     );
     assert_mentions(
-        &error_after("v_max = 1.069", "v_max = nan"),
+        &error_after("v_max = 1.020", "v_max = nan"),
         &["v_max", "NaN"],
     );
     assert_mentions(

@@ -93,7 +93,10 @@ fn non_dimensional_values_are_si_over_scales() {
     assert_eq!(sol.name, "soleus_bio");
     assert!(close(sol.f_iso, 4000.0 / (73.917 * 9.81), 1e-14));
     assert!(close(sol.f_iso, 5.516, 1e-4));
-    assert!(close(sol.v_max, 0.5766 / (9.81f64 * 0.9538).sqrt(), 1e-14));
+    // v_max = 10 L_ceopt per second (0.055 m for the soleus): the paper's non-dimensional
+    // column, 0.1798
+    assert!(close(sol.v_max, 0.550 / (9.81f64 * 0.9538).sqrt(), 1e-14));
+    assert!(close(sol.v_max, 0.1798, 1e-4));
     assert!(close(
         sol.k_tendon,
         408.2e3 * 0.9538 / (73.917 * 9.81),

@@ -209,6 +209,10 @@ pub struct Config {
     pub friction: f64,
     /// Minimum height of swing points, m.
     pub clearance: f64,
+    /// Clearance samples per RK4 sub-step between the nodes: 0 = at the nodes only
+    /// (which lets a swing foot dip through the floor between them), 1 = also at every
+    /// sub-step boundary, `m` = the boundaries and `m - 1` points inside each sub-step.
+    pub clearance_per_substep: usize,
     /// Shortest phase duration, s.
     pub duration_min: f64,
     /// Longest phase duration, s.
@@ -263,6 +267,7 @@ impl Default for Config {
             vbar_max: 0.95,
             friction: 0.0,
             clearance: 0.0,
+            clearance_per_substep: 2,
             duration_min: 0.005,
             duration_max: 0.6,
             smoothing: Smoothing::default(),
@@ -401,6 +406,13 @@ impl Config {
                 "0 <= clearance < 0.2 m",
             ));
         }
+        if self.clearance_per_substep > 16 {
+            return Err(invalid(
+                "clearance_per_substep",
+                self.clearance_per_substep,
+                "0 ..= 16 samples per sub-step (0 = at the nodes only)",
+            ));
+        }
         if !(self.duration_min > 0.0 && self.duration_max > self.duration_min) {
             return Err(invalid(
                 "duration_min",
@@ -508,6 +520,7 @@ impl Config {
             vbar_max: self.vbar_max,
             friction: (self.friction > 0.0).then_some(self.friction),
             clearance: self.clearance / length,
+            clearance_per_substep: self.clearance_per_substep,
             duration_bounds: (self.duration_min / time, self.duration_max / time),
             symmetry: self.symmetry.then_some(Symmetry {
                 angle: self.symmetry_angle,

@@ -1,12 +1,14 @@
 //! The study layer between the transcription and the command line: configs and their
 //! validation ([`config`]), seeded solves with continuation ([`run`]), the solution file
-//! ([`solution`]) and its independent verification ([`verify`]).
+//! ([`solution`]), the swing clearance of each foot ([`clearance`]) and the solution's
+//! independent verification ([`verify`]).
 //!
 //! It owns files and policies (which seeds, which stages, what counts as converged); it
 //! does not own the physics, the costs or the NLP's structure.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod clearance;
 pub mod config;
 pub mod run;
 pub mod solution;

@@ -287,10 +287,7 @@ pub fn solve_seeds(
     let mut full = GaitNlp::new(problem.clone(), base.clone())?;
     // multipliers of a differently shaped problem (e.g. another symmetry setting) are
     // dropped: the point alone still starts the solve
-    let n_rows = full.rows().lower.len();
-    let init_mult = init_mult.filter(|m| {
-        m.g.len() == n_rows && m.x_l.len() == layout.len() && m.x_u.len() == layout.len()
-    });
+    let init_mult = init_mult.and_then(|m| full.adapt_multipliers(m, full.rows()));
     let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
     let threads = hessian_threads(config);
     if own_hessian {
@@ -494,7 +491,7 @@ fn cold_path(
         wall += r.wall;
         if r.usable() {
             from = r.x.clone();
-            warm = r.multipliers.clone();
+            warm = (r.multipliers.clone()).and_then(|m| full.adapt_multipliers(m, c.rows()));
         }
     }
     full.set_start(from);

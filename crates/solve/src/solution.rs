@@ -1,6 +1,7 @@
 //! `solution.json` (SOLUTION_FORMAT.md): dense samples, summary and the decision vector,
 //! written atomically.
 
+use crate::clearance::{swing_clearance, FINE_REFINE};
 use crate::config::Config;
 use crate::run::{RunOutcome, WarmStart};
 use gaitopt_costs::MuscleState;
@@ -221,6 +222,23 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
             json!({"peak_torque": 0.0, "peak_power": 0.0, "positive_work": 0.0, "negative_work": 0.0, "net_work": 0.0})
         }
     };
+    let length_mm = 1000.0 * model.units().length;
+    let mut clearance = Map::new();
+    if let Ok(feet) = swing_clearance(problem, z, problem.substeps * FINE_REFINE) {
+        for f in feet {
+            clearance.insert(
+                f.leg.clone(),
+                json!({
+                    "lowest": f.lowest,
+                    "lowest_mm": f.lowest * length_mm,
+                    "lowest_point": f.lowest_at.0,
+                    "lowest_phase": f.lowest_at.1,
+                    "mid_swing_toe": f.mid_swing_toe,
+                    "mid_swing_toe_mm": f.mid_swing_toe.map(|v| v * length_mm),
+                }),
+            );
+        }
+    }
     json!({
         "stride_time": t,
         "stride_length": problem.speed * t,
@@ -233,6 +251,7 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
         "muscle_cost_share": share,
         "ankle_muscle_cost_share": ankle_share,
         "prosthesis": pros,
+        "swing_clearance": clearance,
     })
 }
 

@@ -1,6 +1,8 @@
 //! `gaitopt verify`: re-integrates a solution's controls from each segment start with a
-//! much finer integrator and checks drift, constraints and costs against tolerances.
+//! much finer integrator and checks drift, constraints, costs and the swing feet's
+//! clearance of the floor between the samples the constraints look at.
 
+use crate::clearance::{swing_clearance, FootClearance};
 use crate::config::Config;
 use gaitopt_model::{impact, point_state, Data};
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
@@ -21,12 +23,15 @@ pub struct Tolerances {
     pub cost: f64,
     /// Largest allowed drift of stance contact points (position and velocity).
     pub contact_drift: f64,
+    /// Deepest allowed penetration of a swing heel or toe below the clearance, m, on the
+    /// fine integration (between the samples the constraint rows look at).
+    pub penetration_m: f64,
 }
 
 impl Default for Tolerances {
     fn default() -> Self {
         Self {
-            refine: 16,
+            refine: crate::clearance::FINE_REFINE,
             // 1e-2 non-dimensional: 0.57 deg of joint angle, 1 cm of hip position, 3 cm/s
             // or 0.03 rad per time unit of velocity at a segment end (the default problem's
             // 4 RK4 steps per segment: about 1.6e-3)
@@ -34,6 +39,7 @@ impl Default for Tolerances {
             constraint: 1e-6,
             cost: 1e-2,
             contact_drift: 1e-3,
+            penetration_m: 1e-4,
         }
     }
 }
@@ -49,6 +55,10 @@ pub struct Report {
     pub constraint: (f64, String),
     /// Per-kind violations.
     pub by_kind: Vec<(String, f64)>,
+    /// Swing clearance of each foot on the fine integration.
+    pub clearance: Vec<FootClearance>,
+    /// Metres per non-dimensional length (for reports in mm).
+    pub length_m: f64,
     /// Human cost rate: stored, recomputed with the fine integrator.
     pub human: (f64, f64),
     /// Prosthesis cost rate: stored, recomputed.
@@ -145,7 +155,22 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         cp / t,
     );
     let converged = doc["status"]["converged"].as_bool().unwrap_or(false);
+    let clearance = swing_clearance(&problem, &z, fine)?;
+    let length_m = problem.model.units().length;
     let mut failures = Vec::new();
+    for f in &clearance {
+        let depth = (problem.clearance - f.lowest) * length_m;
+        if depth > tol.penetration_m {
+            failures.push(format!(
+                "{} foot: {} at {:.2} mm below the clearance in phase {} (allowed {:.1} mm)",
+                f.leg,
+                f.lowest_at.0,
+                1e3 * depth,
+                f.lowest_at.1,
+                1e3 * tol.penetration_m
+            ));
+        }
+    }
     if drift > tol.state_drift {
         failures.push(format!("state drift {drift:.3e} > {:.1e}", tol.state_drift));
     }
@@ -182,6 +207,8 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
             worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string()),
         ),
         by_kind,
+        clearance,
+        length_m,
         human,
         prosthesis: pros,
         converged,

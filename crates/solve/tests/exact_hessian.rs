@@ -188,3 +188,34 @@ fn hessian_threads_do_not_change_the_values() {
         assert!(serial == parallel, "{threads} threads differ");
     }
 }
+
+/// The clearance rows between the nodes on their own, at three sub-steps with two samples
+/// each: point heights at the interior sub-step boundaries (their curvature enters
+/// through the integration's second-order pass) and at the middle of every sub-step, on
+/// the Hermite dense output (bilinear in the phase duration and the boundary velocities).
+#[test]
+fn exact_hessian_of_the_clearance_between_nodes() {
+    let rows_with = |per_substep: usize| {
+        let set = format!("clearance_per_substep={per_substep}");
+        let (nlp, z) = problem_nlp(&["substeps=3", "segments=2", &set], HessianModel::Exact);
+        let n = nlp
+            .rows()
+            .kind
+            .iter()
+            .filter(|k| k.as_str() == "clearance")
+            .count();
+        (nlp, z, n)
+    };
+    let (_, _, at_nodes) = rows_with(0);
+    let (_, _, at_boundaries) = rows_with(1);
+    let (mut nlp, z, all) = rows_with(2);
+    // every segment of a swing point: 2 interior boundaries, 3 midpoints, beside its node
+    assert!(
+        at_boundaries >= 3 * at_nodes,
+        "{at_boundaries} vs {at_nodes}"
+    );
+    assert!(all >= 6 * at_nodes, "{all} vs {at_nodes}");
+    let e = worst_error(&mut nlp, &z, Some("clearance"), 0.0);
+    eprintln!("clearance between nodes: relative error of H v {e:.2e}");
+    assert!(e < 1e-5, "{e}");
+}

@@ -11,10 +11,10 @@
 
 mod second_order;
 
-pub use second_order::SegmentWeights;
 pub(crate) use second_order::{
     chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, FdBuffers,
 };
+pub use second_order::{SampleWeight, SegmentWeights};
 
 use crate::dynamics::StageDynamics;
 use crate::problem::{GaitProblem, Phase};
@@ -81,6 +81,12 @@ pub struct SegmentResult {
     pub start_forces: Vec<f64>,
     /// `nrows x np`: derivatives of the start forces.
     pub start_forces_jac: Vec<f64>,
+    /// States at the interior sub-step boundaries, `(substeps - 1) x nx` row-major (sample
+    /// `k` = 1 .. substeps - 1 at row `k - 1`): where the swing-clearance rows between the
+    /// nodes look.
+    pub sub_x: Vec<f64>,
+    /// With sensitivities: `d x / d params` at those boundaries, `(substeps - 1) x nx x np`.
+    pub sub_sens: Vec<f64>,
     /// With [`Integrator::set_cost_curvature`]: `2 x np x np` (C_met, then C_pros), each
     /// `sum over stages of w D' H D`, the curvature of the cost terms in their own inputs
     /// chained through the first-order sensitivities `D` of those inputs (symmetric).
@@ -210,7 +216,12 @@ impl Integrator {
         self.x.copy_from_slice(seg.x0);
         let mut cost = [0.0; 2];
         out.start_forces.clear();
+        out.sub_x.clear();
+        out.sub_sens.clear();
         for step in 0..substeps {
+            if step > 0 {
+                out.sub_x.extend_from_slice(&self.x);
+            }
             if let Some(rec) = record.as_deref_mut() {
                 self.controls_at(seg, step as f64 / substeps as f64, h_seg);
                 rec.push(Sample {
@@ -309,11 +320,17 @@ impl Integrator {
         out.start_forces.clear();
         out.start_forces_jac.clear();
         out.cost_curvature.clear();
+        out.sub_x.clear();
+        out.sub_sens.clear();
         if self.curvature {
             out.cost_curvature.resize(2 * np * np, 0.0);
         }
 
         for step in 0..substeps {
+            if step > 0 {
+                out.sub_x.extend_from_slice(&self.x);
+                out.sub_sens.extend_from_slice(&self.s[..nx * np]);
+            }
             self.acc.fill(0.0);
             self.dacc.fill(0.0);
             for st in 0..4 {

@@ -7,12 +7,14 @@ use crate::layout::{Layout, Node};
 use crate::problem::{GaitProblem, Prosthesis};
 use crate::rows::{RowKind, RowMeta, Rows, Term};
 use gaitopt_ad::Dual;
+use gaitopt_ipopt::Multipliers;
 use gaitopt_model::{
     impact, impact_jacobian, point_state, Axis, Data, ImpactJacobian, JacobianWorkspace, ModelError,
 };
 use std::time::{Duration, Instant};
 
 mod exact;
+mod swing;
 
 /// One segment's dense Hessian block: the segment index and its `np x np` values.
 type SegmentBlock = (usize, Vec<f64>);
@@ -526,6 +528,46 @@ impl GaitNlp {
         self.meta.kind.len()
     }
 
+    /// Multipliers `m` of the problem whose rows are `from` (the same problem with other
+    /// sub-steps, such as the one-sub-step stage) in this problem's row order, or `None`
+    /// when they do not fit. The two differ only in the clearance rows between the
+    /// nodes, whose number and places follow the sub-steps: those start at zero, every
+    /// other row takes its counterpart's multiplier.
+    pub fn adapt_multipliers(&self, m: Multipliers, from: &RowMeta) -> Option<Multipliers> {
+        let n = self.layout.len();
+        if m.x_l.len() != n || m.x_u.len() != n || m.g.len() != from.kind.len() {
+            return None;
+        }
+        if from.kind == self.meta.kind && from.element == self.meta.element {
+            return Some(m);
+        }
+        let between = |meta: &RowMeta| {
+            let mut b = vec![false; meta.kind.len()];
+            for (row, term) in &meta.terms {
+                if matches!(term, Term::SwingHeight { .. }) {
+                    b[*row] = true;
+                }
+            }
+            b
+        };
+        let (here, there) = (between(&self.meta), between(from));
+        let other: Vec<f64> =
+            m.g.iter()
+                .zip(&there)
+                .filter(|(_, b)| !**b)
+                .map(|(v, _)| *v)
+                .collect();
+        if other.len() != here.iter().filter(|b| !**b).count() {
+            return None;
+        }
+        let mut other = other.into_iter();
+        let g = here
+            .iter()
+            .map(|&b| if b { 0.0 } else { other.next().unwrap_or(0.0) })
+            .collect();
+        Some(Multipliers { g, ..m })
+    }
+
     /// Variable bounds.
     pub fn variable_bounds(&self) -> (&[f64], &[f64]) {
         (&self.x_lower, &self.x_upper)
@@ -1009,6 +1051,44 @@ impl GaitNlp {
                         }
                     }
                     rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                }
+            }
+            // and between the nodes: at the sub-step boundaries the integrator passes
+            // through and at points inside every sub-step (see `swing`)
+            if p.clearance_per_substep > 0 {
+                let bounds = swing::Boundaries {
+                    x0,
+                    seg,
+                    substeps: p.substeps,
+                    nx,
+                    np,
+                };
+                let h = h_seg / p.substeps as f64;
+                let dh_dt = h / t_phase;
+                let col_t = nx + 2 * nu;
+                for sample in swing::samples(p.substeps, p.clearance_per_substep) {
+                    let sp = swing::swing_point(&bounds, sample, nq, (h, dh_dt, col_t), jac);
+                    for leg in p.model.legs() {
+                        for point in [leg.heel, leg.toe] {
+                            if phase.contacts.contains(point) {
+                                continue;
+                            }
+                            let (y, dy) = self.point_height(&sp.q, point);
+                            rows.term(Term::SwingHeight {
+                                point,
+                                step: sample.step,
+                                frac: sample.frac,
+                                coef: 1.0,
+                            });
+                            e.clear();
+                            if jac {
+                                let grad: Vec<(usize, f64)> =
+                                    dy.iter().copied().enumerate().collect();
+                                chain(&mut e, &grad, &sp.tangent, &cols, 1.0);
+                            }
+                            rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                        }
+                    }
                 }
             }
 

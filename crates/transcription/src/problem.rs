@@ -138,6 +138,11 @@ pub struct GaitProblem {
     pub friction: Option<f64>,
     /// Minimum height of swing points above the ground, non-dimensional.
     pub clearance: f64,
+    /// Clearance samples per RK4 sub-step between the nodes: 0 = at the nodes only (a
+    /// swing toe may dip through the floor between them), 1 = also at every sub-step
+    /// boundary, `m` = the boundaries and `m - 1` points inside every sub-step (on RK4's
+    /// Hermite dense output).
+    pub clearance_per_substep: usize,
     /// Bounds on each phase duration, non-dimensional.
     pub duration_bounds: (f64, f64),
     /// Optional approximate symmetry constraint.

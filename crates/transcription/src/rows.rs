@@ -17,7 +17,8 @@ pub enum RowKind {
     NormalForce,
     /// Tangential force within the friction cone.
     Friction,
-    /// Swing points stay above the ground.
+    /// Swing points stay above the ground (at the nodes and, by default, at samples of
+    /// every RK4 sub-step in between).
     Clearance,
     /// Activation does not exceed 1: `F <= F_iso (1 - vbar)`.
     Activation,
@@ -91,6 +92,18 @@ pub enum Term {
         point: usize,
         /// At the integrated end state.
         at_end: bool,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// Height of a point inside the segment: in sub-step `step`, at fraction `frac` of
+    /// it (0 = its start boundary; inside, on the Hermite dense output).
+    SwingHeight {
+        /// Point index.
+        point: usize,
+        /// Sub-step.
+        step: usize,
+        /// Fraction of the sub-step, in [0, 1).
+        frac: f64,
         /// Coefficient.
         coef: f64,
     },

@@ -25,6 +25,9 @@ pub struct Args {
     /// Largest allowed drift of stance contact points.
     #[arg(long, default_value_t = Tolerances::default().contact_drift)]
     pub contact_tol: f64,
+    /// Deepest allowed penetration of a swing heel or toe below the clearance, mm.
+    #[arg(long, default_value_t = 1e3 * Tolerances::default().penetration_m)]
+    pub penetration_tol_mm: f64,
 }
 
 /// Runs the command.
@@ -35,6 +38,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         constraint: args.constraint_tol,
         cost: args.cost_tol,
         contact_drift: args.contact_tol,
+        penetration_m: 1e-3 * args.penetration_tol_mm,
     };
     let r = verify(&args.solution, tol).map_err(anyhow::Error::msg)?;
     println!(
@@ -56,6 +60,19 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     );
     for (k, v) in &r.by_kind {
         println!("    {k:<26} {v:.3e}");
+    }
+    for f in &r.clearance {
+        let mm = |v: f64| 1e3 * v * r.length_m;
+        println!(
+            "  swing clearance, {:<12} lowest {:+.2} mm ({} in {}; tol -{:.1} mm), mid-swing toe {}",
+            format!("{} foot", f.leg),
+            mm(f.lowest),
+            f.lowest_at.0,
+            f.lowest_at.1,
+            1e3 * tol.penetration_m,
+            f.mid_swing_toe
+                .map_or("-".to_string(), |v| format!("{:.1} mm", mm(v)))
+        );
     }
     println!(
         "  human cost rate               stored {:.6}  recomputed {:.6}",

@@ -8,17 +8,17 @@ pub const MASS: f64 = 73.917;
 pub const LENGTH: f64 = 0.9538;
 pub const GRAVITY: f64 = 9.81;
 
-/// Table S3 (F_iso N, v_max m/s, k_tendon N/mm), non-dimensionalised.
+/// Table S3 (F_iso N, v_max m/s = 10 L_ceopt per second, k_tendon N/mm), non-dimensionalised.
 pub fn table_s3() -> Vec<(&'static str, MuscleParams)> {
     let rows = [
-        ("iliopsoas", 1500.0, 1.069, 264.1),
-        ("glutei", 3000.0, 2.097, 477.7),
-        ("hamstrings", 3000.0, 1.090, 224.6),
-        ("rectus femoris", 1200.0, 0.8492, 75.37),
-        ("vasti", 7000.0, 0.9750, 784.8),
-        ("gastrocnemius", 3000.0, 0.5766, 178.6),
-        ("soleus", 4000.0, 0.5766, 408.2),
-        ("tibialis anterior", 2500.0, 0.8597, 197.2),
+        ("iliopsoas", 1500.0, 1.020, 264.1),
+        ("glutei", 3000.0, 2.000, 477.7),
+        ("hamstrings", 3000.0, 1.040, 224.6),
+        ("rectus femoris", 1200.0, 0.810, 75.37),
+        ("vasti", 7000.0, 0.930, 784.8),
+        ("gastrocnemius", 3000.0, 0.550, 178.6),
+        ("soleus", 4000.0, 0.550, 408.2),
+        ("tibialis anterior", 2500.0, 0.820, 197.2),
     ];
     let force = MASS * GRAVITY;
     let speed = (GRAVITY * LENGTH).sqrt();

@@ -33,6 +33,20 @@ pub struct SegmentWeights<'a> {
     pub kappa: [f64; 2],
     /// Weights of the contact-force rows at the segment start (empty: none).
     pub start_forces: &'a [f64],
+    /// Functions of the state at interior sub-step boundaries (empty: none).
+    pub samples: &'a [SampleWeight],
+}
+
+/// The adjoint of the state at an interior sub-step boundary of the segment from the
+/// functions of that state outside the integration (the point heights of the clearance
+/// rows between the nodes), already weighted by the multipliers. Their own curvature is
+/// the caller's.
+#[derive(Clone, Debug)]
+pub struct SampleWeight {
+    /// Sub-step boundary, 1 .. substeps - 1.
+    pub sample: usize,
+    /// Weighted gradient in the state there (`nx`).
+    pub mu_x: Vec<f64>,
 }
 
 /// One recorded stage of the forward pass.
@@ -532,6 +546,13 @@ impl Integrator {
                 }
                 for i in 0..nz {
                     ws.ybar[i] += ws.ysum[i];
+                }
+                // ybar is now the adjoint of the state at the start of `step`: functions
+                // of that state outside the integration join it
+                for sw in w.samples.iter().filter(|sw| sw.sample == step) {
+                    for (a, v) in sw.mu_x.iter().enumerate() {
+                        ws.ybar[a] += v;
+                    }
                 }
             }
             Ok(())

@@ -10,17 +10,19 @@
 //! - the own curvature of the end-state functions (collision map, impulses, point heights,
 //!   end contact forces) in `x_end` (and `u(s1)`), chained with the first-order end-state
 //!   sensitivities;
-//! - point heights at the start (clearance), exactly;
+//! - point heights at the start (clearance), exactly; point heights at interior sub-step
+//!   boundaries (clearance between the nodes) through the integrator's second-order pass;
 //! - the tendon-rate terms of the activation rows, curved in the phase duration.
 //!
 //! The objective's division by the stride time is added exactly by the caller.
 
 #![allow(clippy::needless_range_loop)] // dense index arithmetic reads best with indices
 
+use super::swing::{hermite, swing_point, Boundaries, SwingSample};
 use super::GaitNlp;
 use crate::integrate::{
     chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, ControlChain, FdBuffers,
-    Integrator, SegmentInput, SegmentWeights,
+    Integrator, SampleWeight, SegmentInput, SegmentWeights,
 };
 use crate::rows::Term;
 use crate::EvalFailure;
@@ -108,6 +110,7 @@ impl GaitNlp {
         let mut qd_w = vec![0.0; nq];
         let mut impulse_w = vec![0.0; n_rows_next];
         let mut heights: Vec<(usize, bool, f64)> = Vec::new();
+        let mut swing_heights: Vec<(usize, SwingSample, f64)> = Vec::new();
         let mut rate_w = vec![0.0; nu];
         for &(row, term) in &self.seg_terms[s] {
             let lam = lambda[row];
@@ -125,6 +128,12 @@ impl GaitNlp {
                     at_end,
                     coef,
                 } => heights.push((point, at_end, lam * coef)),
+                Term::SwingHeight {
+                    point,
+                    step,
+                    frac,
+                    coef,
+                } => swing_heights.push((point, SwingSample { step, frac }, lam * coef)),
                 Term::Rate { i, coef } => rate_w[i] += lam * coef,
             }
         }
@@ -292,6 +301,89 @@ impl GaitNlp {
             sym_add(&mut lower, np, col_t, col_s1 + i, -w * rate_coef / t_phase);
             sym_add(&mut lower, np, col_t, col_s0 + i, w * rate_coef / t_phase);
         }
+        // point heights between the nodes, `y(q(s))` with `q(s)` linear in the boundary
+        // states `x_k`, `x_(k+1)` and bilinear in the sub-step `h(T)` and their
+        // velocities (see `swing`): the height's own curvature chained with the tangent
+        // of `q(s)`; the cross terms of `h(T)` with the boundary velocities; and the
+        // height's gradient, weighted, into the adjoints of the boundary states, which the
+        // integration's second-order pass carries (the start state is a parameter: its
+        // second derivatives are zero)
+        let substeps = self.problem.substeps;
+        let mut samples: Vec<SampleWeight> = Vec::new();
+        {
+            let bounds = Boundaries {
+                x0: &z[l.state(node)],
+                seg: &self.cache.segs[s],
+                substeps,
+                nx,
+                np,
+            };
+            let h = h_seg / substeps as f64;
+            let dh_dt = h / t_phase;
+            let mut adjoint = |k: usize, i: usize, v: f64, mu_x: &mut [f64]| {
+                if k == substeps {
+                    mu_x[i] += v;
+                } else if k > 0 {
+                    let slot = match samples.iter().position(|sw| sw.sample == k) {
+                        Some(j) => j,
+                        None => {
+                            samples.push(SampleWeight {
+                                sample: k,
+                                mu_x: vec![0.0; nx],
+                            });
+                            samples.len() - 1
+                        }
+                    };
+                    samples[slot].mu_x[i] += v;
+                }
+            };
+            let mut row = vec![0.0; np];
+            for &(point, sample, w) in &swing_heights {
+                let sp = swing_point(&bounds, sample, nq, (h, dh_dt, col_t), true);
+                let (grad, hess) = self.point_height_hessian(&sp.q, point);
+                let weighted: Vec<f64> = hess.iter().map(|v| w * v).collect();
+                let zeros = vec![0.0; nu];
+                let controls = ControlChain {
+                    col_s0,
+                    col_s1,
+                    c0: &zeros,
+                    c1: &zeros,
+                };
+                chain_state_curvature(
+                    &mut lower,
+                    np,
+                    &sp.tangent,
+                    &weighted,
+                    None,
+                    controls,
+                    &mut m,
+                    &mut p,
+                );
+                let (k0, k1) = (sample.step, sample.step + 1);
+                for a in 0..nq {
+                    let g = w * grad[a];
+                    if g == 0.0 {
+                        continue;
+                    }
+                    adjoint(k0, a, g * sp.pos_weights[0], &mut mu_x);
+                    adjoint(k1, a, g * sp.pos_weights[1], &mut mu_x);
+                    adjoint(k0, nq + a, g * sp.vel_weights[0], &mut mu_x);
+                    adjoint(k1, nq + a, g * sp.vel_weights[1], &mut mu_x);
+                    if sample.frac > 0.0 {
+                        // d2 / dT dp of h(T) (h10 qd_k + h11 qd_(k+1))
+                        let [_, h10, _, h11] = hermite(sample.frac);
+                        for (k, c) in [(k0, h10), (k1, h11)] {
+                            bounds.sens_row(k, nq + a, &mut row);
+                            for (j, &r) in row.iter().enumerate() {
+                                if r != 0.0 {
+                                    sym_add(&mut lower, np, col_t, j, g * dh_dt * c * r);
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
         for r in 0..np {
             for c in 0..=r {
                 let v = lower[r * np + c];
@@ -310,6 +402,7 @@ impl GaitNlp {
             mu_x: &mu_x,
             kappa,
             start_forces: &start_w,
+            samples: &samples,
         };
         let seg = SegmentInput::at(&self.problem, z, node);
         worker
