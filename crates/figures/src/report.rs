@@ -71,6 +71,18 @@ pub fn text(s: &Solution) -> String {
             .collect();
         let _ = writeln!(o, "  duty factor: {}", d.join(", "));
     }
+    for l in &s.legs {
+        if let Some(c) = sm.swing_clearance.get(l) {
+            let mid = c
+                .mid_swing_toe_mm
+                .map_or("-".to_string(), |v| format!("{v:.1} mm"));
+            let _ = writeln!(
+                o,
+                "  swing clearance, {l} foot: lowest {:+.2} mm ({} in {}), mid-swing toe {mid}",
+                c.lowest_mm, c.lowest_point, c.lowest_phase
+            );
+        }
+    }
     if !sm.muscle_cost_share.is_empty() {
         let mut shares: Vec<(&String, &f64)> = sm.muscle_cost_share.iter().collect();
         shares.sort_by(|a, b| b.1.total_cmp(a.1));

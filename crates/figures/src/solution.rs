@@ -110,6 +110,26 @@ pub struct Summary {
     /// Prosthesis torque, power and work.
     #[serde(default)]
     pub prosthesis: ProsthesisSummary,
+    /// Swing clearance per leg (absent in files written before it existed).
+    #[serde(default)]
+    pub swing_clearance: BTreeMap<String, SwingClearance>,
+}
+
+/// One foot's swing clearance, from a fine re-integration of the solution.
+#[derive(Clone, Debug, Default, Deserialize)]
+pub struct SwingClearance {
+    /// Lowest height of the foot's heel or toe while out of contact, mm (negative: below
+    /// the floor).
+    pub lowest_mm: f64,
+    /// The point and the phase where it occurs.
+    #[serde(default)]
+    pub lowest_point: String,
+    /// Phase of the lowest point.
+    #[serde(default)]
+    pub lowest_phase: String,
+    /// Minimum toe clearance of mid-swing, mm.
+    #[serde(default)]
+    pub mid_swing_toe_mm: Option<f64>,
 }
 
 /// `samples`: the dense trajectory.

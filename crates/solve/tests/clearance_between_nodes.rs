@@ -1,0 +1,74 @@
+//! Swing clearance between the nodes. A coarse problem (2 segments per phase, 2 RK4
+//! sub-steps) solved with clearance rows at the nodes only drags a swing toe through the
+//! floor between the nodes; the fine re-integration sees it, and so do the clearance rows
+//! between the nodes, which the node rows do not.
+
+use gaitopt_solve::clearance::{swing_clearance, FINE_REFINE};
+use gaitopt_solve::{solve, Quiet};
+use gaitopt_transcription::{GaitNlp, RowKind};
+use std::path::Path;
+
+fn config(sets: &[&str]) -> gaitopt_solve::Config {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    gaitopt_solve::load(&path, &sets).unwrap()
+}
+
+/// Largest clearance-row violation of `z` in the problem of `sets`.
+fn clearance_violation(sets: &[&str], z: &[f64]) -> (f64, usize) {
+    let problem = config(sets).problem().unwrap();
+    let mut nlp = GaitNlp::new(problem, z.to_vec()).unwrap();
+    nlp.evaluate(z, false).unwrap();
+    let rows = nlp.violation_by_kind();
+    let n = nlp
+        .rows()
+        .kind
+        .iter()
+        .filter(|k| **k == RowKind::Clearance)
+        .count();
+    let v = rows
+        .iter()
+        .find(|(k, _)| *k == RowKind::Clearance)
+        .map_or(0.0, |r| r.1);
+    (v, n)
+}
+
+#[test]
+fn a_toe_that_dips_between_the_nodes_is_seen_by_the_rows_between_them() {
+    let coarse = ["segments=2", "substeps=2", "seeds=1"];
+    let nodes_only: Vec<&str> = coarse
+        .iter()
+        .copied()
+        .chain(["clearance_per_substep=0"])
+        .collect();
+    let cfg = config(&nodes_only);
+    let out = solve(&cfg, None, &mut Quiet).unwrap();
+    let best = out.best();
+    assert!(best.converged, "{}", best.result.status);
+    let z = &best.result.x;
+    let problem = cfg.problem().unwrap();
+    let length_mm = 1000.0 * problem.model.units().length;
+    let feet = swing_clearance(&problem, z, problem.substeps * FINE_REFINE).unwrap();
+    let lowest = feet.iter().map(|f| f.lowest).fold(f64::INFINITY, f64::min);
+    eprintln!(
+        "nodes only: lowest swing point {:.2} mm",
+        lowest * length_mm
+    );
+    // through the floor by more than a millimetre, where no row looks
+    assert!(lowest * length_mm < -1.0, "{}", lowest * length_mm);
+    let (at_nodes, n_nodes) = clearance_violation(&nodes_only, z);
+    assert!(at_nodes < 1e-7, "the node rows hold: {at_nodes}");
+    let between: Vec<&str> = coarse
+        .iter()
+        .copied()
+        .chain(["clearance_per_substep=4"])
+        .collect();
+    let (seen, n_between) = clearance_violation(&between, z);
+    eprintln!(
+        "{n_nodes} rows at the nodes see {at_nodes:.1e}; {n_between} rows see {:.2} mm",
+        seen * length_mm
+    );
+    assert!(n_between > 4 * n_nodes);
+    // the rows between the nodes see most of the dip the fine integration finds
+    assert!(seen > 0.5 * -lowest, "{seen} vs {lowest}");
+}
