@@ -2,7 +2,8 @@
 //! and a grid of varied config keys), its expansion into named jobs and continuation
 //! chains, shards of a sweep for clusters, running the jobs as child processes of the
 //! `gaitopt` binary over a pool of workers, the resumable summary table
-//! (`summary.csv`, `summary.json`) and the merge of shards' summaries.
+//! (`summary.csv`, `summary.json`), the certification of the front after the chains
+//! (dominance check and repairs, [`certify`]) and the merge of shards' summaries.
 //!
 //! It does not solve anything itself: every job is `gaitopt solve` in its own process,
 //! because Ipopt's linear solver MUMPS is not thread-safe, and each job's config is
@@ -13,6 +14,7 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod certify;
 pub mod grid;
 pub mod merge;
 pub mod reuse;
@@ -20,9 +22,10 @@ pub mod run;
 pub mod spec;
 pub mod summary;
 
+pub use certify::{recheck, Certifier, Report};
 pub use grid::{chains, expand, Job, Shard, ShardError};
 pub use merge::{merge, MergeError};
 pub use reuse::Reuse;
 pub use run::{plan, run, Counts, Observer, Outcome, Plan, RunError, RunOptions, Silent};
-pub use spec::{SpecError, Sweep};
+pub use spec::{CertifySettings, SpecError, Sweep};
 pub use summary::{Row, Summary, SummaryError};

@@ -9,6 +9,9 @@
 //! both warm-started from solutions with the same decision vector. A solve is
 //! deterministic for the same build, so the copy is what solving again would give. Only
 //! converged jobs are taken. The copy's `job.json` names its origin (`reused_from`).
+//! A job whose solution certification replaced, or whose warm start's did
+//! ([`crate::certify`]: its folder holds `attempts/original`), is not taken: its start can
+//! no longer be told from its folder.
 
 use crate::run::{read_json, same_problem, JOB_FILE, SOLUTION_FILE};
 use serde_json::Value;
@@ -88,6 +91,14 @@ impl Reuse {
 /// The candidate in job folder `dir` of sweep folder `sweep_dir`: converged (exit code 0
 /// and `converged` in its solution), with its warm start still readable.
 fn candidate(sweep_dir: &Path, dir: &Path) -> Option<Candidate> {
+    let replaced = |d: &Path| {
+        d.join(crate::certify::ATTEMPTS_DIR)
+            .join(crate::certify::ORIGINAL_DIR)
+            .exists()
+    };
+    if replaced(dir) {
+        return None;
+    }
     let facts = read_json(&dir.join(JOB_FILE))?;
     if facts["exit_code"].as_i64() != Some(0) {
         return None;
@@ -98,6 +109,7 @@ fn candidate(sweep_dir: &Path, dir: &Path) -> Option<Candidate> {
     }
     let start = match facts["init"].as_str() {
         None => None,
+        Some(init) if replaced(&sweep_dir.join(init)) => return None,
         Some(init) => Some(decision_vector(&sweep_dir.join(init).join(SOLUTION_FILE))?),
     };
     Some(Candidate {

@@ -70,6 +70,9 @@ pub struct RunOptions {
     /// Other sweeps' output folders whose converged jobs stand in for this sweep's jobs
     /// of the same problem started the same way ([`crate::reuse`]).
     pub reuse: Vec<PathBuf>,
+    /// Certify the front after the chains ([`crate::certify`]) when the sweep file's
+    /// `certify` is on too; `false` (`gaitopt sweep --no-certify`) skips it.
+    pub certify: bool,
 }
 
 /// Progress of a run.
@@ -100,6 +103,10 @@ pub trait Observer {
     fn started(&mut self, _job: &Job, _init: Option<&str>, _counts: &Counts) {}
     /// A child ended and its row is in the summary.
     fn finished(&mut self, _row: &Row, _counts: &Counts) {}
+    /// A certification round starts with this many re-solves.
+    fn certify_round(&mut self, _round: usize, _attempts: usize) {}
+    /// A certification re-solve ended (before the round's results are applied).
+    fn attempt_finished(&mut self, _attempt: &crate::certify::AttemptEvent) {}
 }
 
 /// An observer that ignores everything.
@@ -114,6 +121,8 @@ pub struct Outcome {
     pub summary: Summary,
     /// Final counts.
     pub counts: Counts,
+    /// What certification did (`None`: it did not run).
+    pub certification: Option<crate::certify::Report>,
 }
 
 /// The jobs of a sweep and the continuation chains of one shard, every job's config
@@ -280,7 +289,25 @@ pub fn run(
     if let Some(e) = failure {
         return Err(e.into());
     }
-    Ok(Outcome { summary, counts })
+    let certification = if opts.certify && sweep.certify.enabled {
+        let certifier = crate::certify::Certifier {
+            sweep,
+            program: &opts.program,
+            out: &opts.out,
+            workers: opts.workers,
+            settings: sweep.certify,
+            jobs: &jobs,
+            problems: &problems,
+        };
+        Some(certifier.run(&mut summary, observer)?)
+    } else {
+        None
+    };
+    Ok(Outcome {
+        summary,
+        counts,
+        certification,
+    })
 }
 
 /// What every worker shares.
@@ -439,15 +466,37 @@ fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
 /// solve, which divides the cores among them).
 fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, sharing: usize) -> Row {
     let dir = opts.out.join(&job.name);
+    let start = init.map(|prev| (prev, opts.out.join(prev).join(SOLUTION_FILE)));
+    solve_into(
+        sweep,
+        &opts.program,
+        job,
+        start.as_ref().map(|(n, p)| (*n, p.as_path())),
+        sharing,
+        &dir,
+    )
+}
+
+/// Solves `job` into the folder `dir` (its own folder, or one of its certification
+/// attempts), warm-started from `init` (the name of the job and the solution file),
+/// writing `job.json` there; the row of the result.
+pub(crate) fn solve_into(
+    sweep: &Sweep,
+    program: &Path,
+    job: &Job,
+    init: Option<(&str, &Path)>,
+    sharing: usize,
+    dir: &Path,
+) -> Row {
     let start = Instant::now();
     let mut facts = JobFacts {
         job: &job.name,
         values: &job.values,
         exit_code: None,
         wall_seconds: 0.0,
-        init,
+        init: init.map(|(name, _)| name),
     };
-    let result = launch(sweep, opts, job, init, sharing, &dir);
+    let result = launch(sweep, program, job, init.map(|(_, p)| p), sharing, dir);
     facts.wall_seconds = start.elapsed().as_secs_f64();
     match result {
         Err(message) => error_row(&facts, &message),
@@ -455,7 +504,7 @@ fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, shar
             facts.exit_code = status.code();
             let record = json!({
                 "exit_code": facts.exit_code,
-                "init": init,
+                "init": facts.init,
                 "process_seconds": facts.wall_seconds,
             });
             let _ = std::fs::write(dir.join(JOB_FILE), format!("{record:#}\n"));
@@ -532,21 +581,27 @@ fn reuse_job(opts: &RunOptions, job: &Job, init: Option<&str>, src: &Path) -> Ro
 /// Prepares the job folder and runs the child to its end.
 fn launch(
     sweep: &Sweep,
-    opts: &RunOptions,
+    program: &Path,
     job: &Job,
-    init: Option<&str>,
+    init: Option<&Path>,
     sharing: usize,
     dir: &Path,
 ) -> Result<std::process::ExitStatus, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    // a stale result must not pass for this run's
-    for stale in [SOLUTION_FILE, JOB_FILE] {
+    // a stale result must not pass for this run's (nor the certification record and
+    // attempts of an earlier solution of this folder)
+    for stale in [SOLUTION_FILE, JOB_FILE, crate::certify::STATE_FILE] {
         let path = dir.join(stale);
         match std::fs::remove_file(&path) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => return Err(format!("cannot remove {}: {e}", path.display())),
         }
+    }
+    let attempts = dir.join(crate::certify::ATTEMPTS_DIR);
+    if attempts.is_dir() {
+        std::fs::remove_dir_all(&attempts)
+            .map_err(|e| format!("cannot remove {}: {e}", attempts.display()))?;
     }
     let mut args: Vec<String> = vec![
         "solve".into(),
@@ -558,19 +613,13 @@ fn launch(
         args.push("--set".into());
         args.push(set.clone());
     }
-    if let Some(prev) = init {
+    if let Some(file) = init {
         args.push("--init".into());
-        args.push(
-            opts.out
-                .join(prev)
-                .join(SOLUTION_FILE)
-                .display()
-                .to_string(),
-        );
+        args.push(file.display().to_string());
     }
     args.push("-q".into());
 
-    let line = std::iter::once(opts.program.display().to_string())
+    let line = std::iter::once(program.display().to_string())
         .chain(args.iter().cloned())
         .map(|a| shell_quote(&a))
         .collect::<Vec<_>>()
@@ -584,7 +633,7 @@ fn launch(
     let log_err = log
         .try_clone()
         .map_err(|e| format!("cannot share {}: {e}", log_path.display()))?;
-    Command::new(&opts.program)
+    Command::new(program)
         .args(&args)
         // the solve shares the cores among this many processes (Hessian threads)
         .env(gaitopt_solve::WORKERS_ENV, sharing.to_string())
@@ -592,7 +641,7 @@ fn launch(
         .stdout(log)
         .stderr(log_err)
         .status()
-        .map_err(|e| format!("cannot start {}: {e}", opts.program.display()))
+        .map_err(|e| format!("cannot start {}: {e}", program.display()))
 }
 
 /// Why a child left no solution: a signal, or the last line it printed.
@@ -668,6 +717,7 @@ mod tests {
             shard: None,
             resume: false,
             reuse: Vec::new(),
+            certify: true,
         };
         let outcome = run(&sweep, &opts, &mut Silent).unwrap();
         let failed = outcome.summary.failed();

@@ -3,6 +3,9 @@
 //! ```toml
 //! base = "../paper/amputee.toml"   # problem config, relative to the sweep file
 //! continuation = "lambda"          # optional; default: the first key of [vary]; "none"
+//! certify = true                   # optional: the dominance check and repairs after the
+//! certify_rounds = 5               # chains (crate::certify), its rounds cap and margin
+//! certify_margin = 1e-4
 //! [set]                            # optional overrides applied to every job
 //! seeds = 4
 //! [vary]                           # the grid: every combination, lists in their order
@@ -99,7 +102,42 @@ pub struct Sweep {
     pub vary: Vec<Axis>,
     /// The key along which jobs warm-start from their neighbour; `None` disables.
     pub continuation: Option<String>,
+    /// What to do after the chains: the dominance check and repairs
+    /// ([`crate::certify`]).
+    pub certify: CertifySettings,
 }
+
+/// The certification settings of a sweep file (`certify`, `certify_rounds`,
+/// `certify_margin`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CertifySettings {
+    /// Whether to check and repair the front after the chains (`certify`, default true).
+    pub enabled: bool,
+    /// Most rounds of re-solves (`certify_rounds`, default
+    /// [`crate::certify::DEFAULT_ROUNDS`], 0 ..= [`MAX_CERTIFY_ROUNDS`]; 0 checks and marks
+    /// the jobs without re-solving any).
+    pub rounds: usize,
+    /// Relative margin of the dominance check (`certify_margin`, default
+    /// [`crate::certify::DEFAULT_MARGIN`], 0 <= margin <= [`MAX_CERTIFY_MARGIN`]): job i is
+    /// beaten by a solution only when that solution's objective under i's weights is below
+    /// `J_i - margin |J_i|`.
+    pub margin: f64,
+}
+
+impl Default for CertifySettings {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            rounds: crate::certify::DEFAULT_ROUNDS,
+            margin: crate::certify::DEFAULT_MARGIN,
+        }
+    }
+}
+
+/// Largest `certify_rounds` allowed.
+pub const MAX_CERTIFY_ROUNDS: usize = 100;
+/// Largest `certify_margin` allowed.
+pub const MAX_CERTIFY_MARGIN: f64 = 0.1;
 
 /// The file as written, before validation.
 #[derive(Debug, Deserialize)]
@@ -107,6 +145,9 @@ pub struct Sweep {
 struct RawSweep {
     base: PathBuf,
     continuation: Option<String>,
+    certify: Option<bool>,
+    certify_rounds: Option<i64>,
+    certify_margin: Option<f64>,
     #[serde(default)]
     set: Ordered,
     #[serde(default)]
@@ -368,12 +409,43 @@ impl Sweep {
             }
         }
 
+        let mut certify = CertifySettings::default();
+        if let Some(enabled) = raw.certify {
+            certify.enabled = enabled;
+        }
+        if let Some(rounds) = raw.certify_rounds {
+            certify.rounds = usize::try_from(rounds)
+                .ok()
+                .filter(|r| *r <= MAX_CERTIFY_ROUNDS)
+                .ok_or_else(|| {
+                    invalid(
+                        "certify_rounds",
+                        rounds,
+                        &format!(
+                            "a whole number 0 <= certify_rounds <= {MAX_CERTIFY_ROUNDS} \
+                             (0: check and mark the jobs without re-solving)"
+                        ),
+                    )
+                })?;
+        }
+        if let Some(margin) = raw.certify_margin {
+            if !(0.0..=MAX_CERTIFY_MARGIN).contains(&margin) {
+                return Err(invalid(
+                    "certify_margin",
+                    margin,
+                    &format!("a relative margin 0 <= certify_margin <= {MAX_CERTIFY_MARGIN}"),
+                ));
+            }
+            certify.margin = margin;
+        }
+
         Ok(Sweep {
             file: path.to_path_buf(),
             base,
             set,
             vary,
             continuation,
+            certify,
         })
     }
 

@@ -7,12 +7,16 @@
 //! `ankle_share_*` and `muscle_cost_share` becomes `muscle_share_*`). A summary column
 //! whose name is also a varied key (`speed`: the non-dimensional speed of the solution,
 //! when the sweep varies the `speed` key in m/s) gets the prefix `summary_`. A cell a row
-//! does not have is empty in the CSV and absent in the JSON.
+//! does not have is empty in the CSV and absent in the JSON. After a certification the
+//! last columns are `certified`, `repairs`, `attempts` and `repaired_from`
+//! ([`crate::certify`]); a summary without them was not certified (unknown).
 //!
 //! `summary.json` holds `format`, `sweep` (the sweep file), `shard`, `varied`, `jobs`
 //! (every job name of the sweep in grid order, also those of other shards), `columns`,
-//! `rows` (objects keyed by column) and `dirs` (job name to the folder holding its
-//! `solution.json`, relative to the summary's folder when inside it).
+//! `rows` (objects keyed by column), `dirs` (job name to the folder holding its
+//! `solution.json`, relative to the summary's folder when inside it) and `certify` (the
+//! margin, rounds cap, rounds run, whether the cap stopped it and the scope: `sweep`,
+//! `shard K/N` or `merge`; `null` without certification).
 
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
@@ -253,7 +257,10 @@ pub fn flatten_summary(summary: &Value, varied: &[&str]) -> Vec<(String, Value)>
         flatten_into(prefix, &map[k], &mut out);
     }
     for (name, _) in &mut out {
-        if varied.contains(&name.as_str()) || name == "job" || JOB_COLUMNS.contains(&name.as_str())
+        if varied.contains(&name.as_str())
+            || name == "job"
+            || JOB_COLUMNS.contains(&name.as_str())
+            || crate::certify::CERTIFY_COLUMNS.contains(&name.as_str())
         {
             *name = format!("summary_{name}");
         }
@@ -290,12 +297,17 @@ pub struct Summary {
     pub rows: Vec<Row>,
     /// Job name to the folder of its `solution.json`.
     pub dirs: BTreeMap<String, String>,
+    /// How the rows were certified (`margin`, `max_rounds`, `rounds`, `capped`, `scope`;
+    /// [`crate::certify`]); `None` when they were not.
+    pub certify: Option<Value>,
 }
 
 impl Summary {
-    /// The columns in order: `job`, the job columns, the varied keys, then the summary
-    /// columns in order of first appearance.
+    /// The columns in order: `job`, the job columns, the varied keys, the summary
+    /// columns in order of first appearance, then the certification columns
+    /// ([`crate::certify::CERTIFY_COLUMNS`]) that any row has.
     pub fn columns(&self) -> Vec<String> {
+        let certify = crate::certify::CERTIFY_COLUMNS;
         let mut cols: Vec<String> = std::iter::once("job")
             .chain(JOB_COLUMNS)
             .map(str::to_string)
@@ -303,9 +315,14 @@ impl Summary {
             .collect();
         for row in &self.rows {
             for (c, _) in &row.cells {
-                if !cols.contains(c) {
+                if !cols.contains(c) && !certify.contains(&c.as_str()) {
                     cols.push(c.clone());
                 }
+            }
+        }
+        for c in certify {
+            if self.rows.iter().any(|r| r.get(c).is_some()) {
+                cols.push(c.to_string());
             }
         }
         cols
@@ -398,6 +415,7 @@ impl Summary {
             "columns": self.columns(),
             "rows": rows,
             "dirs": self.dirs,
+            "certify": self.certify,
         })
     }
 
@@ -478,6 +496,7 @@ impl Summary {
             jobs: strings(&doc["jobs"]),
             rows,
             dirs,
+            certify: doc.get("certify").filter(|v| !v.is_null()).cloned(),
         })
     }
 

@@ -1,0 +1,746 @@
+//! Fronts that certify themselves: after a sweep's chains, every converged job is checked
+//! against every other converged job of its decision space, and a job that another
+//! solution beats under its own weights is re-solved from that solution.
+//!
+//! **Dominance.** Job i, with weights `(w_h, w_p)` (its `summary.objective_weights`:
+//! `(lambda, 1 - lambda)` for a robotic prosthesis, `(1, 0)` for a passive one or a
+//! non-amputee) and objective `J_i` (its `summary.total_cost_rate`), is *beaten* by job
+//! j when `w_h h_j + w_p p_j < J_i - margin |J_i|`, where `h_j`, `p_j` are j's
+//! `human_cost_rate` and `prosthesis_cost_rate`. The relative margin (default
+//! [`DEFAULT_MARGIN`], `certify_margin` in the sweep file) keeps rounding in the
+//! reported costs from triggering repairs.
+//!
+//! **Decision space.** Two jobs are compared when their resolved configs (the
+//! `problem` their `solution.json` records) are equal apart from `lambda` and the
+//! settings that change how a problem is solved but not the problem: `seeds`, `solver`,
+//! `strategy` (the model is compared by file name, as `--resume` does). A symmetric
+//! solution is feasible for the problem without the symmetry constraint, so a symmetric
+//! job may also beat a free one whose config is equal apart from `symmetry`,
+//! `symmetry_angle` and `symmetry_rate` besides those; never the other way round.
+//!
+//! **Repair.** A beaten job is re-solved with its own config from the solution that
+//! beats it most and that it has not yet been tried from (`gaitopt solve ... --init
+//! <j>/solution.json`, as the chains warm-start). In sweeps that vary a numeric key
+//! besides the continuation key (`prosthesis.mass_factor`, `speed`), every job is also
+//! tried from the solutions of its neighbours along that key (the adjacent values in
+//! its list, every other value equal): other problems, so only extra starts. Each
+//! re-solve goes into `DIR/<job>/attempts/<n>/` (`solution.json`, `solve.log`,
+//! `command.txt`, `job.json`) and is never deleted. The job keeps the better of its
+//! current and new solutions: a re-solve is kept when it converged and its objective is
+//! lower (or the current one did not converge). Keeping one copies its files into
+//! `DIR/<job>/` (the folder every other tool reads); the first time, the chain's own
+//! solution is copied to `DIR/<job>/attempts/original/` first. `DIR/<job>/certify.json`
+//! records every attempt (round, reason, start, status, objectives, kept) and which is
+//! current. Rounds repeat until no job is beaten by a solution it has not been tried
+//! from and no neighbour start is untried, at most `certify_rounds` (default
+//! [`DEFAULT_ROUNDS`]) rounds; the report says when the cap stopped it.
+//!
+//! **Marks.** The summary gains the columns [`CERTIFY_COLUMNS`]: `certified` (converged
+//! and beaten by no converged solution of its decision space in this summary),
+//! `repairs` (re-solves kept), `attempts` (re-solves tried) and `repaired_from` (the job
+//! whose solution started the current one, when it was repaired). A shard certifies
+//! within its own jobs; `gaitopt merge` recomputes `certified` across the merged jobs
+//! ([`recheck`], without solving) and `gaitopt sweep --certify-only` repairs an existing
+//! folder.
+
+use crate::grid::Job;
+use crate::run::{read_json, solve_into, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
+use crate::spec::{CertifySettings, Sweep};
+use crate::summary::{row_from_solution, write_atomic, JobFacts, Row, Summary, SummaryError};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::collections::VecDeque;
+use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Mutex};
+use std::time::Instant;
+
+/// Default relative margin of the dominance check: a solution beats job i only when its
+/// objective under i's weights is lower than `J_i` by more than `1e-4 |J_i|` (the costs
+/// in a summary have about 6 significant digits).
+pub const DEFAULT_MARGIN: f64 = 1e-4;
+/// Default cap on the rounds of re-solves.
+pub const DEFAULT_ROUNDS: usize = 5;
+/// The certification record inside a job folder.
+pub const STATE_FILE: &str = "certify.json";
+/// The folder of a job's re-solves inside its job folder.
+pub const ATTEMPTS_DIR: &str = "attempts";
+/// Where a job's chain solution is kept once a re-solve replaced it (inside
+/// [`ATTEMPTS_DIR`]).
+pub const ORIGINAL_DIR: &str = "original";
+/// The `format` word of `certify.json`.
+pub const STATE_FORMAT: &str = "gaitopt-certify/1";
+/// The columns certification adds to a summary, after every other column.
+pub const CERTIFY_COLUMNS: [&str; 4] = ["certified", "repairs", "attempts", "repaired_from"];
+
+/// Config keys that change how a problem is solved, not the problem.
+const SOLVE_KEYS: [&str; 4] = ["lambda", "seeds", "solver", "strategy"];
+/// Config keys of the symmetry constraint.
+const SYMMETRY_KEYS: [&str; 3] = ["symmetry", "symmetry_angle", "symmetry_rate"];
+/// Varied keys that are never neighbours: they change the problem size or only the solve.
+const NOT_NEIGHBOURS: [&str; 5] = ["segments", "model", "seeds", "symmetry", "lambda"];
+
+/// A converged solution as the dominance check sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Job name.
+    pub job: String,
+    /// The job's config without the solve settings and `lambda` ([`decision_space`]).
+    pub space: Value,
+    /// [`Point::space`] without the symmetry settings.
+    pub free_space: Value,
+    /// Whether the solution satisfies the symmetry constraint.
+    pub symmetric: bool,
+    /// Weights of the human and the prosthesis cost rate in its objective.
+    pub weights: (f64, f64),
+    /// Human cost rate.
+    pub human: f64,
+    /// Prosthesis cost rate.
+    pub prosthesis: f64,
+    /// Its own objective.
+    pub objective: f64,
+}
+
+/// `problem` without the keys of `drop`, its model by file name.
+fn strip(problem: &Value, drop: &[&str]) -> Value {
+    let mut v = problem.clone();
+    if let Some(map) = v.as_object_mut() {
+        for k in drop {
+            map.remove(*k);
+        }
+        if let Some(m) = map.get_mut("model") {
+            let name = m
+                .as_str()
+                .and_then(|s| Path::new(s).file_name())
+                .map(|n| n.to_string_lossy().into_owned());
+            *m = name.map(Value::String).unwrap_or(Value::Null);
+        }
+    }
+    v
+}
+
+/// The decision-space key of a resolved config: equal keys, equal problems apart from
+/// the objective's weights.
+pub fn decision_space(problem: &Value) -> Value {
+    strip(problem, &SOLVE_KEYS)
+}
+
+impl Point {
+    /// The point of the solution `doc` of a job whose resolved config is `problem`
+    /// (`None` when the summary lacks the cost rates).
+    pub fn new(job: &str, problem: &Value, doc: &Value) -> Option<Point> {
+        let s = &doc["summary"];
+        let human = s["human_cost_rate"].as_f64()?;
+        let prosthesis = s["prosthesis_cost_rate"].as_f64()?;
+        let weights = match (
+            s["objective_weights"]["human"].as_f64(),
+            s["objective_weights"]["prosthesis"].as_f64(),
+        ) {
+            (Some(h), Some(p)) => (h, p),
+            _ if problem["prosthesis"]["kind"] == "passive" => (1.0, 0.0),
+            _ => {
+                let l = problem["lambda"].as_f64()?;
+                (l, 1.0 - l)
+            }
+        };
+        let objective = s["total_cost_rate"]
+            .as_f64()
+            .unwrap_or(weights.0 * human + weights.1 * prosthesis);
+        let mut free = SOLVE_KEYS.to_vec();
+        free.extend(SYMMETRY_KEYS);
+        Some(Point {
+            job: job.to_string(),
+            space: decision_space(problem),
+            free_space: strip(problem, &free),
+            symmetric: problem["symmetry"] == true,
+            weights,
+            human,
+            prosthesis,
+            objective,
+        })
+    }
+
+    /// This solution's objective under `weights`.
+    pub fn under(&self, weights: (f64, f64)) -> f64 {
+        weights.0 * self.human + weights.1 * self.prosthesis
+    }
+}
+
+/// By how much solution `j` beats job `i` under i's weights: `Some(J_i - value)` when it
+/// does (by more than `margin |J_i|`), `None` when it does not or the two are not
+/// comparable (other decision spaces, a free solution against a symmetric job, the same
+/// job).
+pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
+    if i.job == j.job {
+        return None;
+    }
+    let comparable =
+        i.space == j.space || (!i.symmetric && j.symmetric && i.free_space == j.free_space);
+    if !comparable {
+        return None;
+    }
+    let gain = i.objective - j.under(i.weights);
+    (gain > margin * i.objective.abs()).then_some(gain)
+}
+
+/// For each point, the points that beat it, best first: `(index, gain)`.
+pub fn beaten_by(points: &[Point], margin: f64) -> Vec<Vec<(usize, f64)>> {
+    points
+        .iter()
+        .map(|i| {
+            let mut by: Vec<(usize, f64)> = points
+                .iter()
+                .enumerate()
+                .filter_map(|(k, j)| beats(i, j, margin).map(|g| (k, g)))
+                .collect();
+            by.sort_by(|a, b| b.1.total_cmp(&a.1));
+            by
+        })
+        .collect()
+}
+
+/// Why a job is re-solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Reason {
+    /// Another solution of its decision space beats it.
+    Beaten,
+    /// A neighbour along a varied model key (an extra start).
+    Neighbour,
+}
+
+/// One re-solve of a job, as `certify.json` records it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Attempt {
+    /// 1, 2, ...: its folder is `attempts/<number>`.
+    pub number: usize,
+    /// The certification round of the run that made it (1, 2, ...).
+    pub round: usize,
+    /// Why.
+    pub reason: Reason,
+    /// The job whose solution started it.
+    pub from: String,
+    /// That solution's human and prosthesis cost rate (to tell it from a later one).
+    pub from_costs: (f64, f64),
+    /// The re-solve's status word.
+    pub status: String,
+    /// Whether it converged.
+    pub converged: bool,
+    /// Its objective (`total_cost_rate`), when it has a solution.
+    pub objective: Option<f64>,
+    /// The objective of the job's solution before it (`None`: that one had not converged).
+    pub previous: Option<f64>,
+    /// Whether it became the job's solution.
+    pub kept: bool,
+}
+
+/// A job's `certify.json`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// [`STATE_FORMAT`].
+    pub format: String,
+    /// The attempt whose solution is the job's (`None`: the chain's own).
+    pub current: Option<usize>,
+    /// Every re-solve, in order.
+    pub attempts: Vec<Attempt>,
+}
+
+impl State {
+    /// The record in job folder `dir` (empty when there is none).
+    pub fn read(dir: &Path) -> State {
+        read_json(&dir.join(STATE_FILE))
+            .and_then(|v| serde_json::from_value(v).ok())
+            .unwrap_or_default()
+    }
+
+    fn write(&self, dir: &Path) -> Result<(), SummaryError> {
+        let mut state = self.clone();
+        state.format = STATE_FORMAT.into();
+        let mut text = serde_json::to_string_pretty(&state).expect("serialisable");
+        text.push('\n');
+        write_atomic(&dir.join(STATE_FILE), text.as_bytes())
+    }
+
+    /// Whether the job was tried from `from`'s solution with these costs.
+    fn tried(&self, from: &str, costs: (f64, f64)) -> bool {
+        self.attempts.iter().any(|a| {
+            a.from == from
+                && a.from_costs.0.to_bits() == costs.0.to_bits()
+                && a.from_costs.1.to_bits() == costs.1.to_bits()
+        })
+    }
+
+    /// Re-solves kept.
+    pub fn repairs(&self) -> usize {
+        self.attempts.iter().filter(|a| a.kept).count()
+    }
+
+    /// The start of the current solution, when it is a re-solve.
+    pub fn repaired_from(&self) -> Option<&str> {
+        let n = self.current?;
+        self.attempts
+            .iter()
+            .find(|a| a.number == n)
+            .map(|a| a.from.as_str())
+    }
+}
+
+/// A re-solve that ended, for progress output.
+#[derive(Clone, Debug)]
+pub struct AttemptEvent {
+    /// The job re-solved.
+    pub job: String,
+    /// The job whose solution started it.
+    pub from: String,
+    /// Why.
+    pub reason: Reason,
+    /// Status word of the re-solve.
+    pub status: String,
+    /// Its objective, when it has a solution.
+    pub objective: Option<f64>,
+    /// The job's objective before it.
+    pub previous: Option<f64>,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+/// What a certification did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Report {
+    /// Rounds of re-solves run.
+    pub rounds: usize,
+    /// Whether the rounds cap stopped it with re-solves still to try.
+    pub capped: bool,
+    /// Re-solves run.
+    pub attempts: usize,
+    /// Jobs whose solution a re-solve replaced in this run.
+    pub repaired: Vec<String>,
+    /// Converged jobs checked.
+    pub converged: usize,
+    /// Converged jobs that nothing beats.
+    pub certified: usize,
+    /// Converged jobs still beaten, with the job that beats each most.
+    pub beaten: Vec<(String, String)>,
+}
+
+/// Certification of one output folder: what it needs to re-solve jobs.
+pub struct Certifier<'a> {
+    /// The sweep (base config of the re-solves).
+    pub sweep: &'a Sweep,
+    /// The `gaitopt` binary.
+    pub program: &'a Path,
+    /// The folder of the summary (job folders are found through its `dirs`).
+    pub out: &'a Path,
+    /// Worker processes at once.
+    pub workers: usize,
+    /// Rounds cap and margin.
+    pub settings: CertifySettings,
+    /// Every job of the sweep.
+    pub jobs: &'a [Job],
+    /// Each job's resolved config.
+    pub problems: &'a [Value],
+}
+
+/// One re-solve to run.
+struct Planned {
+    job: usize,
+    dir: PathBuf,
+    number: usize,
+    reason: Reason,
+    from: String,
+    from_file: PathBuf,
+    from_costs: (f64, f64),
+}
+
+/// A job folder of a summary in folder `out`.
+fn job_dir(summary: &Summary, out: &Path, job: &str) -> PathBuf {
+    out.join(summary.dirs.get(job).map(String::as_str).unwrap_or(job))
+}
+
+/// The converged rows' points, from their solution files (`problem_of` gives a job's
+/// resolved config, else the file's `problem` is used).
+fn points(
+    summary: &Summary,
+    out: &Path,
+    problem_of: &dyn Fn(&str) -> Option<Value>,
+) -> Vec<Point> {
+    summary
+        .rows
+        .iter()
+        .filter(|r| r.converged())
+        .filter_map(|r| {
+            let doc = read_json(&job_dir(summary, out, &r.job).join(SOLUTION_FILE))?;
+            let problem = problem_of(&r.job).unwrap_or_else(|| doc["problem"].clone());
+            Point::new(&r.job, &problem, &doc)
+        })
+        .collect()
+}
+
+/// Sets the certification cells of every row: `certified` from `points`, the rest from
+/// the jobs' `certify.json` (rows of jobs without a readable solution get no cells).
+fn mark(summary: &mut Summary, out: &Path, points: &[Point], margin: f64) -> Report {
+    let by = beaten_by(points, margin);
+    let mut report = Report {
+        converged: points.len(),
+        ..Report::default()
+    };
+    let dirs: Vec<PathBuf> = summary
+        .rows
+        .iter()
+        .map(|r| job_dir(summary, out, &r.job))
+        .collect();
+    for (row, dir) in summary.rows.iter_mut().zip(dirs) {
+        row.cells
+            .retain(|(c, _)| !CERTIFY_COLUMNS.contains(&c.as_str()));
+        let certified = match points.iter().position(|p| p.job == row.job) {
+            Some(k) => match by[k].first() {
+                None => {
+                    report.certified += 1;
+                    true
+                }
+                Some((j, _)) => {
+                    report
+                        .beaten
+                        .push((row.job.clone(), points[*j].job.clone()));
+                    false
+                }
+            },
+            None if row.converged() => continue,
+            None => false,
+        };
+        let state = State::read(&dir);
+        row.cells.push(("certified".into(), json!(certified)));
+        row.cells.push(("repairs".into(), json!(state.repairs())));
+        row.cells
+            .push(("attempts".into(), json!(state.attempts.len())));
+        if let Some(from) = state.repaired_from() {
+            row.cells.push(("repaired_from".into(), json!(from)));
+        }
+    }
+    report
+}
+
+/// Recomputes `certified` for the rows of `summary` (e.g. merged shards, whose jobs were
+/// certified only within their shard) without solving anything; `dir` is the summary's
+/// folder. A converged row whose solution cannot be read gets no certification cells.
+pub fn recheck(summary: &mut Summary, dir: &Path, margin: f64) -> Report {
+    let pts = points(summary, dir, &|_| None);
+    mark(summary, dir, &pts, margin)
+}
+
+impl Certifier<'_> {
+    fn index(&self, job: &str) -> Option<usize> {
+        self.jobs.iter().position(|j| j.name == job)
+    }
+
+    /// Checks the front of `summary`, re-solving beaten jobs round by round, marks every
+    /// row and writes the summary.
+    pub fn run(
+        &self,
+        summary: &mut Summary,
+        observer: &mut dyn Observer,
+    ) -> Result<Report, SummaryError> {
+        let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
+        let margin = self.settings.margin;
+        let mut rounds = 0;
+        let mut capped = false;
+        let mut attempts = 0;
+        let mut repaired: Vec<String> = Vec::new();
+        loop {
+            let pts = points(summary, self.out, &problem_of);
+            let planned = self.plan(summary, &pts);
+            if planned.is_empty() {
+                break;
+            }
+            if rounds == self.settings.rounds {
+                capped = true;
+                break;
+            }
+            rounds += 1;
+            attempts += planned.len();
+            observer.certify_round(rounds, planned.len());
+            let results = self.solve_all(summary, planned, observer);
+            for (p, row) in results {
+                if self.apply(summary, &p, row, rounds)? {
+                    if !repaired.contains(&self.jobs[p.job].name) {
+                        repaired.push(self.jobs[p.job].name.clone());
+                    }
+                }
+            }
+            summary.write(self.out)?;
+        }
+        let pts = points(summary, self.out, &problem_of);
+        let mut report = mark(summary, self.out, &pts, margin);
+        report.rounds = rounds;
+        report.capped = capped;
+        report.attempts = attempts;
+        report.repaired = repaired;
+        summary.certify = Some(json!({
+            "margin": margin,
+            "max_rounds": self.settings.rounds,
+            "rounds": rounds,
+            "capped": capped,
+            "scope": summary.shard.as_ref().map_or("sweep".to_string(), |s| format!("shard {s}")),
+        }));
+        summary.write(self.out)?;
+        Ok(report)
+    }
+
+    /// The re-solves of the next round: each beaten job from the best solution beating it
+    /// that it was not tried from, and each job from its neighbours' solutions not tried.
+    fn plan(&self, summary: &Summary, pts: &[Point]) -> Vec<Planned> {
+        let by = beaten_by(pts, self.settings.margin);
+        let mut planned: Vec<Planned> = Vec::new();
+        for row in &summary.rows {
+            let Some(job) = self.index(&row.job) else {
+                continue;
+            };
+            let dir = job_dir(summary, self.out, &row.job);
+            let state = State::read(&dir);
+            let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
+            let mut add = |reason, from: &Point, planned: &mut Vec<Planned>| {
+                next += 1;
+                planned.push(Planned {
+                    job,
+                    dir: dir.clone(),
+                    number: next,
+                    reason,
+                    from: from.job.clone(),
+                    from_file: job_dir(summary, self.out, &from.job).join(SOLUTION_FILE),
+                    from_costs: (from.human, from.prosthesis),
+                });
+            };
+            if let Some(k) = pts.iter().position(|p| p.job == row.job) {
+                let best = by[k].iter().map(|(j, _)| &pts[*j]).find(|j| {
+                    !state.tried(&j.job, (j.human, j.prosthesis))
+                });
+                if let Some(j) = best {
+                    add(Reason::Beaten, j, &mut planned);
+                }
+            }
+            for n in self.neighbours(job) {
+                let Some(p) = pts.iter().find(|p| p.job == self.jobs[n].name) else {
+                    continue;
+                };
+                let already = planned
+                    .iter()
+                    .any(|q| q.job == job && q.from == p.job);
+                if !already && !state.tried(&p.job, (p.human, p.prosthesis)) {
+                    add(Reason::Neighbour, p, &mut planned);
+                }
+            }
+        }
+        planned
+    }
+
+    /// The jobs next to `job` along a varied numeric key other than the continuation key
+    /// (and other than the keys of [`NOT_NEIGHBOURS`]), every other value equal.
+    fn neighbours(&self, job: usize) -> Vec<usize> {
+        let mut out = Vec::new();
+        let values = &self.jobs[job].values;
+        for (a, axis) in self.sweep.vary.iter().enumerate() {
+            let numeric = axis
+                .values
+                .iter()
+                .all(|v| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_)));
+            if !numeric
+                || NOT_NEIGHBOURS.contains(&axis.key.as_str())
+                || self.sweep.continuation.as_deref() == Some(axis.key.as_str())
+            {
+                continue;
+            }
+            let Some(at) = axis.values.iter().position(|v| *v == values[a].1) else {
+                continue;
+            };
+            for adjacent in [at.checked_sub(1), Some(at + 1)].into_iter().flatten() {
+                let Some(want) = axis.values.get(adjacent) else {
+                    continue;
+                };
+                let found = self.jobs.iter().position(|o| {
+                    o.values
+                        .iter()
+                        .enumerate()
+                        .all(|(k, (_, v))| if k == a { v == want } else { *v == values[k].1 })
+                });
+                out.extend(found);
+            }
+        }
+        out
+    }
+
+    /// Runs the round's re-solves over the workers; results in the order they were
+    /// planned.
+    fn solve_all(
+        &self,
+        summary: &Summary,
+        planned: Vec<Planned>,
+        observer: &mut dyn Observer,
+    ) -> Vec<(Planned, Row)> {
+        let n = planned.len();
+        let workers = self.workers.max(1).min(n);
+        let queue = Mutex::new(planned.into_iter().enumerate().collect::<VecDeque<_>>());
+        let (tx, rx) = mpsc::channel::<(usize, Planned, Row, f64)>();
+        let mut results: Vec<Option<(Planned, Row)>> = (0..n).map(|_| None).collect();
+        std::thread::scope(|s| {
+            for _ in 0..workers {
+                let tx = tx.clone();
+                let queue = &queue;
+                s.spawn(move || loop {
+                    let Some((k, p)) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None)
+                    else {
+                        return;
+                    };
+                    let left = queue.lock().map(|q| q.len()).unwrap_or(0) + 1;
+                    let sharing = workers.min(left).max(1);
+                    let start = Instant::now();
+                    let job = &self.jobs[p.job];
+                    let dir = p.dir.join(ATTEMPTS_DIR).join(p.number.to_string());
+                    let row = solve_into(
+                        self.sweep,
+                        self.program,
+                        job,
+                        Some((&p.from, &p.from_file)),
+                        sharing,
+                        &dir,
+                    );
+                    let _ = tx.send((k, p, row, start.elapsed().as_secs_f64()));
+                });
+            }
+            drop(tx);
+            for (k, p, row, seconds) in rx {
+                let job = &self.jobs[p.job].name;
+                let previous = summary
+                    .rows
+                    .iter()
+                    .find(|r| &r.job == job)
+                    .filter(|r| r.converged())
+                    .and_then(|r| r.get("total_cost_rate"))
+                    .and_then(Value::as_f64);
+                observer.attempt_finished(&AttemptEvent {
+                    job: job.clone(),
+                    from: p.from.clone(),
+                    reason: p.reason,
+                    status: row.status().to_string(),
+                    objective: row.get("total_cost_rate").and_then(Value::as_f64),
+                    previous,
+                    seconds,
+                });
+                results[k] = Some((p, row));
+            }
+        });
+        results.into_iter().flatten().collect()
+    }
+
+    /// Records a finished re-solve in the job's `certify.json` and, when it is better
+    /// than the job's current solution, makes it the current one (files and summary row).
+    /// Whether it was kept.
+    fn apply(
+        &self,
+        summary: &mut Summary,
+        p: &Planned,
+        row: Row,
+        round: usize,
+    ) -> Result<bool, SummaryError> {
+        let job = &self.jobs[p.job];
+        let attempt_dir = p.dir.join(ATTEMPTS_DIR).join(p.number.to_string());
+        let current = summary.rows.iter().find(|r| r.job == job.name);
+        let previous = current
+            .filter(|r| r.converged())
+            .and_then(|r| r.get("total_cost_rate"))
+            .and_then(Value::as_f64);
+        let objective = row.get("total_cost_rate").and_then(Value::as_f64);
+        let kept = row.converged()
+            && match (previous, objective) {
+                (None, Some(_)) => true,
+                (Some(old), Some(new)) => new < old,
+                _ => false,
+            };
+        let mut state = State::read(&p.dir);
+        if kept {
+            promote(&p.dir, &attempt_dir, &state, p)?;
+            let doc = read_json(&p.dir.join(SOLUTION_FILE)).unwrap_or(Value::Null);
+            let wall = row
+                .get("wall_seconds")
+                .and_then(Value::as_f64)
+                .unwrap_or(0.0);
+            let facts = JobFacts {
+                job: &job.name,
+                values: &job.values,
+                exit_code: Some(0),
+                wall_seconds: wall,
+                init: Some(&p.from),
+            };
+            summary.insert(row_from_solution(&facts, &doc));
+            state.current = Some(p.number);
+        }
+        state.attempts.push(Attempt {
+            number: p.number,
+            round,
+            reason: p.reason,
+            from: p.from.clone(),
+            from_costs: p.from_costs,
+            status: row.status().to_string(),
+            converged: row.converged(),
+            objective,
+            previous,
+            kept,
+        });
+        state.write(&p.dir)?;
+        Ok(kept)
+    }
+}
+
+/// Makes attempt `attempt_dir` the job's solution: the chain's own files are copied
+/// to `attempts/original/` the first time, then the attempt's files are copied over
+/// the job folder's (each atomically), its `job.json` naming the start.
+fn promote(
+    dir: &Path,
+    attempt_dir: &Path,
+    state: &State,
+    p: &Planned,
+) -> Result<(), SummaryError> {
+    let io = |path: &Path| {
+        let path = path.display().to_string();
+        move |source| SummaryError::Io { path, source }
+    };
+    let original = dir.join(ATTEMPTS_DIR).join(ORIGINAL_DIR);
+    if state.current.is_none() && !original.join(SOLUTION_FILE).exists() {
+        std::fs::create_dir_all(&original).map_err(io(&original))?;
+        for name in [SOLUTION_FILE, LOG_FILE, COMMAND_FILE, JOB_FILE] {
+            let src = dir.join(name);
+            if src.exists() {
+                let bytes = std::fs::read(&src).map_err(io(&src))?;
+                write_atomic(&original.join(name), &bytes)?;
+            }
+        }
+    }
+    for name in [LOG_FILE, COMMAND_FILE, SOLUTION_FILE] {
+        let src = attempt_dir.join(name);
+        if let Ok(bytes) = std::fs::read(&src) {
+            write_atomic(&dir.join(name), &bytes)?;
+        }
+    }
+    let facts = read_json(&attempt_dir.join(JOB_FILE)).unwrap_or(Value::Null);
+    let record = json!({
+        "exit_code": 0,
+        "init": p.from,
+        "process_seconds": facts["process_seconds"],
+        "repaired_from": p.from,
+        "attempt": format!("{ATTEMPTS_DIR}/{}", p.number),
+    });
+    write_atomic(&dir.join(JOB_FILE), format!("{record:#}\n").as_bytes())?;
+    Ok(())
+}
+
+/// Jobs that a re-solve replaced, for messages: `a, b and 3 more`.
+pub fn short_list(jobs: &[String], most: usize) -> String {
+    let mut s = jobs
+        .iter()
+        .take(most)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if jobs.len() > most {
+        s.push_str(&format!(" and {} more", jobs.len() - most));
+    }
+    s
+}
