@@ -56,6 +56,10 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<Summary, MergeError> {
     let mut origin: Vec<(String, &PathBuf)> = Vec::new();
     let mut first_with_grid: Option<&PathBuf> = None;
     for (dir, part) in &parts {
+        // the certification settings of the first certified input (its margin)
+        if merged.certify.is_none() {
+            merged.certify = part.certify.clone();
+        }
         if !part.jobs.is_empty() {
             match first_with_grid {
                 None => {

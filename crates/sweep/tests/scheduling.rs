@@ -78,6 +78,7 @@ impl Fixture {
             shard: None,
             resume: false,
             reuse: Vec::new(),
+            certify: true,
         }
     }
 

@@ -1,5 +1,6 @@
 //! `gaitopt merge DIR... --out DIR`: joins the summaries of sweep shards into one
-//! `summary.csv` and `summary.json`.
+//! `summary.csv` and `summary.json`, and recomputes the `certified` marks across the
+//! merged jobs (without solving).
 
 use anyhow::Context;
 use clap::Args as ClapArgs;
@@ -21,7 +22,15 @@ pub struct Args {
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
-    let merged = gaitopt_sweep::merge(&args.inputs, &args.out)?;
+    let mut merged = gaitopt_sweep::merge(&args.inputs, &args.out)?;
+    // the shards certified their jobs among themselves: recompute `certified` across all
+    let margin = merged
+        .certify
+        .as_ref()
+        .and_then(|c| c["margin"].as_f64())
+        .unwrap_or(gaitopt_sweep::certify::DEFAULT_MARGIN);
+    let report = gaitopt_sweep::recheck(&mut merged, &args.out, margin);
+    merged.certify = Some(serde_json::json!({ "margin": margin, "scope": "merge" }));
     merged.write(&args.out)?;
     let failed = merged.failed();
     let missing: Vec<&String> = merged
@@ -35,6 +44,21 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         args.inputs.len(),
         failed.len()
     );
+    println!(
+        "certified {} of {} converged jobs across the merged folders",
+        report.certified, report.converged
+    );
+    if !report.beaten.is_empty() {
+        println!(
+            "{} jobs are beaten by a solution of their decision space (re-solve them with \
+             gaitopt sweep SWEEP.toml --certify-only --out {}):",
+            report.beaten.len(),
+            args.out.display()
+        );
+        for (job, by) in &report.beaten {
+            println!("  {job}  (by {by})");
+        }
+    }
     if !missing.is_empty() {
         println!("{} jobs of the sweep have no row yet:", missing.len());
         for job in &missing {

@@ -1,10 +1,12 @@
 //! `gaitopt sweep SWEEP.toml`: a grid of solves, each a `gaitopt solve` child process,
-//! warm-started along continuation chains, resumable and shardable. The format and the
+//! warm-started along continuation chains, then certified (beaten jobs re-solved from the
+//! solutions that beat them), resumable and shardable. The format and the
 //! outputs are in `configs/sweeps/README.md` and `docs/sweeps.md`.
 
 use anyhow::Context;
 use clap::Args as ClapArgs;
-use gaitopt_sweep::{Counts, Job, Observer, Row, RunOptions, Shard, Sweep};
+use gaitopt_sweep::certify::{short_list, AttemptEvent, Reason};
+use gaitopt_sweep::{Counts, Job, Observer, Report, Row, RunOptions, Shard, Sweep};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -33,6 +35,15 @@ pub struct Args {
     /// Check every job's config and list the jobs by chain, without solving.
     #[arg(long)]
     pub dry_run: bool,
+    /// Skip the certification after the chains (the dominance check and repairs), whatever
+    /// the sweep file's `certify` says.
+    #[arg(long, conflicts_with = "certify_only")]
+    pub no_certify: bool,
+    /// Only certify the existing results of the output folder (--out): check every
+    /// converged job against the others of its decision space and re-solve beaten ones;
+    /// no chain job is run. Works on a merged folder too.
+    #[arg(long)]
+    pub certify_only: bool,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -114,6 +125,55 @@ impl Observer for Bar {
             row.status()
         ));
     }
+    fn certify_round(&mut self, round: usize, attempts: usize) {
+        self.line(format!("certify round {round}: {attempts} re-solves"));
+    }
+    fn attempt_finished(&mut self, a: &AttemptEvent) {
+        let why = match a.reason {
+            Reason::Beaten => "beaten by",
+            Reason::Neighbour => "neighbour",
+        };
+        let cost = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
+        self.line(format!(
+            "  {} from {} ({why}): {}, objective {} (was {}) ({:.1} s)",
+            a.job,
+            a.from,
+            a.status,
+            cost(a.objective),
+            cost(a.previous),
+            a.seconds
+        ));
+    }
+}
+
+/// Prints what certification did.
+fn print_report(r: &Report, sweep: &Sweep) {
+    println!(
+        "certified {} of {} converged jobs; {} repaired{}; {} re-solves in {} rounds",
+        r.certified,
+        r.converged,
+        r.repaired.len(),
+        if r.repaired.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", short_list(&r.repaired, 6))
+        },
+        r.attempts,
+        r.rounds
+    );
+    if r.capped {
+        println!(
+            "the rounds cap stopped certification with re-solves left to try (certify_rounds = {})",
+            sweep.certify.rounds
+        );
+    }
+    if !r.beaten.is_empty() {
+        let width = r.beaten.iter().map(|(j, _)| j.len()).max().unwrap_or(0);
+        println!("{} jobs not certified (beaten by):", r.beaten.len());
+        for (job, by) in &r.beaten {
+            println!("  {job:<width$}  {by}");
+        }
+    }
 }
 
 /// Runs the command.
@@ -138,13 +198,34 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };
+    let program = std::env::current_exe().context("locating the gaitopt binary")?;
+    if args.certify_only {
+        if workers == 0 {
+            anyhow::bail!("--jobs 0 is not allowed: at least one worker process");
+        }
+        let mut bar = Bar::new(args.quiet);
+        let result = gaitopt_sweep::certify::certify_folder(&sweep, &program, &out, workers, &mut bar);
+        bar.bar.finish_and_clear();
+        let (summary, report) = result?;
+        print_report(&report, &sweep);
+        println!(
+            "wrote {}",
+            out.join(gaitopt_sweep::summary::CSV_FILE).display()
+        );
+        return Ok(if summary.failed().is_empty() {
+            ExitCode::SUCCESS
+        } else {
+            ExitCode::from(2)
+        });
+    }
     let opts = RunOptions {
-        program: std::env::current_exe().context("locating the gaitopt binary")?,
+        program,
         out: out.clone(),
         workers,
         shard: args.shard,
         resume: args.resume,
         reuse: args.reuse.clone(),
+        certify: !args.no_certify,
     };
     let mut bar = Bar::new(args.quiet);
     let outcome = gaitopt_sweep::run(&sweep, &opts, &mut bar);
@@ -171,6 +252,9 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         println!("no jobs in this shard");
     } else if !args.quiet {
         println!("all {} jobs converged", outcome.counts.total);
+    }
+    if let Some(report) = &outcome.certification {
+        print_report(report, &sweep);
     }
     println!(
         "wrote {}",

@@ -1,0 +1,400 @@
+//! Certification with a stand-in for `gaitopt solve`: a shell script that "solves" a
+//! weighted-sum problem on a known convex front, `h = (1 - t)^2 + 0.1`, `p = t`, whose
+//! optimum for weight `lambda` is `t = 1 - (1 - lambda) / (2 lambda)`; every solve (cold
+//! or warm) lands on that optimum, except a free (`symmetry = false`) job whose lambda has
+//! a `stuck-<lambda>` file beside the script, which always lands on `t = 0.5` (a worse
+//! local optimum). Solutions are planted by writing other points into job folders.
+
+#![cfg(unix)]
+
+use gaitopt_sweep::certify::{certify_folder, Reason, State, ATTEMPTS_DIR, ORIGINAL_DIR};
+use gaitopt_sweep::{merge, recheck, run, RunOptions, Shard, Silent, Summary, Sweep};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+const FAKE_SOLVE: &str = r#"#!/bin/sh
+out=""; init=""; lambda=""; sym="false"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift ;;
+    --init) init="$2"; shift ;;
+    --set) case "$2" in
+        lambda=*) lambda="${2#lambda=}" ;;
+        symmetry=*) sym="${2#symmetry=}" ;;
+      esac; shift ;;
+  esac
+  shift
+done
+here="$(dirname "$0")"
+echo "$out init=$init" >> "$here/runs.txt"
+stuck=0
+if [ "$sym" = "false" ] && [ -f "$here/stuck-$lambda" ]; then stuck=1; fi
+awk -v l="$lambda" -v stuck="$stuck" 'BEGIN {
+  t = 1 - (1 - l) / (2 * l); if (t < 0) t = 0; if (stuck == 1) t = 0.5
+  h = (1 - t) ^ 2 + 0.1; p = t; J = l * h + (1 - l) * p
+  printf "{\"decision_vector\": [%.17g], \"status\": {\"solver_status\": \"Solve_Succeeded\", \"converged\": true, \"iterations\": 5, \"constraint_violation\": 1e-9, \"seeds_tried\": 1, \"seeds_reaching_best\": 1, \"wall_seconds\": 0.1}, \"summary\": {\"human_cost_rate\": %.17g, \"prosthesis_cost_rate\": %.17g, \"total_cost_rate\": %.17g, \"objective_weights\": {\"human\": %.17g, \"prosthesis\": %.17g}}}\n", t, h, p, J, l, 1 - l
+}' > "$out/solution.json"
+"#;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+struct Fixture {
+    _dir: tempfile::TempDir,
+    root: PathBuf,
+    program: PathBuf,
+}
+
+fn fixture() -> Fixture {
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().to_path_buf();
+    let program = root.join("fake-gaitopt");
+    std::fs::write(&program, FAKE_SOLVE).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+    Fixture {
+        _dir: dir,
+        root,
+        program,
+    }
+}
+
+impl Fixture {
+    /// A sweep on the paper's base config; `top` goes before `[vary]`.
+    fn sweep(&self, top: &str, vary: &str) -> Sweep {
+        let base = repo().join("configs/paper/amputee.toml");
+        let text = format!("base = {base:?}\ncontinuation = \"lambda\"\n{top}[vary]\n{vary}");
+        Sweep::parse(&text, &self.root.join("sweep.toml")).unwrap()
+    }
+
+    fn options(&self, out: &str) -> RunOptions {
+        RunOptions {
+            program: self.program.clone(),
+            out: self.root.join(out),
+            workers: 2,
+            shard: None,
+            resume: false,
+            reuse: Vec::new(),
+            certify: true,
+        }
+    }
+
+    /// Lines of runs.txt (`<out> init=<file>`), each `--out` relative to the root.
+    fn runs(&self) -> Vec<String> {
+        let text = std::fs::read_to_string(self.root.join("runs.txt")).unwrap_or_default();
+        let root = format!("{}/", self.root.display());
+        let mut v: Vec<String> = text.lines().map(|l| l.replace(&root, "")).collect();
+        v.sort();
+        v
+    }
+}
+
+/// The front's point for parameter `t`, as a solution of a job with weight `lambda`.
+fn point(t: f64, lambda: f64) -> Value {
+    let h = (1.0 - t).powi(2) + 0.1;
+    json!({
+        "decision_vector": [t],
+        "status": {"solver_status": "Solve_Succeeded", "converged": true, "iterations": 5,
+                   "constraint_violation": 1e-9, "seeds_tried": 1, "seeds_reaching_best": 1,
+                   "wall_seconds": 0.1},
+        "summary": {"human_cost_rate": h, "prosthesis_cost_rate": t,
+                    "total_cost_rate": lambda * h + (1.0 - lambda) * t,
+                    "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}
+    })
+}
+
+fn optimum(lambda: f64) -> f64 {
+    1.0 - (1.0 - lambda) / (2.0 * lambda)
+}
+
+/// Replaces a job's solution by the point `t` (a feasible, worse solution).
+fn plant(dir: &Path, t: f64, lambda: f64) -> String {
+    let text = point(t, lambda).to_string();
+    std::fs::write(dir.join("solution.json"), &text).unwrap();
+    text
+}
+
+fn row<'a>(s: &'a Summary, job: &str) -> &'a gaitopt_sweep::Row {
+    s.rows.iter().find(|r| r.job == job).unwrap()
+}
+
+fn num(s: &Summary, job: &str, col: &str) -> f64 {
+    row(s, job)
+        .get(col)
+        .and_then(Value::as_f64)
+        .unwrap_or_else(|| panic!("{job}: no {col}"))
+}
+
+fn text(s: &Summary, job: &str, col: &str) -> String {
+    match row(s, job).get(col) {
+        None => String::new(),
+        Some(Value::String(v)) => v.clone(),
+        Some(v) => v.to_string(),
+    }
+}
+
+const LINE: &str = "lambda = [0.5, 0.7, 0.9]\n";
+
+#[test]
+fn a_front_of_optima_is_certified_without_any_re_solve() {
+    let f = fixture();
+    let opts = f.options("out");
+    let outcome = run(&f.sweep("", LINE), &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts, report.capped), (0, 0, false));
+    assert_eq!((report.certified, report.converged), (3, 3));
+    for job in ["lambda=0.5", "lambda=0.7", "lambda=0.9"] {
+        assert_eq!(text(&outcome.summary, job, "certified"), "true");
+        assert_eq!(text(&outcome.summary, job, "repairs"), "0");
+        assert!(!opts.out.join(job).join(ATTEMPTS_DIR).exists());
+    }
+    assert_eq!(f.runs().len(), 3, "{:?}", f.runs());
+    // the columns come last, in the CSV too
+    let csv = std::fs::read_to_string(opts.out.join("summary.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",certified,repairs,attempts"),
+        "{header}"
+    );
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(opts.out.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["certify"]["rounds"], 0);
+    assert_eq!(doc["certify"]["margin"], 1e-4);
+}
+
+#[test]
+fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certified() {
+    let f = fixture();
+    let sweep = f.sweep("", LINE);
+    let mut opts = f.options("out");
+    run(&sweep, &opts, &mut Silent).unwrap();
+    // lambda = 0.9 gets the point of lambda = 0.5: feasible, worse for its weights
+    let job = opts.out.join("lambda=0.9");
+    let planted = plant(&job, optimum(0.5), 0.9);
+    let planted_j = point(optimum(0.5), 0.9)["summary"]["total_cost_rate"]
+        .as_f64()
+        .unwrap();
+    std::fs::remove_file(f.root.join("runs.txt")).unwrap();
+
+    opts.resume = true;
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    let s = &outcome.summary;
+    assert_eq!(report.rounds, 1, "one round repairs it, the next finds nothing");
+    assert_eq!(report.attempts, 1);
+    assert!(!report.capped);
+    assert_eq!(report.repaired, ["lambda=0.9"]);
+    assert_eq!(report.certified, 3);
+    // re-solved once, from lambda = 0.7 (which beats the planted point most)
+    assert_eq!(
+        f.runs(),
+        ["out/lambda=0.9/attempts/1 init=out/lambda=0.7/solution.json"]
+    );
+    assert_eq!(text(s, "lambda=0.9", "certified"), "true");
+    assert_eq!(text(s, "lambda=0.9", "repairs"), "1");
+    assert_eq!(text(s, "lambda=0.9", "attempts"), "1");
+    assert_eq!(text(s, "lambda=0.9", "repaired_from"), "lambda=0.7");
+    assert_eq!(text(s, "lambda=0.9", "init"), "lambda=0.7");
+    let now = num(s, "lambda=0.9", "total_cost_rate");
+    assert!(now < planted_j, "{now} >= planted {planted_j}");
+    let best = point(optimum(0.9), 0.9)["summary"]["total_cost_rate"]
+        .as_f64()
+        .unwrap();
+    assert!((now - best).abs() <= 1e-12, "{now} vs {best}");
+    for other in ["lambda=0.5", "lambda=0.7"] {
+        assert_eq!(text(s, other, "repairs"), "0");
+        assert_eq!(text(s, other, "repaired_from"), "");
+    }
+    // nothing lost: the planted solution is kept, the attempt has its own folder
+    assert_eq!(
+        std::fs::read_to_string(job.join(ATTEMPTS_DIR).join(ORIGINAL_DIR).join("solution.json"))
+            .unwrap(),
+        planted
+    );
+    assert_eq!(
+        std::fs::read(job.join("solution.json")).unwrap(),
+        std::fs::read(job.join("attempts/1/solution.json")).unwrap()
+    );
+    let state = State::read(&job);
+    assert_eq!(state.current, Some(1));
+    assert_eq!(state.attempts.len(), 1);
+    let a = &state.attempts[0];
+    assert_eq!((a.reason, a.from.as_str(), a.kept), (Reason::Beaten, "lambda=0.7", true));
+    assert_eq!(a.previous, Some(planted_j));
+    let facts: Value =
+        serde_json::from_str(&std::fs::read_to_string(job.join("job.json")).unwrap()).unwrap();
+    assert_eq!(facts["repaired_from"], "lambda=0.7");
+
+    // on disk the same, and resuming again solves nothing and keeps the marks
+    let on_disk = Summary::read(&opts.out).unwrap();
+    assert_eq!(text(&on_disk, "lambda=0.9", "repairs"), "1");
+    std::fs::remove_file(f.root.join("runs.txt")).unwrap();
+    let again = run(&sweep, &opts, &mut Silent).unwrap();
+    assert_eq!(again.certification.unwrap().attempts, 0);
+    assert!(f.runs().is_empty(), "{:?}", f.runs());
+    assert_eq!(text(&again.summary, "lambda=0.9", "repaired_from"), "lambda=0.7");
+}
+
+/// lambda = 0.7 planted far off and 0.9 planted at 0.5's point: round 1 repairs 0.7 (0.9's
+/// planted point beats nothing yet), and only the repaired 0.7 beats 0.9, in round 2.
+fn two_round_case(rounds: &str) -> (Fixture, gaitopt_sweep::Outcome) {
+    let f = fixture();
+    let sweep = f.sweep(rounds, LINE);
+    let mut opts = f.options("out");
+    run(&sweep, &opts, &mut Silent).unwrap();
+    plant(&opts.out.join("lambda=0.7"), 0.1, 0.7);
+    plant(&opts.out.join("lambda=0.9"), optimum(0.5), 0.9);
+    opts.resume = true;
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    (f, outcome)
+}
+
+#[test]
+fn rounds_repeat_until_nothing_is_beaten() {
+    let (_f, outcome) = two_round_case("");
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts, report.capped), (2, 2, false));
+    assert_eq!(report.certified, 3);
+    let s = &outcome.summary;
+    assert_eq!(text(s, "lambda=0.7", "repaired_from"), "lambda=0.5");
+    assert_eq!(text(s, "lambda=0.9", "repaired_from"), "lambda=0.7");
+}
+
+#[test]
+fn the_rounds_cap_stops_certification_and_says_so() {
+    let (f, outcome) = two_round_case("certify_rounds = 1\n");
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts, report.capped), (1, 1, true));
+    assert_eq!(report.certified, 2);
+    assert_eq!(report.beaten, [("lambda=0.9".to_string(), "lambda=0.7".to_string())]);
+    let s = &outcome.summary;
+    assert_eq!(text(s, "lambda=0.7", "certified"), "true");
+    assert_eq!(text(s, "lambda=0.9", "certified"), "false");
+    assert_eq!(text(s, "lambda=0.9", "repairs"), "0");
+    let doc: Value = serde_json::from_str(
+        &std::fs::read_to_string(f.root.join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(doc["certify"]["capped"], true);
+
+    // a cap of 0 checks and marks without solving
+    let (f, outcome) = two_round_case("certify_rounds = 0\n");
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts, report.capped), (0, 0, true));
+    assert_eq!(text(&outcome.summary, "lambda=0.7", "certified"), "false");
+    assert!(!f.root.join("out/lambda=0.7").join(ATTEMPTS_DIR).exists());
+}
+
+#[test]
+fn no_certify_leaves_the_rows_unmarked() {
+    let f = fixture();
+    let opts = RunOptions {
+        certify: false,
+        ..f.options("out")
+    };
+    let outcome = run(&f.sweep("", LINE), &opts, &mut Silent).unwrap();
+    assert!(outcome.certification.is_none());
+    assert!(outcome.summary.rows.iter().all(|r| r.get("certified").is_none()));
+    let outcome = run(&f.sweep("certify = false\n", LINE), &f.options("b"), &mut Silent).unwrap();
+    assert!(outcome.certification.is_none());
+}
+
+#[test]
+fn neighbours_along_a_model_key_are_tried_and_the_better_solution_is_kept() {
+    let f = fixture();
+    let sweep = f.sweep("", "speed = [1.1, 1.3]\nlambda = [0.7]\n");
+    let opts = f.options("out");
+    let first = run(&sweep, &opts, &mut Silent).unwrap();
+    // round 1: each from the other (the same point: nothing kept); then nothing new
+    let report = first.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts), (1, 2));
+    assert!(report.repaired.is_empty());
+    for job in ["speed=1.1_lambda=0.7", "speed=1.3_lambda=0.7"] {
+        let state = State::read(&opts.out.join(job));
+        assert_eq!(state.attempts.len(), 1, "{job}");
+        assert_eq!(state.attempts[0].reason, Reason::Neighbour);
+        assert!(!state.attempts[0].kept);
+        assert_eq!(state.current, None);
+        assert_eq!(text(&first.summary, job, "attempts"), "1");
+        assert_eq!(text(&first.summary, job, "repairs"), "0");
+    }
+
+    // a worse solution at 1.3 (chains without certification, then planted): its
+    // neighbour's start repairs it. Different problems are never compared, so no
+    // dominance repair runs: only neighbour starts
+    let mut opts = RunOptions {
+        certify: false,
+        ..f.options("planted")
+    };
+    run(&sweep, &opts, &mut Silent).unwrap();
+    let job = opts.out.join("speed=1.3_lambda=0.7");
+    plant(&job, 0.1, 0.7);
+    opts.resume = true;
+    opts.certify = true;
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!(report.repaired, ["speed=1.3_lambda=0.7"]);
+    // round 2 tries 1.1 from 1.3's new solution (nothing kept), then nothing is left
+    assert_eq!((report.rounds, report.attempts), (2, 3));
+    let state = State::read(&job);
+    assert_eq!(state.attempts.len(), 1);
+    let a = &state.attempts[0];
+    assert_eq!((a.reason, a.kept, a.from.as_str()), (Reason::Neighbour, true, "speed=1.1_lambda=0.7"));
+    let s = &outcome.summary;
+    assert_eq!(text(s, "speed=1.3_lambda=0.7", "repairs"), "1");
+    assert_eq!(text(s, "speed=1.1_lambda=0.7", "attempts"), "2");
+    assert_eq!(text(s, "speed=1.1_lambda=0.7", "repairs"), "0");
+    assert!(num(s, "speed=1.3_lambda=0.7", "total_cost_rate") < point(0.1, 0.7)["summary"]["total_cost_rate"].as_f64().unwrap());
+}
+
+#[test]
+fn merge_recomputes_certified_across_shards_and_certify_only_repairs_the_merged_folder() {
+    let f = fixture();
+    // the free chain's lambda = 0.9 always lands on a worse optimum
+    std::fs::write(f.root.join("stuck-0.9"), "").unwrap();
+    let sweep = f.sweep("", "symmetry = [false, true]\nlambda = [0.5, 0.9]\n");
+    let mut dirs = Vec::new();
+    for k in 1..=2 {
+        let mut opts = f.options(&format!("shard-{k}"));
+        opts.shard = Some(Shard { k, n: 2 });
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        // within its shard, each job is certified (the free 0.9 equals the free 0.5 point)
+        let report = outcome.certification.unwrap();
+        assert_eq!(report.certified, 2, "shard {k}");
+        dirs.push(opts.out);
+    }
+    let out = f.root.join("merged");
+    let mut merged = merge(&dirs, &out).unwrap();
+    let report = recheck(&mut merged, &out, 1e-4);
+    assert_eq!(report.converged, 4);
+    assert_eq!(
+        report.beaten,
+        [(
+            "symmetry=false_lambda=0.9".to_string(),
+            "symmetry=true_lambda=0.9".to_string()
+        )],
+        "the symmetric solution beats the free one; never the other way round"
+    );
+    assert_eq!(text(&merged, "symmetry=false_lambda=0.9", "certified"), "false");
+    assert_eq!(text(&merged, "symmetry=true_lambda=0.9", "certified"), "true");
+    merged.write(&out).unwrap();
+
+    // re-solving it from the symmetric solution lands on the worse optimum again: the
+    // old solution stays, the attempt is recorded in the shard's job folder
+    let job = f.root.join("shard-1/symmetry=false_lambda=0.9");
+    let before = std::fs::read(job.join("solution.json")).unwrap();
+    let (s, report) = certify_folder(&sweep, &f.program, &out, 2, &mut Silent).unwrap();
+    assert_eq!((report.rounds, report.attempts), (1, 1));
+    assert!(report.repaired.is_empty());
+    assert_eq!(std::fs::read(job.join("solution.json")).unwrap(), before);
+    let state = State::read(&job);
+    assert_eq!(state.attempts.len(), 1);
+    assert_eq!(state.attempts[0].from, "symmetry=true_lambda=0.9");
+    assert!(!state.attempts[0].kept && state.current.is_none());
+    assert!(job.join("attempts/1/solution.json").exists());
+    assert!(!job.join(ATTEMPTS_DIR).join(ORIGINAL_DIR).exists());
+    assert_eq!(text(&s, "symmetry=false_lambda=0.9", "certified"), "false");
+    assert_eq!(text(&s, "symmetry=false_lambda=0.9", "attempts"), "1");
+}
