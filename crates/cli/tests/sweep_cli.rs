@@ -384,7 +384,7 @@ fn a_model_override_is_relative_to_the_sweep_file() {
 #[test]
 fn every_shipped_sweep_file_checks_out() {
     let expected = [
-        ("fig3a.toml", 20, 2),
+        ("fig3a.toml", 26, 2),
         ("fig3a-one-seed.toml", 20, 2),
         ("fig3a-passive.toml", 4, 1),
         ("fig3a-non-amputee.toml", 1, 1),
@@ -412,4 +412,69 @@ fn every_shipped_sweep_file_checks_out() {
         let head = format!("{jobs} jobs in {chains} chains");
         assert!(stdout.starts_with(&head), "{name}: {stdout}");
     }
+}
+
+/// A reduced problem that converges in seconds (3 segments per phase, 4 sub-steps).
+const SMALL: &str = "[set]\nseeds = 1\nsegments = 3\nsubsteps = 4\n";
+
+/// A real solve of lambda = 0.9 replaced by lambda = 0.5's solution (feasible for the
+/// same problem, worse under 0.9's weights): the resumed sweep finds it beaten, re-solves
+/// it from the solution that beats it most, keeps the better result and marks it.
+#[test]
+fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certified() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = write_sweep(
+        dir.path(),
+        &format!("continuation = \"lambda\"\n{SMALL}[vary]\nlambda = [0.5, 0.7, 0.9]\n"),
+    );
+    let out = dir.path().join("out");
+    let (code, stdout, err) = sweep(&file, &out, &[]);
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    assert!(
+        stdout.contains("certified 3 of 3 converged jobs; 0 repaired; 0 re-solves in 0 rounds"),
+        "{stdout}"
+    );
+
+    let job = out.join("lambda=0.9");
+    let chain = json(&job.join("solution.json"));
+    let mut planted = json(&out.join("lambda=0.5/solution.json"));
+    let (h, p) = (
+        planted["summary"]["human_cost_rate"].as_f64().unwrap(),
+        planted["summary"]["prosthesis_cost_rate"].as_f64().unwrap(),
+    );
+    let planted_j = 0.9 * h + 0.1 * p;
+    planted["problem"] = chain["problem"].clone();
+    planted["summary"]["total_cost_rate"] = planted_j.into();
+    planted["summary"]["objective_weights"] = serde_json::json!({"human": 0.9, "prosthesis": 0.1});
+    let planted_text = planted.to_string();
+    std::fs::write(job.join("solution.json"), &planted_text).unwrap();
+
+    let (code, stdout, err) = sweep(&file, &out, &["--resume"]);
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    assert!(
+        stdout.contains("certified 3 of 3 converged jobs; 1 repaired (lambda=0.9); 1 re-solves in 1 rounds"),
+        "{stdout}"
+    );
+    let (h, rows) = read_csv(&out.join("summary.csv"));
+    assert_eq!(column(&h, &rows, "certified"), ["true", "true", "true"]);
+    assert_eq!(column(&h, &rows, "repairs"), ["0", "0", "1"]);
+    assert_eq!(column(&h, &rows, "repaired_from"), ["", "", "lambda=0.7"]);
+    let now: f64 = column(&h, &rows, "total_cost_rate")[2].parse().unwrap();
+    assert!(now < planted_j, "{now} >= planted {planted_j}");
+    let cmd = std::fs::read_to_string(job.join("attempts/1/command.txt")).unwrap();
+    let init = out.join("lambda=0.7/solution.json");
+    assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");
+    assert!(cmd.contains("--set lambda=0.9"), "{cmd}");
+    assert_eq!(
+        std::fs::read_to_string(job.join("attempts/original/solution.json")).unwrap(),
+        planted_text
+    );
+    let doc = json(&job.join("solution.json"));
+    assert_eq!(doc["status"]["converged"], true);
+    assert_eq!(doc["problem"], chain["problem"]);
+
+    // certifying again finds nothing to do
+    let (code, stdout, err) = sweep(&file, &out, &["--certify-only"]);
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    assert!(stdout.contains("1 repaired") == false && stdout.contains("0 re-solves in 0 rounds"), "{stdout}");
 }

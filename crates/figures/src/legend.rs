@@ -261,6 +261,27 @@ where
     Ok(())
 }
 
+/// Draws open markers of one shape (a white inside with a rim of `color`): points that
+/// certification found beaten.
+pub(crate) fn open_markers<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[(f64, f64)],
+    shape: usize,
+    color: RGBColor,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let outline = marker_shape(shape, 6.0);
+    let inner = marker_shape(shape, 3.5);
+    chart.draw_series(points.iter().map(|&p| {
+        EmptyElement::at(p)
+            + Polygon::new(outline.clone(), color.filled())
+            + Polygon::new(inner.clone(), WHITE.filled())
+    }))?;
+    Ok(())
+}
+
 /// The glyph drawn before a legend label.
 #[derive(Clone, Debug)]
 pub(crate) enum Glyph {
@@ -272,6 +293,8 @@ pub(crate) enum Glyph {
     },
     /// A marker sample.
     Marker { shape: usize, color: RGBColor },
+    /// An open marker sample (a job not certified).
+    OpenMarker { shape: usize, color: RGBColor },
     /// A line with a marker on it.
     LineMarker {
         color: RGBColor,
@@ -303,6 +326,12 @@ impl Entry {
     pub fn marker(shape: usize, color: RGBColor, label: impl Into<String>) -> Self {
         Entry {
             glyph: Glyph::Marker { shape, color },
+            label: label.into(),
+        }
+    }
+    pub fn open_marker(shape: usize, color: RGBColor, label: impl Into<String>) -> Self {
+        Entry {
+            glyph: Glyph::OpenMarker { shape, color },
             label: label.into(),
         }
     }
@@ -373,6 +402,15 @@ where
             }
             Glyph::Marker { shape, color } => {
                 draw_pixel_marker(area, ((x0 + x1) / 2, y), *shape, *color)?;
+            }
+            Glyph::OpenMarker { shape, color } => {
+                let at = ((x0 + x1) / 2, y);
+                draw_pixel_marker(area, at, *shape, *color)?;
+                let inner: Vec<(i32, i32)> = marker_shape(*shape, 3.5)
+                    .into_iter()
+                    .map(|(x, y)| (x + at.0, y + at.1))
+                    .collect();
+                area.draw(&Polygon::new(inner, WHITE.filled()))?;
             }
             Glyph::LineMarker { color, dash, shape } => {
                 pixel_line(area, (x0, x1, y), *color, 2, *dash)?;
@@ -471,6 +509,29 @@ pub(crate) fn not_drawn(jobs: &[String], width: usize) -> Vec<String> {
         jobs.len()
     );
     wrap(&prefix, jobs, width)
+}
+
+/// A figure note's lines on certification: the converged jobs drawn with open markers
+/// because another job's solution beats them (`not certified: ...`), and how many drawn
+/// jobs have no mark (a summary without the `certified` column).
+pub(crate) fn certification_note(beaten: &[String], unknown: usize, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    if !beaten.is_empty() {
+        let prefix = format!(
+            "Not certified ({}, open markers, not joined: another job's solution beats it under its own weights): ",
+            beaten.len()
+        );
+        lines.extend(wrap(&prefix, beaten, width));
+    }
+    if unknown > 0 {
+        lines.push(format!(
+            "Certification unknown for {unknown} drawn job(s): their summary has no `certified` column (made before certification or with --no-certify)."
+        ));
+    }
+    if lines.is_empty() {
+        lines.push("Every drawn job is certified (no other job's solution beats it).".into());
+    }
+    lines
 }
 
 /// Most lines a wrapped list takes in a figure's note.

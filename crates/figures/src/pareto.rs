@@ -9,8 +9,8 @@ use crate::keys::{
     cost_model_label, human_cost_is_energy, same_value, sorted_distinct, value_label,
 };
 use crate::legend::{
-    chart, draw_legend, line, markers, not_drawn, note, palette, range, sequential, text_at,
-    title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
+    certification_note, chart, draw_legend, line, markers, not_drawn, note, open_markers,
+    palette, range, sequential, text_at, title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
 };
 use crate::solution::{fmt_num, Solution};
 use crate::sweep::{SweepError, Sweeps};
@@ -40,8 +40,11 @@ pub struct ParetoOptions {
 struct Series {
     label: String,
     color: RGBColor,
-    /// `(lambda, prosthesis cost rate, human cost rate)`, by lambda.
+    /// `(lambda, prosthesis cost rate, human cost rate)`, by lambda: certified jobs and
+    /// those of unknown certification (joined by the line).
     points: Vec<(f64, f64, f64)>,
+    /// The same of jobs that certification found beaten (open markers, not joined).
+    beaten: Vec<(f64, f64, f64)>,
 }
 
 #[derive(Clone, Debug)]
@@ -71,6 +74,10 @@ pub struct ParetoFigure {
     panels: Vec<Panel>,
     lambdas: Vec<f64>,
     not_converged: Vec<String>,
+    /// Converged robotic jobs marked not certified.
+    not_certified: Vec<String>,
+    /// Converged robotic jobs without a certification mark.
+    certification_unknown: usize,
     units: Option<Units>,
 }
 
@@ -78,7 +85,10 @@ const PANEL_W: u32 = 680;
 const PANEL_H: u32 = 600;
 const LEGEND_W: u32 = 350;
 const TITLE_H: u32 = 50;
-const NOTE_H: u32 = 80;
+/// Height of the note below the plots: a margin and a row per line.
+fn note_height(lines: usize) -> u32 {
+    20 + 18 * lines as u32
+}
 
 fn is_passive(row: &crate::sweep::Row) -> bool {
     row.get("prosthesis.kind") == Some("passive")
@@ -88,6 +98,9 @@ impl ParetoFigure {
     /// Builds the figure from `sweeps` (robotic rows are fronts; rows whose
     /// `prosthesis.kind` is `passive` are passive levels) and `passive` (every row a
     /// passive prosthesis). Only converged rows are drawn; the others are listed in a note.
+    /// Rows that certification marked beaten are drawn with open markers, not joined to
+    /// the front, and named in the note; rows without a mark are drawn as certified ones,
+    /// the note counting them as unknown.
     pub fn new(
         sweeps: &Sweeps,
         passive: Option<&Sweeps>,
@@ -152,22 +165,29 @@ impl ParetoFigure {
             let mut series = Vec::new();
             for (gi, gv) in group_values.iter().enumerate() {
                 let mut points = Vec::new();
+                let mut beaten = Vec::new();
                 for r in rob.converged().filter(|r| in_panel(r, pv)) {
                     if let Some(key) = &opts.group {
                         if !r.get(key).is_some_and(|x| same_value(x, gv)) {
                             continue;
                         }
                     }
-                    points.push((
+                    let point = (
                         rob.num(r, "lambda")?,
                         rob.num(r, "prosthesis_cost_rate")?,
                         rob.num(r, "human_cost_rate")?,
-                    ));
+                    );
+                    if r.certified() == Some(false) {
+                        beaten.push(point);
+                    } else {
+                        points.push(point);
+                    }
                 }
-                if points.is_empty() {
+                if points.is_empty() && beaten.is_empty() {
                     continue;
                 }
                 points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                beaten.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let (label, color) = match &opts.group {
                     Some(key) => {
                         let color = if key == "symmetry" {
@@ -189,6 +209,7 @@ impl ParetoFigure {
                     label,
                     color,
                     points,
+                    beaten,
                 });
             }
             // the panel's cost model: its value when panelling by cost model, otherwise the
@@ -276,6 +297,8 @@ impl ParetoFigure {
             panels,
             lambdas,
             not_converged,
+            not_certified: rob.not_certified(),
+            certification_unknown: rob.certification_unknown(),
             units,
         })
     }
@@ -318,7 +341,8 @@ impl Figure for ParetoFigure {
         let n = self.panels.len().max(1) as u32;
         let legend_rows = self.legend().len() as u32;
         let h = PANEL_H.max(legend_rows * crate::legend::LEGEND_ROW as u32 + 20);
-        (n * PANEL_W + LEGEND_W, TITLE_H + h + NOTE_H)
+        let note_h = note_height(self.note_lines().len());
+        (n * PANEL_W + LEGEND_W, TITLE_H + h + note_h)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
@@ -326,27 +350,44 @@ impl Figure for ParetoFigure {
         DB::ErrorType: 'static,
     {
         let (w, h) = self.size();
+        let lines = self.note_lines();
+        let note_h = note_height(lines.len());
         let (title, rest) = root.split_vertically(TITLE_H);
         title.draw(&Text::new(self.opts.title.clone(), (15, 15), title_font()))?;
-        let (body, foot) = rest.split_vertically(h - TITLE_H - NOTE_H);
+        let (body, foot) = rest.split_vertically(h - TITLE_H - note_h);
         let (plots, legend) = body.split_horizontally(w - LEGEND_W);
-        let (plots, _) = plots.split_vertically(PANEL_H.min(h - TITLE_H - NOTE_H));
+        let (plots, _) = plots.split_vertically(PANEL_H.min(h - TITLE_H - note_h));
         let areas = plots.split_evenly((1, self.panels.len().max(1)));
         for (panel, area) in self.panels.iter().zip(&areas) {
             self.draw_panel(area, panel)?;
         }
         draw_legend(&legend, 20, &self.legend())?;
-        let mut lines = vec![
-            "Cost rates are non-dimensional (per M g^1.5 l^0.5); only converged optima are drawn."
-                .to_string(),
-        ];
-        lines.extend(not_drawn(&self.not_converged, 150));
         note(&foot, (15, 10), &lines)?;
         Ok(())
     }
 }
 
 impl ParetoFigure {
+    /// The note below the plots: units, jobs not drawn, certification.
+    fn note_lines(&self) -> Vec<String> {
+        let mut lines = vec![
+            "Cost rates are non-dimensional (per M g^1.5 l^0.5); only converged optima are drawn."
+                .to_string(),
+        ];
+        lines.extend(not_drawn(&self.not_converged, 150));
+        lines.extend(certification_note(
+            &self.not_certified,
+            self.certification_unknown,
+            150,
+        ));
+        lines
+    }
+
+    /// The note's text (for tests and callers that print it).
+    pub fn note_text(&self) -> String {
+        self.note_lines().join("\n")
+    }
+
     fn legend(&self) -> Vec<Entry> {
         let mut e = Vec::new();
         let mut seen: Vec<String> = Vec::new();
@@ -363,6 +404,13 @@ impl ParetoFigure {
             for (k, l) in self.lambdas.iter().enumerate() {
                 e.push(Entry::marker(k, BLACK, format!("λ = {}", fmt_num(*l))));
             }
+        }
+        if !self.not_certified.is_empty() {
+            e.push(Entry::open_marker(
+                0,
+                BLACK,
+                "open: not certified (beaten by another job)",
+            ));
         }
         let has_levels = self.panels.iter().any(|p| !p.levels.is_empty());
         let has_passive = self.panels.iter().any(|p| !p.passive.is_empty());
@@ -395,12 +443,12 @@ impl ParetoFigure {
         let xs = p
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|q| q.1))
+            .flat_map(|s| s.points.iter().chain(&s.beaten).map(|q| q.1))
             .chain(p.passive.iter().map(|q| q.1));
         let ys = p
             .series
             .iter()
-            .flat_map(|s| s.points.iter().map(|q| q.2))
+            .flat_map(|s| s.points.iter().chain(&s.beaten).map(|q| q.2))
             .chain(p.passive.iter().map(|q| q.2))
             .chain(p.levels.iter().map(|l| l.value));
         let (x0, x1) = range(xs, 0.08, true);
@@ -456,7 +504,86 @@ impl ParetoFigure {
             for q in &s.points {
                 markers(&mut c, &[(q.1, q.2)], self.marker_of(q.0), s.color)?;
             }
+            for q in &s.beaten {
+                open_markers(&mut c, &[(q.1, q.2)], self.marker_of(q.0), s.color)?;
+            }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::canvas::to_svg;
+    use std::path::Path;
+
+    /// Two fronts (symmetry off/on) of three lambdas; `marks` are the `certified` cells
+    /// of the six rows (`None`: an old summary without the column).
+    fn sweep(dir: &Path, marks: Option<[&str; 6]>) -> Sweeps {
+        let head = if marks.is_some() { ",certified" } else { "" };
+        let mut text = format!(
+            "job,status,converged,lambda,symmetry,human_cost_rate,prosthesis_cost_rate{head}\n"
+        );
+        let rows = [
+            ("f1", 0.1, false, 0.30, 0.01),
+            ("f5", 0.5, false, 0.25, 0.05),
+            ("f9", 0.9, false, 0.40, 0.50),
+            ("s1", 0.1, true, 0.35, 0.02),
+            ("s5", 0.5, true, 0.30, 0.06),
+            ("s9", 0.9, true, 0.22, 0.30),
+        ];
+        for (k, (job, l, sym, h, p)) in rows.iter().enumerate() {
+            let mark = marks.map(|m| format!(",{}", m[k])).unwrap_or_default();
+            text.push_str(&format!("{job},ok,true,{l},{sym},{h},{p}{mark}\n"));
+        }
+        std::fs::write(dir.join("summary.csv"), text).unwrap();
+        Sweeps::load(&[dir.to_path_buf()]).unwrap()
+    }
+
+    fn options() -> ParetoOptions {
+        ParetoOptions {
+            name: "fig3a".into(),
+            title: "Fig. 3A".into(),
+            group: Some("symmetry".into()),
+            panel: None,
+            references: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn uncertified_points_are_open_not_joined_and_named_in_the_note() {
+        let dir = tempfile::tempdir().unwrap();
+        let s = sweep(dir.path(), Some(["true", "true", "false", "true", "true", "true"]));
+        let fig = ParetoFigure::new(&s, None, options()).unwrap();
+        let free = &fig.panels[0].series[0];
+        assert_eq!(free.label, value_label("symmetry", "false"));
+        assert_eq!(free.points.len(), 2);
+        assert_eq!(free.beaten, [(0.9, 0.50, 0.40)]);
+        assert!(fig.panels[0].series[1].beaten.is_empty());
+        let note = fig.note_text();
+        assert!(note.contains("Not certified (1, open markers, not joined"), "{note}");
+        assert!(note.trim_end().ends_with(": f9"), "{note}");
+        assert!(!note.contains("unknown"), "{note}");
+        let svg = to_svg(&fig).unwrap();
+        assert!(svg.contains("open: not certified (beaten by another job)"));
+        // every point still sets the axes: f9's prosthesis cost 0.5 is the largest
+        assert!(svg.contains("Not certified"), "the note is drawn");
+    }
+
+    #[test]
+    fn an_old_summary_without_the_column_draws_as_before_and_says_unknown() {
+        let dir = tempfile::tempdir().unwrap();
+        let fig = ParetoFigure::new(&sweep(dir.path(), None), None, options()).unwrap();
+        assert!(fig.panels[0].series.iter().all(|s| s.beaten.is_empty()));
+        assert_eq!(fig.panels[0].series[0].points.len(), 3);
+        let note = fig.note_text();
+        assert!(note.contains("Certification unknown for 6 drawn job(s)"), "{note}");
+        assert!(!to_svg(&fig).unwrap().contains("open: not certified"));
+        // all marked certified: the note says so
+        let dir = tempfile::tempdir().unwrap();
+        let s = sweep(dir.path(), Some(["true"; 6]));
+        let note = ParetoFigure::new(&s, None, options()).unwrap().note_text();
+        assert!(note.contains("Every drawn job is certified"), "{note}");
     }
 }

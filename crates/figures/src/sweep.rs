@@ -6,6 +6,11 @@
 //! in `summary` flattened with `_` (`duty_factor_bio`) or `.`. Only when neither gives a
 //! value for a converged row is it an error, naming the column and the file.
 //!
+//! A `certified` column (written by `gaitopt sweep` after its dominance check) marks the
+//! converged jobs that no other solution of their decision space beats; figures draw the
+//! others with open markers and name them. A summary without the column is drawn as
+//! before, its jobs' certification unknown.
+//!
 //! When `gaitopt sweep` has written `summary.json` beside the CSV, its `dirs` (job name to
 //! solution folder) locate the solutions, and its `varied` list tells whether a `speed`
 //! column is the swept speed (m/s) or the solution's summary speed (then read as
@@ -128,7 +133,18 @@ impl Row {
     pub fn flag(&self, key: &str) -> Option<bool> {
         parse_bool(self.get(key)?)
     }
+
+    /// The sweep's certification mark (`certified` column): `Some(false)` when another
+    /// job's solution of the same decision space beats this one under its own weights,
+    /// `None` when the summary has no mark for it (written before certification existed
+    /// or with `--no-certify`: unknown).
+    pub fn certified(&self) -> Option<bool> {
+        self.flag(CERTIFIED)
+    }
 }
+
+/// The summary column of the certification mark.
+pub const CERTIFIED: &str = "certified";
 
 pub(crate) fn parse_bool(s: &str) -> Option<bool> {
     match s.trim().to_ascii_lowercase().as_str() {
@@ -325,6 +341,19 @@ impl Sweeps {
     /// Converged rows.
     pub fn converged(&self) -> impl Iterator<Item = &Row> {
         self.rows.iter().filter(|r| r.converged)
+    }
+
+    /// Converged rows that certification marked as beaten (`certified = false`), by name.
+    pub fn not_certified(&self) -> Vec<String> {
+        self.converged()
+            .filter(|r| r.certified() == Some(false))
+            .map(|r| r.job.clone())
+            .collect()
+    }
+
+    /// Number of converged rows without a certification mark (unknown).
+    pub fn certification_unknown(&self) -> usize {
+        self.converged().filter(|r| r.certified().is_none()).count()
     }
 
     /// Names of the rows that did not converge, then the jobs of an unfinished sweep

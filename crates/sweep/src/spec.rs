@@ -576,6 +576,38 @@ mod tests {
     }
 
     #[test]
+    fn certify_settings_have_defaults_and_are_validated() {
+        let s = parse(&format!("{BASE}[vary]\nlambda = [0.1]\n")).unwrap();
+        assert_eq!(s.certify, CertifySettings::default());
+        assert!(s.certify.enabled);
+        assert_eq!(s.certify.rounds, 5);
+        assert_eq!(s.certify.margin, 1e-4);
+        let s = parse(&format!(
+            "{BASE}certify = false\ncertify_rounds = 0\ncertify_margin = 0.001\n"
+        ))
+        .unwrap();
+        assert_eq!(
+            s.certify,
+            CertifySettings {
+                enabled: false,
+                rounds: 0,
+                margin: 0.001
+            }
+        );
+        for (line, expected) in [
+            ("certify_rounds = -1", "certify_rounds = -1 is not allowed: a whole number 0 <="),
+            ("certify_rounds = 101", "certify_rounds = 101"),
+            ("certify_margin = 0.5", "certify_margin = 0.5 is not allowed: a relative margin"),
+            ("certify_margin = -0.1", "certify_margin = -0.1"),
+        ] {
+            let err = parse(&format!("{BASE}{line}\n")).unwrap_err().to_string();
+            assert!(err.contains(expected), "{line}: {err}");
+        }
+        let err = parse(&format!("{BASE}certify = \"yes\"\n")).unwrap_err().to_string();
+        assert!(err.contains("certify"), "{err}");
+    }
+
+    #[test]
     fn continuation_along_a_size_key_is_refused() {
         let err = parse(&format!(
             "{BASE}continuation = \"segments\"\n[vary]\nsegments = [1, 2]\n"
