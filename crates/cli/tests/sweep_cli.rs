@@ -452,7 +452,9 @@ fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certifie
     let (code, stdout, err) = sweep(&file, &out, &["--resume"]);
     assert_eq!(code, 0, "{stdout}\n{err}");
     assert!(
-        stdout.contains("certified 3 of 3 converged jobs; 1 repaired (lambda=0.9); 1 re-solves in 1 rounds"),
+        stdout.contains(
+            "certified 3 of 3 converged jobs; 1 repaired (lambda=0.9); 1 re-solves in 1 rounds"
+        ),
         "{stdout}"
     );
     let (h, rows) = read_csv(&out.join("summary.csv"));
@@ -476,5 +478,8 @@ fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certifie
     // certifying again finds nothing to do
     let (code, stdout, err) = sweep(&file, &out, &["--certify-only"]);
     assert_eq!(code, 0, "{stdout}\n{err}");
-    assert!(stdout.contains("1 repaired") == false && stdout.contains("0 re-solves in 0 rounds"), "{stdout}");
+    assert!(
+        stdout.contains("certified 3 of 3 converged jobs; 0 repaired; 0 re-solves in 0 rounds"),
+        "{stdout}"
+    );
 }

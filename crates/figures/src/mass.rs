@@ -321,7 +321,10 @@ mod tests {
         assert_eq!(fig.groups[0].data[0].0.len(), 3);
         assert!(fig.groups[0].beaten[0].is_empty());
         let note = fig.note_text();
-        assert!(note.contains("Certification unknown for 3 drawn job(s)"), "{note}");
+        assert!(
+            note.contains("Certification unknown for 3 drawn job(s)"),
+            "{note}"
+        );
         assert!(!note.contains("Not certified"), "{note}");
         assert!(!to_svg(&fig).unwrap().contains("open: not certified"));
     }

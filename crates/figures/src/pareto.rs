@@ -9,8 +9,8 @@ use crate::keys::{
     cost_model_label, human_cost_is_energy, same_value, sorted_distinct, value_label,
 };
 use crate::legend::{
-    certification_note, chart, draw_legend, line, markers, not_drawn, note, open_markers,
-    palette, range, sequential, text_at, title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
+    certification_note, chart, draw_legend, line, markers, not_drawn, note, open_markers, palette,
+    range, sequential, text_at, title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
 };
 use crate::solution::{fmt_num, Solution};
 use crate::sweep::{SweepError, Sweeps};
@@ -554,7 +554,10 @@ mod tests {
     #[test]
     fn uncertified_points_are_open_not_joined_and_named_in_the_note() {
         let dir = tempfile::tempdir().unwrap();
-        let s = sweep(dir.path(), Some(["true", "true", "false", "true", "true", "true"]));
+        let s = sweep(
+            dir.path(),
+            Some(["true", "true", "false", "true", "true", "true"]),
+        );
         let fig = ParetoFigure::new(&s, None, options()).unwrap();
         let free = &fig.panels[0].series[0];
         assert_eq!(free.label, value_label("symmetry", "false"));
@@ -562,7 +565,10 @@ mod tests {
         assert_eq!(free.beaten, [(0.9, 0.50, 0.40)]);
         assert!(fig.panels[0].series[1].beaten.is_empty());
         let note = fig.note_text();
-        assert!(note.contains("Not certified (1, open markers, not joined"), "{note}");
+        assert!(
+            note.contains("Not certified (1, open markers, not joined"),
+            "{note}"
+        );
         assert!(note.trim_end().ends_with(": f9"), "{note}");
         assert!(!note.contains("unknown"), "{note}");
         let svg = to_svg(&fig).unwrap();
@@ -578,7 +584,10 @@ mod tests {
         assert!(fig.panels[0].series.iter().all(|s| s.beaten.is_empty()));
         assert_eq!(fig.panels[0].series[0].points.len(), 3);
         let note = fig.note_text();
-        assert!(note.contains("Certification unknown for 6 drawn job(s)"), "{note}");
+        assert!(
+            note.contains("Certification unknown for 6 drawn job(s)"),
+            "{note}"
+        );
         assert!(!to_svg(&fig).unwrap().contains("open: not certified"));
         // all marked certified: the note says so
         let dir = tempfile::tempdir().unwrap();

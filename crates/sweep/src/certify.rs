@@ -44,7 +44,9 @@
 //! folder.
 
 use crate::grid::Job;
-use crate::run::{read_json, solve_into, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
+use crate::run::{
+    read_json, solve_into, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE,
+};
 use crate::spec::{CertifySettings, Sweep};
 use crate::summary::{row_from_solution, write_atomic, JobFacts, Row, Summary, SummaryError};
 use serde::{Deserialize, Serialize};
@@ -360,11 +362,7 @@ fn job_dir(summary: &Summary, out: &Path, job: &str) -> PathBuf {
 
 /// The converged rows' points, from their solution files (`problem_of` gives a job's
 /// resolved config, else the file's `problem` is used).
-fn points(
-    summary: &Summary,
-    out: &Path,
-    problem_of: &dyn Fn(&str) -> Option<Value>,
-) -> Vec<Point> {
+fn points(summary: &Summary, out: &Path, problem_of: &dyn Fn(&str) -> Option<Value>) -> Vec<Point> {
     summary
         .rows
         .iter()
@@ -462,10 +460,9 @@ impl Certifier<'_> {
             observer.certify_round(rounds, planned.len());
             let results = self.solve_all(summary, planned, observer);
             for (p, row) in results {
-                if self.apply(summary, &p, row, rounds)? {
-                    if !repaired.contains(&self.jobs[p.job].name) {
-                        repaired.push(self.jobs[p.job].name.clone());
-                    }
+                let kept = self.apply(summary, &p, row, rounds)?;
+                if kept && !repaired.contains(&self.jobs[p.job].name) {
+                    repaired.push(self.jobs[p.job].name.clone());
                 }
             }
             summary.write(self.out)?;
@@ -512,9 +509,10 @@ impl Certifier<'_> {
                 });
             };
             if let Some(k) = pts.iter().position(|p| p.job == row.job) {
-                let best = by[k].iter().map(|(j, _)| &pts[*j]).find(|j| {
-                    !state.tried(&j.job, (j.human, j.prosthesis))
-                });
+                let best = by[k]
+                    .iter()
+                    .map(|(j, _)| &pts[*j])
+                    .find(|j| !state.tried(&j.job, (j.human, j.prosthesis)));
                 if let Some(j) = best {
                     add(Reason::Beaten, j, &mut planned);
                 }
@@ -523,9 +521,7 @@ impl Certifier<'_> {
                 let Some(p) = pts.iter().find(|p| p.job == self.jobs[n].name) else {
                     continue;
                 };
-                let already = planned
-                    .iter()
-                    .any(|q| q.job == job && q.from == p.job);
+                let already = planned.iter().any(|q| q.job == job && q.from == p.job);
                 if !already && !state.tried(&p.job, (p.human, p.prosthesis)) {
                     add(Reason::Neighbour, p, &mut planned);
                 }
@@ -558,10 +554,13 @@ impl Certifier<'_> {
                     continue;
                 };
                 let found = self.jobs.iter().position(|o| {
-                    o.values
-                        .iter()
-                        .enumerate()
-                        .all(|(k, (_, v))| if k == a { v == want } else { *v == values[k].1 })
+                    o.values.iter().enumerate().all(|(k, (_, v))| {
+                        if k == a {
+                            v == want
+                        } else {
+                            *v == values[k].1
+                        }
+                    })
                 });
                 out.extend(found);
             }
@@ -694,12 +693,7 @@ impl Certifier<'_> {
 /// Makes attempt `attempt_dir` the job's solution: the chain's own files are copied
 /// to `attempts/original/` the first time, then the attempt's files are copied over
 /// the job folder's (each atomically), its `job.json` naming the start.
-fn promote(
-    dir: &Path,
-    attempt_dir: &Path,
-    state: &State,
-    p: &Planned,
-) -> Result<(), SummaryError> {
+fn promote(dir: &Path, attempt_dir: &Path, state: &State, p: &Planned) -> Result<(), SummaryError> {
     let io = |path: &Path| {
         let path = path.display().to_string();
         move |source| SummaryError::Io { path, source }
@@ -858,7 +852,8 @@ mod tests {
         let mut problem = config();
         problem["prosthesis"]["kind"] = json!("passive");
         problem["lambda"] = json!(1.0);
-        let doc = |h: f64, p: f64| json!({"summary": {"human_cost_rate": h, "prosthesis_cost_rate": p}});
+        let doc =
+            |h: f64, p: f64| json!({"summary": {"human_cost_rate": h, "prosthesis_cost_rate": p}});
         // no objective_weights, no total: (1, 0) for a passive foot, J = h
         let i = Point::new("i", &problem, &doc(0.30, 0.01)).unwrap();
         assert_eq!((i.weights, i.objective), ((1.0, 0.0), 0.30));

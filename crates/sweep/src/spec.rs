@@ -595,15 +595,23 @@ mod tests {
             }
         );
         for (line, expected) in [
-            ("certify_rounds = -1", "certify_rounds = -1 is not allowed: a whole number 0 <="),
+            (
+                "certify_rounds = -1",
+                "certify_rounds = -1 is not allowed: a whole number 0 <=",
+            ),
             ("certify_rounds = 101", "certify_rounds = 101"),
-            ("certify_margin = 0.5", "certify_margin = 0.5 is not allowed: a relative margin"),
+            (
+                "certify_margin = 0.5",
+                "certify_margin = 0.5 is not allowed: a relative margin",
+            ),
             ("certify_margin = -0.1", "certify_margin = -0.1"),
         ] {
             let err = parse(&format!("{BASE}{line}\n")).unwrap_err().to_string();
             assert!(err.contains(expected), "{line}: {err}");
         }
-        let err = parse(&format!("{BASE}certify = \"yes\"\n")).unwrap_err().to_string();
+        let err = parse(&format!("{BASE}certify = \"yes\"\n"))
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("certify"), "{err}");
     }
 

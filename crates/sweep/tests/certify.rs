@@ -142,7 +142,10 @@ fn a_front_of_optima_is_certified_without_any_re_solve() {
     let opts = f.options("out");
     let outcome = run(&f.sweep("", LINE), &opts, &mut Silent).unwrap();
     let report = outcome.certification.unwrap();
-    assert_eq!((report.rounds, report.attempts, report.capped), (0, 0, false));
+    assert_eq!(
+        (report.rounds, report.attempts, report.capped),
+        (0, 0, false)
+    );
     assert_eq!((report.certified, report.converged), (3, 3));
     for job in ["lambda=0.5", "lambda=0.7", "lambda=0.9"] {
         assert_eq!(text(&outcome.summary, job, "certified"), "true");
@@ -153,10 +156,7 @@ fn a_front_of_optima_is_certified_without_any_re_solve() {
     // the columns come last, in the CSV too
     let csv = std::fs::read_to_string(opts.out.join("summary.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(
-        header.ends_with(",certified,repairs,attempts"),
-        "{header}"
-    );
+    assert!(header.ends_with(",certified,repairs,attempts"), "{header}");
     let doc: Value =
         serde_json::from_str(&std::fs::read_to_string(opts.out.join("summary.json")).unwrap())
             .unwrap();
@@ -182,7 +182,10 @@ fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certifie
     let outcome = run(&sweep, &opts, &mut Silent).unwrap();
     let report = outcome.certification.unwrap();
     let s = &outcome.summary;
-    assert_eq!(report.rounds, 1, "one round repairs it, the next finds nothing");
+    assert_eq!(
+        report.rounds, 1,
+        "one round repairs it, the next finds nothing"
+    );
     assert_eq!(report.attempts, 1);
     assert!(!report.capped);
     assert_eq!(report.repaired, ["lambda=0.9"]);
@@ -209,8 +212,12 @@ fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certifie
     }
     // nothing lost: the planted solution is kept, the attempt has its own folder
     assert_eq!(
-        std::fs::read_to_string(job.join(ATTEMPTS_DIR).join(ORIGINAL_DIR).join("solution.json"))
-            .unwrap(),
+        std::fs::read_to_string(
+            job.join(ATTEMPTS_DIR)
+                .join(ORIGINAL_DIR)
+                .join("solution.json")
+        )
+        .unwrap(),
         planted
     );
     assert_eq!(
@@ -221,7 +228,10 @@ fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certifie
     assert_eq!(state.current, Some(1));
     assert_eq!(state.attempts.len(), 1);
     let a = &state.attempts[0];
-    assert_eq!((a.reason, a.from.as_str(), a.kept), (Reason::Beaten, "lambda=0.7", true));
+    assert_eq!(
+        (a.reason, a.from.as_str(), a.kept),
+        (Reason::Beaten, "lambda=0.7", true)
+    );
     assert_eq!(a.previous, Some(planted_j));
     let facts: Value =
         serde_json::from_str(&std::fs::read_to_string(job.join("job.json")).unwrap()).unwrap();
@@ -234,7 +244,10 @@ fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certifie
     let again = run(&sweep, &opts, &mut Silent).unwrap();
     assert_eq!(again.certification.unwrap().attempts, 0);
     assert!(f.runs().is_empty(), "{:?}", f.runs());
-    assert_eq!(text(&again.summary, "lambda=0.9", "repaired_from"), "lambda=0.7");
+    assert_eq!(
+        text(&again.summary, "lambda=0.9", "repaired_from"),
+        "lambda=0.7"
+    );
 }
 
 /// lambda = 0.7 planted far off and 0.9 planted at 0.5's point: round 1 repairs 0.7 (0.9's
@@ -255,7 +268,10 @@ fn two_round_case(rounds: &str) -> (Fixture, gaitopt_sweep::Outcome) {
 fn rounds_repeat_until_nothing_is_beaten() {
     let (_f, outcome) = two_round_case("");
     let report = outcome.certification.unwrap();
-    assert_eq!((report.rounds, report.attempts, report.capped), (2, 2, false));
+    assert_eq!(
+        (report.rounds, report.attempts, report.capped),
+        (2, 2, false)
+    );
     assert_eq!(report.certified, 3);
     let s = &outcome.summary;
     assert_eq!(text(s, "lambda=0.7", "repaired_from"), "lambda=0.5");
@@ -266,23 +282,31 @@ fn rounds_repeat_until_nothing_is_beaten() {
 fn the_rounds_cap_stops_certification_and_says_so() {
     let (f, outcome) = two_round_case("certify_rounds = 1\n");
     let report = outcome.certification.unwrap();
-    assert_eq!((report.rounds, report.attempts, report.capped), (1, 1, true));
+    assert_eq!(
+        (report.rounds, report.attempts, report.capped),
+        (1, 1, true)
+    );
     assert_eq!(report.certified, 2);
-    assert_eq!(report.beaten, [("lambda=0.9".to_string(), "lambda=0.7".to_string())]);
+    assert_eq!(
+        report.beaten,
+        [("lambda=0.9".to_string(), "lambda=0.7".to_string())]
+    );
     let s = &outcome.summary;
     assert_eq!(text(s, "lambda=0.7", "certified"), "true");
     assert_eq!(text(s, "lambda=0.9", "certified"), "false");
     assert_eq!(text(s, "lambda=0.9", "repairs"), "0");
-    let doc: Value = serde_json::from_str(
-        &std::fs::read_to_string(f.root.join("out/summary.json")).unwrap(),
-    )
-    .unwrap();
+    let doc: Value =
+        serde_json::from_str(&std::fs::read_to_string(f.root.join("out/summary.json")).unwrap())
+            .unwrap();
     assert_eq!(doc["certify"]["capped"], true);
 
     // a cap of 0 checks and marks without solving
     let (f, outcome) = two_round_case("certify_rounds = 0\n");
     let report = outcome.certification.unwrap();
-    assert_eq!((report.rounds, report.attempts, report.capped), (0, 0, true));
+    assert_eq!(
+        (report.rounds, report.attempts, report.capped),
+        (0, 0, true)
+    );
     assert_eq!(text(&outcome.summary, "lambda=0.7", "certified"), "false");
     assert!(!f.root.join("out/lambda=0.7").join(ATTEMPTS_DIR).exists());
 }
@@ -296,8 +320,17 @@ fn no_certify_leaves_the_rows_unmarked() {
     };
     let outcome = run(&f.sweep("", LINE), &opts, &mut Silent).unwrap();
     assert!(outcome.certification.is_none());
-    assert!(outcome.summary.rows.iter().all(|r| r.get("certified").is_none()));
-    let outcome = run(&f.sweep("certify = false\n", LINE), &f.options("b"), &mut Silent).unwrap();
+    assert!(outcome
+        .summary
+        .rows
+        .iter()
+        .all(|r| r.get("certified").is_none()));
+    let outcome = run(
+        &f.sweep("certify = false\n", LINE),
+        &f.options("b"),
+        &mut Silent,
+    )
+    .unwrap();
     assert!(outcome.certification.is_none());
 }
 
@@ -341,12 +374,20 @@ fn neighbours_along_a_model_key_are_tried_and_the_better_solution_is_kept() {
     let state = State::read(&job);
     assert_eq!(state.attempts.len(), 1);
     let a = &state.attempts[0];
-    assert_eq!((a.reason, a.kept, a.from.as_str()), (Reason::Neighbour, true, "speed=1.1_lambda=0.7"));
+    assert_eq!(
+        (a.reason, a.kept, a.from.as_str()),
+        (Reason::Neighbour, true, "speed=1.1_lambda=0.7")
+    );
     let s = &outcome.summary;
     assert_eq!(text(s, "speed=1.3_lambda=0.7", "repairs"), "1");
     assert_eq!(text(s, "speed=1.1_lambda=0.7", "attempts"), "2");
     assert_eq!(text(s, "speed=1.1_lambda=0.7", "repairs"), "0");
-    assert!(num(s, "speed=1.3_lambda=0.7", "total_cost_rate") < point(0.1, 0.7)["summary"]["total_cost_rate"].as_f64().unwrap());
+    assert!(
+        num(s, "speed=1.3_lambda=0.7", "total_cost_rate")
+            < point(0.1, 0.7)["summary"]["total_cost_rate"]
+                .as_f64()
+                .unwrap()
+    );
 }
 
 #[test]
@@ -377,8 +418,14 @@ fn merge_recomputes_certified_across_shards_and_certify_only_repairs_the_merged_
         )],
         "the symmetric solution beats the free one; never the other way round"
     );
-    assert_eq!(text(&merged, "symmetry=false_lambda=0.9", "certified"), "false");
-    assert_eq!(text(&merged, "symmetry=true_lambda=0.9", "certified"), "true");
+    assert_eq!(
+        text(&merged, "symmetry=false_lambda=0.9", "certified"),
+        "false"
+    );
+    assert_eq!(
+        text(&merged, "symmetry=true_lambda=0.9", "certified"),
+        "true"
+    );
     merged.write(&out).unwrap();
 
     // re-solving it from the symmetric solution lands on the worse optimum again: the

@@ -204,7 +204,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             anyhow::bail!("--jobs 0 is not allowed: at least one worker process");
         }
         let mut bar = Bar::new(args.quiet);
-        let result = gaitopt_sweep::certify::certify_folder(&sweep, &program, &out, workers, &mut bar);
+        let result =
+            gaitopt_sweep::certify::certify_folder(&sweep, &program, &out, workers, &mut bar);
         bar.bar.finish_and_clear();
         let (summary, report) = result?;
         print_report(&report, &sweep);
