@@ -69,8 +69,8 @@ impl Dash {
     }
 }
 
-/// Number of distinct marker shapes.
-pub(crate) const MARKERS: usize = 10;
+/// Number of distinct marker shapes (enough for the 13 lambdas of `fig3a.toml`).
+pub(crate) const MARKERS: usize = 13;
 
 /// Vertex offsets (pixels) of marker shape `shape` with radius `r`.
 pub(crate) fn marker_shape(shape: usize, r: f64) -> Vec<(i32, i32)> {
@@ -114,7 +114,10 @@ pub(crate) fn marker_shape(shape: usize, r: f64) -> Vec<(i32, i32)> {
                 (-a, -a),
             ]
         }
-        _ => poly(3, 0.0, &[1.25]), // triangle right
+        9 => poly(3, 0.0, &[1.25]),           // triangle right
+        10 => poly(3, 2.0 * UP, &[1.25]),     // triangle left
+        11 => poly(8, 0.0, &[1.35, 0.5]),     // four-pointed star
+        _ => poly(8, UP / 2.0, &[1.35, 0.5]), // four-pointed star, turned (an x)
     }
 }
 
@@ -589,6 +592,17 @@ pub(crate) fn title_font() -> TextStyle<'static> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_marker_shape_is_distinct() {
+        let shapes: Vec<Vec<(i32, i32)>> = (0..MARKERS).map(|k| marker_shape(k, 6.0)).collect();
+        for a in 0..MARKERS {
+            for b in 0..a {
+                assert_ne!(shapes[a], shapes[b], "shapes {a} and {b}");
+            }
+        }
+        assert_eq!(marker_shape(MARKERS, 6.0), shapes[0]);
+    }
 
     #[test]
     fn range_pads_and_floors() {
