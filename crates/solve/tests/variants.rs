@@ -127,3 +127,22 @@ fn every_cost_model_builds_and_evaluates_a_finite_objective() {
         assert!(f.is_finite() && f > 0.0, "{cost}: {f}");
     }
 }
+
+/// The default grid's clearance rows: at the nodes (92) and, with two samples per sub-step,
+/// at the 3 interior boundaries and 4 midpoints of every segment of every swing point.
+#[test]
+fn clearance_rows_between_the_nodes_follow_the_samples_per_substep() {
+    let count_with = |m: usize| {
+        let set = format!("clearance_per_substep={m}");
+        count(&nlp(&[&set]), RowKind::Clearance)
+    };
+    let (nodes, boundaries, default) = (count_with(0), count_with(1), count_with(2));
+    eprintln!("clearance rows: {nodes} at the nodes, {boundaries} with the boundaries, {default} with the midpoints");
+    assert_eq!(nodes, 92);
+    // every swing point-segment (those of the node rows plus the lift-off ones) gains 3
+    // boundary rows, then 4 midpoint rows
+    let per_segment = (boundaries - nodes) / 3;
+    assert_eq!(boundaries - nodes, 3 * per_segment);
+    assert_eq!(default - boundaries, 4 * per_segment);
+    assert!(per_segment >= nodes);
+}
