@@ -159,6 +159,42 @@ pub struct StrategyConfig {
     /// Threads computing the segment Hessians; 0 = the cores shared among the worker
     /// processes running at once (`GAITOPT_WORKERS`, set by `solve --jobs` and `sweep`).
     pub hessian_threads: usize,
+    /// Members of the guess family screened when there is no `--init`; the best `seeds`
+    /// of them are refined. At most `seeds`: no screening, seeds `0..seeds` are refined
+    /// directly (member 0 is the original built-in guess).
+    pub starts: u32,
+    /// Iteration limit of each screening solve (one RK4 sub-step).
+    pub screen_max_iter: u32,
+    /// Screened points violating the constraints by at most this much rank by
+    /// objective, ahead of the others (which rank by violation).
+    pub screen_violation: f64,
+    /// Two converged seeds are the same optimum when their objectives agree within
+    /// `reach_tolerance` (relative) and their signatures within these: stride time
+    /// (relative), duty factor of each leg (absolute), peak prosthesis torque (fraction
+    /// of the torque limit).
+    pub optimum_tolerance: OptimumTolerance,
+}
+
+/// How close two converged seeds' gait signatures must be to be one optimum.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct OptimumTolerance {
+    /// Stride time, relative.
+    pub stride_time: f64,
+    /// Duty factor of each leg, absolute.
+    pub duty: f64,
+    /// Peak prosthesis torque, as a fraction of the torque limit.
+    pub peak_torque: f64,
+}
+
+impl Default for OptimumTolerance {
+    fn default() -> Self {
+        Self {
+            stride_time: 0.01,
+            duty: 0.01,
+            peak_torque: 0.02,
+        }
+    }
 }
 
 impl Default for StrategyConfig {
@@ -171,6 +207,10 @@ impl Default for StrategyConfig {
             polish_max_iter: 500,
             hessian: HessianChoice::Shared,
             hessian_threads: 0,
+            starts: 16,
+            screen_max_iter: 150,
+            screen_violation: 1e-3,
+            optimum_tolerance: OptimumTolerance::default(),
         }
     }
 }
@@ -195,7 +235,9 @@ pub struct Config {
     pub symmetry_rate: f64,
     /// `elastic` or `rigid`.
     pub tendon: TendonKind,
-    /// Number of seeds (built-in guess plus random perturbations).
+    /// Number of seeds refined to full tolerance: the best `seeds` of `strategy.starts`
+    /// screened members of the guess family (member 0 = the original built-in guess), or
+    /// the `--init` files and perturbations of them.
     pub seeds: u32,
     /// Shooting segments per phase.
     pub segments: usize,
@@ -378,6 +420,37 @@ impl Config {
         }
         if self.seeds == 0 || self.seeds > 64 {
             return Err(invalid("seeds", self.seeds, "1 ..= 64"));
+        }
+        let st = &self.strategy;
+        if st.starts == 0 || st.starts > 1024 {
+            return Err(invalid(
+                "strategy.starts",
+                st.starts,
+                "1 ..= 1024 (at most `seeds`: no screening)",
+            ));
+        }
+        if st.screen_max_iter == 0 {
+            return Err(invalid("strategy.screen_max_iter", st.screen_max_iter, ">= 1"));
+        }
+        if !(st.screen_violation > 0.0) {
+            return Err(invalid(
+                "strategy.screen_violation",
+                st.screen_violation,
+                "> 0",
+            ));
+        }
+        if !(st.reach_tolerance > 0.0) {
+            return Err(invalid("strategy.reach_tolerance", st.reach_tolerance, "> 0"));
+        }
+        let ot = &st.optimum_tolerance;
+        for (name, v) in [
+            ("strategy.optimum_tolerance.stride_time", ot.stride_time),
+            ("strategy.optimum_tolerance.duty", ot.duty),
+            ("strategy.optimum_tolerance.peak_torque", ot.peak_torque),
+        ] {
+            if !(v >= 0.0 && v < 1.0) {
+                return Err(invalid(name, v, "0 <= tolerance < 1"));
+            }
         }
         if self.segments == 0 || self.segments > 50 {
             return Err(invalid("segments", self.segments, "1 ..= 50 per phase"));

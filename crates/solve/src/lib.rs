@@ -8,7 +8,10 @@
 #![warn(missing_docs)]
 
 pub mod config;
+pub mod init;
+pub mod optima;
 pub mod run;
+pub mod search;
 pub mod solution;
 pub mod verify;
 

@@ -4,7 +4,8 @@
 
 use crate::config::Config;
 use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
-use gaitopt_transcription::guess::{initial_guess, perturb};
+pub use crate::search::{Candidate, Origin, ScreenInfo};
+use gaitopt_transcription::guess::perturb;
 use gaitopt_transcription::{GaitNlp, GaitProblem};
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
@@ -64,6 +65,9 @@ pub struct StageResult {
     pub x: Vec<f64>,
     /// Multipliers, when the solver returned any.
     pub multipliers: Option<Multipliers>,
+    /// Barrier parameter at the last iteration (NaN when unknown); a stage that goes on
+    /// from this point starts its barrier there.
+    pub mu: f64,
 }
 
 impl StageResult {
@@ -73,7 +77,7 @@ impl StageResult {
     }
 
     /// A point that another stage can start from.
-    fn usable(&self) -> bool {
+    pub fn usable(&self) -> bool {
         !self.x.is_empty() && self.violation.is_finite()
     }
 }
@@ -83,6 +87,10 @@ impl StageResult {
 pub struct SeedResult {
     /// Seed number (0 = unperturbed start).
     pub seed: u32,
+    /// Where the seed started: a member of the guess family or an `--init` file.
+    pub origin: Origin,
+    /// The screening stage this seed was chosen by, when there was one.
+    pub screened: Option<ScreenInfo>,
     /// The full-problem stage.
     pub result: StageResult,
     /// Solver success and violation within tolerance.
@@ -103,6 +111,8 @@ pub struct RunOutcome {
     pub best: usize,
     /// Seeds whose cost is within the reach tolerance of the best (converged only).
     pub seeds_reaching_best: usize,
+    /// Starts screened before the seeds were chosen (0 = no screening).
+    pub starts_screened: usize,
     /// Total wall time.
     pub wall: Duration,
 }
@@ -118,10 +128,12 @@ struct Forward<'a> {
     progress: &'a mut dyn Progress,
     seed: u32,
     stage: &'a str,
+    mu: f64,
 }
 
 impl Observer for Forward<'_> {
     fn on_iteration(&mut self, info: &IterationInfo) -> ControlFlow<()> {
+        self.mu = info.mu;
         self.progress.iteration(self.seed, self.stage, info);
         ControlFlow::Continue(())
     }
@@ -142,6 +154,7 @@ pub fn run_stage(
         progress,
         seed,
         stage,
+        mu: f64::NAN,
     };
     let outcome = gaitopt_ipopt::solve(nlp, options, Some(&mut fwd), warm);
     let wall = t0.elapsed();
@@ -167,6 +180,7 @@ pub fn run_stage(
                 eval,
                 x: r.x,
                 multipliers: Some(r.multipliers),
+                mu: fwd.mu,
             }
         }
         Err(e) => StageResult {
@@ -180,6 +194,7 @@ pub fn run_stage(
             eval,
             x: Vec::new(),
             multipliers: None,
+            mu: fwd.mu,
         },
     };
     fwd.progress.stage_done(seed, stage, &res);
@@ -189,7 +204,7 @@ pub fn run_stage(
 /// Options for a stage that starts from a solved point: keep the point where it is.
 /// Ipopt's defaults push a starting point 1e-3 into the bounds and restart the barrier at
 /// 0.1, which moves every muscle force at zero and undoes a converged point.
-fn warm_options(solver: &gaitopt_ipopt::Options, with_multipliers: bool) -> gaitopt_ipopt::Options {
+pub(crate) fn warm_options(solver: &gaitopt_ipopt::Options, with_multipliers: bool) -> gaitopt_ipopt::Options {
     use gaitopt_ipopt::RawValue;
     let mut o = gaitopt_ipopt::Options {
         warm_start: with_multipliers,
@@ -218,7 +233,7 @@ pub const WORKERS_ENV: &str = "GAITOPT_WORKERS";
 
 /// Threads for the segment Hessians: the configured number, or the cores divided among
 /// the worker processes running at once.
-fn hessian_threads(config: &Config) -> usize {
+pub(crate) fn hessian_threads(config: &Config) -> usize {
     if config.strategy.hessian_threads > 0 {
         return config.strategy.hessian_threads;
     }
@@ -232,7 +247,7 @@ fn hessian_threads(config: &Config) -> usize {
 }
 
 /// The problem with a different number of sub-steps.
-fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
+pub(crate) fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     GaitProblem {
         substeps,
         ..problem.clone()
@@ -249,48 +264,87 @@ pub struct WarmStart {
     pub multipliers: Option<Multipliers>,
 }
 
-/// Solves `config` from `seeds` starts (or from `init`, perturbed for seeds > 0).
+/// Solves `config` from its starts: the guess family (screened when
+/// `strategy.starts` exceeds `seeds`), or `init` and perturbations of it
+/// ([`crate::search`]).
 pub fn solve(
     config: &Config,
     init: Option<WarmStart>,
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
-    let all: Vec<u32> = (0..config.seeds).collect();
-    solve_seeds(config, init, &all, progress)
+    let inits: Vec<InitStart> = init
+        .map(|start| InitStart {
+            file: "--init".into(),
+            start,
+        })
+        .into_iter()
+        .collect();
+    crate::search::run(config, &inits, progress)
 }
 
-/// Solves `config` from the listed seeds only (a worker process of a parallel solve runs
-/// one seed; the parent combines the results with [`summarize`]).
+/// Solves `config` from the listed seeds only, unscreened (a worker process of a
+/// parallel solve runs one seed; the parent combines the results with [`summarize`]).
 pub fn solve_seeds(
     config: &Config,
     init: Option<WarmStart>,
     seed_list: &[u32],
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
+    let inits: Vec<InitStart> = init
+        .map(|start| InitStart {
+            file: "--init".into(),
+            start,
+        })
+        .into_iter()
+        .collect();
     let t0 = Instant::now();
     let problem = config.problem()?;
+    let cands = seed_list
+        .iter()
+        .map(|&k| crate::search::candidate(config, &problem, &inits, k).map(|c| (c, None)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let seeds = refine(config, &problem, &cands, progress)?;
+    Ok(summarize(config, seeds, t0.elapsed()))
+}
+
+/// A start read from a file (`--init`): the file's name and its point.
+#[derive(Clone, Debug)]
+pub struct InitStart {
+    /// The file, as the user named it.
+    pub file: String,
+    /// Its point (and multipliers).
+    pub start: WarmStart,
+}
+
+/// Solves every candidate through the full path (the screened point, when given, goes on
+/// in the one-sub-step stage with its multipliers, then the full problem).
+pub fn refine(
+    config: &Config,
+    problem: &GaitProblem,
+    cands: &[(Candidate, Option<StageResult>)],
+    progress: &mut dyn Progress,
+) -> Result<Vec<SeedResult>, RunError> {
     let layout = problem.layout();
-    if let Some(w) = &init {
-        if w.x.len() != layout.len() {
+    for (c, _) in cands {
+        if c.x.len() != layout.len() {
             return Err(RunError::Init(format!(
-                "the warm start has {} unknowns, this problem has {} (segments or model differ)",
-                w.x.len(),
+                "the start of seed {} has {} unknowns, this problem has {} (segments or model differ)",
+                c.seed,
+                c.x.len(),
                 layout.len()
             )));
         }
     }
-    let warm_started = init.is_some();
-    let (base, init_mult) = match init {
-        Some(w) => (w.x, w.multipliers),
-        None => (initial_guess(&problem, &layout), None),
+    let Some(first) = cands.first() else {
+        return Ok(Vec::new());
     };
-    let mut full = GaitNlp::new(problem.clone(), base.clone())?;
+    let mut full = GaitNlp::new(problem.clone(), first.0.x.clone())?;
     // multipliers of a differently shaped problem (e.g. another symmetry setting) are
     // dropped: the point alone still starts the solve
     let n_rows = full.rows().lower.len();
-    let init_mult = init_mult.filter(|m| {
+    let fits = |m: &Multipliers| {
         m.g.len() == n_rows && m.x_l.len() == layout.len() && m.x_u.len() == layout.len()
-    });
+    };
     let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
     let threads = hessian_threads(config);
     if own_hessian {
@@ -299,11 +353,11 @@ pub fn solve_seeds(
     }
     // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
     // passive prosthesis's stiff foot needs short steps)
-    let coarse_problem = with_substeps(&problem, 1);
+    let coarse_problem = with_substeps(problem, 1);
     let coarse_stage =
         config.strategy.continuation && problem.substeps > 1 && coarse_problem.validate().is_ok();
     let mut coarse = if coarse_stage {
-        let mut c = GaitNlp::new(coarse_problem, base.clone())?;
+        let mut c = GaitNlp::new(coarse_problem, first.0.x.clone())?;
         if own_hessian {
             c.set_hessian(config.strategy.hessian.into());
             c.set_hessian_threads(threads);
@@ -312,26 +366,39 @@ pub fn solve_seeds(
     } else {
         None
     };
-    let start = Start {
-        point: &base,
-        warm_started,
-        multipliers: init_mult.as_ref(),
-    };
-    let seeds = seed_list
-        .iter()
-        .map(|&seed| solve_seed(config, seed, &start, &mut full, coarse.as_mut(), progress))
-        .collect();
-    Ok(summarize(config, seeds, t0.elapsed()))
+    let mut out = Vec::with_capacity(cands.len());
+    for (c, screened) in cands {
+        let screened = screened
+            .as_ref()
+            .filter(|s| s.usable() && s.multipliers.as_ref().is_none_or(fits));
+        let start = Start {
+            point: &c.x,
+            warm_started: c.warm_started,
+            multipliers: c.multipliers.as_ref().filter(|m| fits(m)),
+            perturbation: c.perturbation,
+            screened,
+        };
+        let mut r = solve_seed(config, c.seed, &start, &mut full, coarse.as_mut(), progress);
+        r.origin = c.origin.clone();
+        r.screened = screened.map(ScreenInfo::of);
+        out.push(r);
+    }
+    Ok(out)
 }
 
-/// Where every seed starts.
+/// Where one seed starts.
 struct Start<'a> {
-    /// The built-in guess or the warm start's point.
+    /// The guess family member or the warm start's point.
     point: &'a [f64],
     /// `point` is a solved neighbour's.
     warm_started: bool,
     /// The neighbour's multipliers, when it has them and they fit.
     multipliers: Option<&'a Multipliers>,
+    /// Random perturbation number of `point` (0 = none).
+    perturbation: u64,
+    /// The screening stage's result for this start, which the one-sub-step stage
+    /// continues from.
+    screened: Option<&'a StageResult>,
 }
 
 /// One seed. From a warm start with multipliers, seed 0 first re-solves the full problem
@@ -351,7 +418,7 @@ fn solve_seed(
     let (mut iterations, mut wall) = (0, Duration::ZERO);
     full.reset_hessian();
     let direct = match start.multipliers {
-        Some(m) if seed == 0 && config.strategy.warm_max_iter > 0 => {
+        Some(m) if start.perturbation == 0 && config.strategy.warm_max_iter > 0 => {
             let r = warm_stage(
                 config,
                 full,
@@ -434,6 +501,11 @@ fn solve_seed(
     let converged = r.converged(tol);
     SeedResult {
         seed,
+        origin: Origin::Guess {
+            member: seed,
+            params: Default::default(),
+        },
+        screened: None,
         result: r,
         converged,
         iterations,
@@ -477,32 +549,50 @@ fn cold_path(
     let nm = full.problem.model.muscles().len();
     let mut from = {
         let (lo, hi) = full.variable_bounds();
-        perturb(start.point, &layout, (lo, hi), u64::from(seed), nm)
+        perturb(start.point, &layout, (lo, hi), start.perturbation, nm)
     };
     let (mut iterations, mut wall) = (0, Duration::ZERO);
     let mut warm: Option<Multipliers> = None;
+    // a screened start goes on from where its screening stopped, barrier included
+    let mut mu_init = None;
+    if let Some(s) = start.screened {
+        from = s.x.clone();
+        warm = s.multipliers.clone();
+        mu_init = Some(if s.mu.is_finite() { s.mu.max(1e-6) } else { 1e-6 });
+    }
     full.reset_hessian();
     if let Some(c) = coarse {
         c.reset_hessian();
         c.set_start(from.clone());
-        let opts = gaitopt_ipopt::Options {
+        let mut opts = gaitopt_ipopt::Options {
             max_iter: config.strategy.coarse_max_iter,
             ..config.solver.clone()
         };
-        let r = run_stage(c, &opts, None, progress, seed, "coarse");
+        if let Some(mu) = mu_init {
+            opts = gaitopt_ipopt::Options {
+                max_iter: config.strategy.coarse_max_iter,
+                mu_init: mu,
+                ..warm_options(&config.solver, warm.is_some())
+            };
+        }
+        let r = run_stage(c, &opts, warm.as_ref(), progress, seed, "coarse");
         iterations += r.iterations;
         wall += r.wall;
         if r.usable() {
             from = r.x.clone();
             warm = r.multipliers.clone();
+            mu_init = None;
         }
     }
     full.set_start(from);
-    let opts = if warm.is_some() || start.warm_started {
+    let mut opts = if warm.is_some() || start.warm_started {
         warm_options(&config.solver, warm.is_some())
     } else {
         config.solver.clone()
     };
+    if let Some(mu) = mu_init {
+        opts.mu_init = mu;
+    }
     let r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
     iterations += r.iterations;
     wall += r.wall;
@@ -527,6 +617,7 @@ pub fn summarize(config: &Config, seeds: Vec<SeedResult>, wall: Duration) -> Run
         seeds,
         best,
         seeds_reaching_best,
+        starts_screened: 0,
         wall,
     }
 }

@@ -316,12 +316,20 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
         }
     }
     let summary = summary(nlp, z, &samples);
+    let (reports, optima) = crate::optima::analyse(config, &problem, outcome);
     let seeds: Vec<Value> = outcome
         .seeds
         .iter()
-        .map(|s| json!({"seed": s.seed, "status": s.result.status, "converged": s.converged,
-                        "objective": finite(s.result.objective), "constraint_violation": finite(s.result.violation),
-                        "iterations": s.iterations, "wall_seconds": s.wall.as_secs_f64()}))
+        .zip(&reports)
+        .map(|(s, r)| {
+            json!({"seed": s.seed, "origin": s.origin.to_json(), "status": s.result.status, "converged": s.converged,
+                   "objective": finite(s.result.objective), "constraint_violation": finite(s.result.violation),
+                   "human_cost_rate": finite(r.human_cost_rate), "prosthesis_cost_rate": finite(r.prosthesis_cost_rate),
+                   "signature": r.signature.as_ref().map(crate::optima::Signature::to_json),
+                   "screened": s.screened.as_ref().map(|c| json!({"status": c.status, "objective": finite(c.objective),
+                        "constraint_violation": finite(c.violation), "iterations": c.iterations})),
+                   "iterations": s.iterations, "wall_seconds": s.wall.as_secs_f64()})
+        })
         .collect();
     let units = model.units();
     json!({
@@ -334,6 +342,9 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
             "worst_constraint": worst.map_or("variable_bound", |k| k.as_str()),
             "seeds_tried": outcome.seeds.len(),
             "seeds_reaching_best": outcome.seeds_reaching_best,
+            "starts_screened": outcome.starts_screened,
+            "distinct_optima": optima.len(),
+            "optima": crate::optima::optima_json(&reports, &optima),
             "wall_seconds": outcome.wall.as_secs_f64(),
             "seeds": seeds,
         },
@@ -472,9 +483,21 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         eval: std::time::Duration::ZERO,
         x,
         multipliers,
+        mu: f64::NAN,
     };
+    let screened = s["screened"].as_object().map(|c| crate::run::ScreenInfo {
+        status: c["status"].as_str().unwrap_or("unknown").to_string(),
+        objective: c["objective"].as_f64().unwrap_or(f64::INFINITY),
+        violation: c["constraint_violation"].as_f64().unwrap_or(f64::INFINITY),
+        iterations: c["iterations"].as_u64().unwrap_or(0) as usize,
+    });
+    let origin = crate::run::Origin::from_json(&s["origin"]).ok_or_else(|| {
+        format!("{}: status.seeds[0] has no readable origin", path.display())
+    })?;
     Ok(crate::run::SeedResult {
         seed,
+        origin,
+        screened,
         converged: s["converged"].as_bool().unwrap_or(false),
         result,
         iterations,

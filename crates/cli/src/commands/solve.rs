@@ -3,8 +3,8 @@
 use anyhow::Context;
 use clap::Args as ClapArgs;
 use gaitopt_ipopt::IterationInfo;
-use gaitopt_solve::run::{Progress, StageResult};
-use gaitopt_solve::{load, solution};
+use gaitopt_solve::run::{InitStart, Progress, StageResult};
+use gaitopt_solve::{load, search, solution};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,9 +19,11 @@ pub struct Args {
     /// Override a config key, e.g. `--set lambda=0.5 --set prosthesis.kind=passive`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Warm start from a previous solution.json of the same problem size.
-    #[arg(long)]
-    pub init: Option<PathBuf>,
+    /// Start from previous solutions: each file, and each folder's `solution.json` and
+    /// `*/solution.json`, is one seed (same problem size, or another model with the same
+    /// coordinates, phases and segments: docs/solve.md). Several may follow one `--init`.
+    #[arg(long, num_args = 1..)]
+    pub init: Vec<PathBuf>,
     /// No progress output.
     #[arg(short, long)]
     pub quiet: bool,
@@ -32,6 +34,13 @@ pub struct Args {
     /// Run only this seed (used by the worker processes of `--jobs`).
     #[arg(long, hide = true)]
     pub only_seed: Option<u32>,
+    /// With `--only-seed`: the screened point (JSON) the seed goes on from.
+    #[arg(long, hide = true)]
+    pub screened: Option<PathBuf>,
+    /// Screen the family members `k` with `k % N == I` and write `screen.json` to the
+    /// output folder (used by the worker processes of `--jobs`), as `I/N`.
+    #[arg(long, hide = true)]
+    pub screen: Option<String>,
 }
 
 /// Prints seed, stage, iteration, objective and infeasibilities.
@@ -69,15 +78,30 @@ impl Progress for Terminal {
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let config = load(&args.config, &args.sets)?;
-    let init = match &args.init {
-        Some(p) => Some(solution::read_warm_start(p).map_err(anyhow::Error::msg)?),
-        None => None,
-    };
     let problem = config.problem()?;
+    let files = gaitopt_solve::init::expand(&args.init).map_err(anyhow::Error::msg)?;
+    let inits = files
+        .iter()
+        .map(|p| {
+            gaitopt_solve::init::read_init(p, &problem).map(|start| InitStart {
+                file: p.display().to_string(),
+                start,
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(anyhow::Error::msg)?;
     let layout_len = problem.layout().len();
-    if !args.quiet {
+    let refine_n = search::refined_count(&config, inits.len());
+    let screen_n = search::screened_count(&config, inits.len());
+    let mut quiet = gaitopt_solve::Quiet;
+    let mut term = Terminal { every: 25 };
+    let progress: &mut dyn Progress = if args.quiet { &mut quiet } else { &mut term };
+    if let Some(spec) = &args.screen {
+        return screen_worker(&args, &config, &problem, spec, screen_n, progress);
+    }
+    if !args.quiet && args.only_seed.is_none() {
         eprintln!(
-            "gaitopt solve {}: {} unknowns ({} phases x {} segments x {} + {} durations), {} sub-steps, {} seeds",
+            "gaitopt solve {}: {} unknowns ({} phases x {} segments x {} + {} durations), {} sub-steps, {} seeds{}",
             args.config.display(),
             layout_len,
             problem.phases.len(),
@@ -85,25 +109,46 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             problem.nx() + problem.nu(),
             problem.phases.len(),
             problem.substeps,
-            config.seeds
+            refine_n,
+            if screen_n > 0 {
+                format!(
+                    " refined from {screen_n} screened starts of the guess family ({} iterations each, 1 sub-step)",
+                    config.strategy.screen_max_iter
+                )
+            } else if inits.is_empty() {
+                " (members of the guess family, unscreened)".to_string()
+            } else {
+                format!(" from {} --init file(s)", inits.len())
+            }
         );
     }
-    let mut quiet = gaitopt_solve::Quiet;
-    let mut term = Terminal { every: 25 };
-    let progress: &mut dyn Progress = if args.quiet { &mut quiet } else { &mut term };
     let outcome = if let Some(k) = args.only_seed {
-        if k >= config.seeds {
-            anyhow::bail!("--only-seed {k}: the config has seeds 0..{}", config.seeds);
+        let limit = if screen_n > 0 { screen_n } else { refine_n };
+        if k >= limit {
+            anyhow::bail!("--only-seed {k}: this solve has seeds 0..{limit}");
         }
-        gaitopt_solve::run::solve_seeds(&config, init.clone(), &[k], progress)?
-    } else if args.jobs > 1 && config.seeds > 1 {
-        parallel_seeds(&args, &config)?
+        let screened = match &args.screened {
+            Some(p) => {
+                let v = read_json(p)?;
+                let s = search::screened_from_json(&v).with_context(|| {
+                    format!("{}: not a screened point", p.display())
+                })?;
+                Some(s.result)
+            }
+            None => None,
+        };
+        let t0 = std::time::Instant::now();
+        let cand = search::candidate(&config, &problem, &inits, k)?;
+        let seeds = gaitopt_solve::run::refine(&config, &problem, &[(cand, screened)], progress)?;
+        gaitopt_solve::run::summarize(&config, seeds, t0.elapsed())
+    } else if args.jobs > 1 && (refine_n > 1 || screen_n > 1) {
+        parallel(&args, &config, refine_n, screen_n)?
     } else {
-        gaitopt_solve::solve(&config, init.clone(), progress)?
+        search::run(&config, &inits, progress)?
     };
     let best = outcome.best();
     let z = if best.result.x.is_empty() {
-        init.map(|w| w.x).unwrap_or_else(|| {
+        inits.first().map(|w| w.start.x.clone()).unwrap_or_else(|| {
             let layout = problem.layout();
             gaitopt_transcription::guess::initial_guess(&problem, &layout)
         })
@@ -123,72 +168,135 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     })
 }
 
-/// Runs every seed in its own worker process (`--only-seed K`), at most `--jobs` at a
-/// time, and combines their results.
-fn parallel_seeds(
+fn read_json(p: &std::path::Path) -> anyhow::Result<serde_json::Value> {
+    let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{}: not JSON", p.display()))
+}
+
+/// A screening worker: screens its share of the family members and writes `screen.json`.
+fn screen_worker(
     args: &Args,
     config: &gaitopt_solve::Config,
+    problem: &gaitopt_transcription::GaitProblem,
+    spec: &str,
+    screen_n: u32,
+    progress: &mut dyn Progress,
+) -> anyhow::Result<ExitCode> {
+    let (i, n) = spec
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.parse::<u32>().ok()?, n.parse::<u32>().ok()?)))
+        .filter(|(i, n)| i < n)
+        .with_context(|| format!("--screen {spec}: expected I/N with I < N"))?;
+    let mine: Vec<u32> = (0..screen_n).filter(|k| k % n == i).collect();
+    let screened = search::screen(config, problem, &mine, progress)?;
+    let doc = serde_json::json!({
+        "screened": screened.iter().map(search::screened_to_json).collect::<Vec<_>>(),
+    });
+    let path = args.out.join("screen.json");
+    solution::write_atomic(&path, &doc).with_context(|| format!("writing {}", path.display()))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Worker processes, at most `--jobs` at a time: first (when there is screening) one
+/// screening worker per job, each screening its share of the starts; then one worker per
+/// refined seed.
+fn parallel(
+    args: &Args,
+    config: &gaitopt_solve::Config,
+    refine_n: u32,
+    screen_n: u32,
 ) -> anyhow::Result<gaitopt_solve::RunOutcome> {
-    use std::process::{Command, Stdio};
     let t0 = std::time::Instant::now();
-    let exe = std::env::current_exe().context("locating the gaitopt executable")?;
-    let mut pending: Vec<u32> = (0..config.seeds).rev().collect();
-    let mut running: Vec<(u32, std::process::Child)> = Vec::new();
-    let mut results = Vec::new();
-    while !pending.is_empty() || !running.is_empty() {
-        while running.len() < args.jobs {
-            let Some(k) = pending.pop() else { break };
+    let mut chosen: Vec<(u32, Option<PathBuf>)> = (0..refine_n).map(|k| (k, None)).collect();
+    if screen_n > 0 {
+        let n = args.jobs.min(screen_n as usize).max(1);
+        let jobs: Vec<Job> = (0..n)
+            .map(|i| Job {
+                label: format!("screen {i}/{n}"),
+                dir: args.out.join("screen").join(format!("worker-{i}")),
+                extra: vec!["--screen".into(), format!("{i}/{n}")],
+            })
+            .collect();
+        run_jobs(args, &jobs, n)?;
+        let mut screened = Vec::new();
+        for job in &jobs {
+            let path = job.dir.join("screen.json");
+            match read_json(&path) {
+                Ok(v) => screened.extend(
+                    v["screened"]
+                        .as_array()
+                        .into_iter()
+                        .flatten()
+                        .filter_map(search::screened_from_json),
+                ),
+                Err(e) => eprintln!(
+                    "{} failed: {e:#}; see {}",
+                    job.label,
+                    job.dir.join("solve.log").display()
+                ),
+            }
+        }
+        if screened.is_empty() {
+            anyhow::bail!("no start was screened; see {}", args.out.join("screen").display());
+        }
+        if !args.quiet {
+            eprintln!(
+                "screened {} starts in {:.1} s; refining {}",
+                screened.len(),
+                t0.elapsed().as_secs_f64(),
+                refine_n.min(screened.len() as u32)
+            );
+        }
+        chosen = Vec::new();
+        for (k, s) in search::choose(&screened, config, refine_n) {
             let dir = args.out.join("seeds").join(format!("seed-{k}"));
             std::fs::create_dir_all(&dir)?;
-            let log = std::fs::File::create(dir.join("solve.log"))?;
-            let mut cmd = Command::new(&exe);
-            cmd.arg("solve")
-                .arg(&args.config)
-                .arg("--out")
-                .arg(&dir)
-                .arg("-q");
-            cmd.arg("--only-seed").arg(k.to_string());
-            let workers = args.jobs.min(config.seeds as usize).max(1);
-            cmd.env(gaitopt_solve::WORKERS_ENV, workers.to_string());
-            for set in &args.sets {
-                cmd.arg("--set").arg(set);
-            }
-            if let Some(init) = &args.init {
-                cmd.arg("--init").arg(init);
-            }
-            cmd.stdout(Stdio::from(log.try_clone()?))
-                .stderr(Stdio::from(log));
-            running.push((k, cmd.spawn().context("starting a seed worker")?));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        let mut i = 0;
-        while i < running.len() {
-            if let Some(status) = running[i].1.try_wait()? {
-                let (k, _) = running.swap_remove(i);
-                let dir = args.out.join("seeds").join(format!("seed-{k}"));
-                let seed = gaitopt_solve::solution::read_seed_result(&dir.join("solution.json"), k);
-                match seed {
-                    Ok(s) => {
-                        if !args.quiet {
-                            eprintln!(
-                                "seed {k} done: {} after {} iterations, objective {:.6}, violation {:.2e}, {:.1} s",
-                                s.result.status,
-                                s.iterations,
-                                s.result.objective,
-                                s.result.violation,
-                                s.wall.as_secs_f64()
-                            );
-                        }
-                        results.push(s);
-                    }
-                    Err(e) => eprintln!(
-                        "seed {k} failed ({status}): {e}; see {}",
-                        dir.join("solve.log").display()
-                    ),
-                }
+            let file = dir.join("screened.json");
+            if let Some(s) = s {
+                let doc = search::screened_to_json(&search::Screened { seed: k, result: s });
+                solution::write_atomic(&file, &doc)?;
+                chosen.push((k, Some(file)));
             } else {
-                i += 1;
+                chosen.push((k, None));
             }
+        }
+    }
+    let jobs: Vec<Job> = chosen
+        .iter()
+        .map(|(k, screened)| {
+            let mut extra = vec!["--only-seed".into(), k.to_string()];
+            if let Some(f) = screened {
+                extra.push("--screened".into());
+                extra.push(f.display().to_string());
+            }
+            Job {
+                label: format!("seed {k}"),
+                dir: args.out.join("seeds").join(format!("seed-{k}")),
+                extra,
+            }
+        })
+        .collect();
+    run_jobs(args, &jobs, args.jobs.min(jobs.len()).max(1))?;
+    let mut results = Vec::new();
+    for ((k, _), job) in chosen.iter().zip(&jobs) {
+        match gaitopt_solve::solution::read_seed_result(&job.dir.join("solution.json"), *k) {
+            Ok(s) => {
+                if !args.quiet {
+                    eprintln!(
+                        "seed {k} done: {} after {} iterations, objective {:.6}, violation {:.2e}, {:.1} s",
+                        s.result.status,
+                        s.iterations,
+                        s.result.objective,
+                        s.result.violation,
+                        s.wall.as_secs_f64()
+                    );
+                }
+                results.push(s);
+            }
+            Err(e) => eprintln!(
+                "seed {k} failed: {e}; see {}",
+                job.dir.join("solve.log").display()
+            ),
         }
     }
     if results.is_empty() {
@@ -198,7 +306,67 @@ fn parallel_seeds(
         );
     }
     results.sort_by_key(|s| s.seed);
-    Ok(gaitopt_solve::run::summarize(config, results, t0.elapsed()))
+    let mut outcome = gaitopt_solve::run::summarize(config, results, t0.elapsed());
+    outcome.starts_screened = screen_n as usize;
+    Ok(outcome)
+}
+
+/// One worker process: its label, its output folder, its extra arguments.
+struct Job {
+    label: String,
+    dir: PathBuf,
+    extra: Vec<String>,
+}
+
+/// Runs `jobs` as `gaitopt solve` worker processes, at most `at_once` at a time, each
+/// with the parent's config, `--set`s and `--init`s and its own extra arguments, logging
+/// to `DIR/solve.log`.
+fn run_jobs(args: &Args, jobs: &[Job], at_once: usize) -> anyhow::Result<()> {
+    use std::process::{Command, Stdio};
+    let exe = std::env::current_exe().context("locating the gaitopt executable")?;
+    let mut pending: Vec<&Job> = jobs.iter().rev().collect();
+    let mut running: Vec<(&Job, std::process::Child)> = Vec::new();
+    while !pending.is_empty() || !running.is_empty() {
+        while running.len() < at_once {
+            let Some(job) = pending.pop() else { break };
+            std::fs::create_dir_all(&job.dir)?;
+            let log = std::fs::File::create(job.dir.join("solve.log"))?;
+            let mut cmd = Command::new(&exe);
+            cmd.arg("solve")
+                .arg(&args.config)
+                .arg("--out")
+                .arg(&job.dir)
+                .arg("-q")
+                .args(&job.extra);
+            cmd.env(gaitopt_solve::WORKERS_ENV, at_once.to_string());
+            for set in &args.sets {
+                cmd.arg("--set").arg(set);
+            }
+            if !args.init.is_empty() {
+                cmd.arg("--init").args(&args.init);
+            }
+            cmd.stdout(Stdio::from(log.try_clone()?))
+                .stderr(Stdio::from(log));
+            running.push((job, cmd.spawn().context("starting a worker")?));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        let mut i = 0;
+        while i < running.len() {
+            if let Some(status) = running[i].1.try_wait()? {
+                let (job, _) = running.swap_remove(i);
+                if !status.success() && !args.quiet {
+                    eprintln!(
+                        "{} ended with {status}; see {}",
+                        job.label,
+                        job.dir.join("solve.log").display()
+                    );
+                }
+            } else {
+                i += 1;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn print_summary(doc: &serde_json::Value, problem: &gaitopt_transcription::GaitProblem) {
@@ -260,4 +428,62 @@ fn print_summary(doc: &serde_json::Value, problem: &gaitopt_transcription::GaitP
         f(&st["wall_seconds"])
     );
     println!("{:<28} {:>14}", "converged", st["converged"]);
+    print_optima(st);
+}
+
+/// The distinct optima the converged seeds reached, best first.
+fn print_optima(st: &serde_json::Value) {
+    let Some(optima) = st["optima"].as_array() else {
+        return;
+    };
+    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    println!();
+    let screened = st["starts_screened"].as_u64().unwrap_or(0);
+    println!(
+        "{} distinct optima among {} converged of {} refined seeds{}",
+        optima.len(),
+        st["seeds"]
+            .as_array()
+            .map_or(0, |s| s.iter().filter(|s| s["converged"] == true).count()),
+        st["seeds_tried"],
+        if screened > 0 {
+            format!(" ({screened} starts screened)")
+        } else {
+            String::new()
+        }
+    );
+    if optima.is_empty() {
+        return;
+    }
+    println!(
+        "{:>3} {:>10} {:>9} {:>10} {:>7} {:>12} {:>7}  seeds",
+        "#", "total", "human", "prosthesis", "stride", "duty", "torque"
+    );
+    for (i, o) in optima.iter().enumerate() {
+        let sig = &o["signature"];
+        let duty: Vec<String> = sig["duty_factor"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|d| format!("{:.3}", f(d)))
+            .collect();
+        let seeds: Vec<String> = o["seeds"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|s| s.to_string())
+            .collect();
+        println!(
+            "{:>3} {:>10.5} {:>9.5} {:>10.5} {:>7.3} {:>12} {:>7.3}  {} ({})",
+            i + 1,
+            f(&o["objective"]),
+            f(&o["human_cost_rate"]),
+            f(&o["prosthesis_cost_rate"]),
+            f(&sig["stride_time"]),
+            duty.join("/"),
+            f(&sig["peak_torque"]),
+            seeds.len(),
+            seeds.join(",")
+        );
+    }
 }

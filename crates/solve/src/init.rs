@@ -1,0 +1,171 @@
+//! `--init` starts: files and folders of solutions, and solutions of a different model
+//! with the same coordinates, phases and segments mapped onto this problem.
+//!
+//! Mapping from another model (e.g. the non-amputee's 16 muscles onto the amputee's 13
+//! muscles and ankle motor): phase durations and states are copied as they are; each
+//! muscle force is taken from the source muscle of the same name (without its leg suffix,
+//! `_bio`, `_right`, ...) on the leg at the same position (first leg = first leg), as a
+//! force (scaled by the two `F_iso`); a muscle with no counterpart starts at 2% of
+//! `F_iso`; the actuator's torque is the net torque of the source muscles that have no
+//! counterpart at the actuator's ankle (sum of moment arm x force), divided by the torque
+//! limit and clipped to +-1. Multipliers are dropped (the problem's rows differ).
+
+use crate::run::WarmStart;
+use gaitopt_transcription::GaitProblem;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+/// Muscle force of a target muscle with no source counterpart, fraction of `F_iso`.
+const MISSING_MUSCLE: f64 = 0.02;
+
+/// The solution files named by `paths`: each file as it is, and for each folder its own
+/// `solution.json` and every `*/solution.json` one level down (sorted by name).
+pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let own = p.join("solution.json");
+            if own.is_file() {
+                out.push(own.clone());
+            }
+            let mut subs: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| format!("cannot read folder {}: {e}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path().join("solution.json")))
+                .filter(|f| f.is_file())
+                .collect();
+            subs.sort();
+            if subs.is_empty() && !own.is_file() {
+                return Err(format!(
+                    "{}: no solution.json in the folder or its sub-folders",
+                    p.display()
+                ));
+            }
+            out.extend(subs);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Reads `path` as a start of `problem`: as it is when its decision vector fits, else
+/// mapped from its model (see the module documentation).
+pub fn read_init(path: &Path, problem: &GaitProblem) -> Result<WarmStart, String> {
+    let start = crate::solution::read_warm_start(path)?;
+    if start.x.len() == problem.layout().len() {
+        return Ok(start);
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let doc: Value =
+        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
+    map_model(&doc, &start.x, problem).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Source muscle as stored in a solution file.
+struct SourceMuscle {
+    base: String,
+    leg: usize,
+    f_iso: f64,
+    ankle_arm: f64,
+}
+
+/// Maps the decision vector `x` of the solution `doc` onto `problem`.
+fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart, String> {
+    let layout = problem.layout();
+    let model = &problem.model;
+    let lay = &doc["layout"];
+    let get = |k: &str| lay[k].as_u64().map(|v| v as usize);
+    let (phases, segments, nx, nu) = (get("phases"), get("segments"), get("nx"), get("nu"));
+    let (Some(phases), Some(segments), Some(nx), Some(nu)) = (phases, segments, nx, nu) else {
+        return Err("no layout to map from".into());
+    };
+    if phases != layout.phases || segments != layout.segments || nx != layout.nx {
+        return Err(format!(
+            "cannot map {phases} phases x {segments} segments with {nx} states onto {} x {} with {} (only the muscles and actuators may differ)",
+            layout.phases, layout.segments, layout.nx
+        ));
+    }
+    let coords: Vec<&str> = doc["coordinates"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    if coords != model.coordinate_names() {
+        return Err("the coordinates differ from this model's".into());
+    }
+    let legs: Vec<&str> = doc["legs"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_str).collect())
+        .unwrap_or_default();
+    let src: Vec<SourceMuscle> = doc["muscles"]
+        .as_array()
+        .ok_or("no muscles")?
+        .iter()
+        .map(|m| {
+            let name = m["name"].as_str().unwrap_or("");
+            let leg_name = m["leg"].as_str().unwrap_or("");
+            let leg = legs.iter().position(|l| *l == leg_name).unwrap_or(usize::MAX);
+            SourceMuscle {
+                base: base_name(name, leg_name).to_string(),
+                leg,
+                f_iso: m["f_iso"].as_f64().unwrap_or(0.0),
+                ankle_arm: m["moment_arm"]["ankle"].as_f64().unwrap_or(0.0),
+            }
+        })
+        .collect();
+    let n_src_muscles = src.len();
+    if nu < n_src_muscles || x.len() != layout.phases + layout.phases * layout.segments * (nx + nu)
+    {
+        return Err("the decision vector does not match its layout".into());
+    }
+    // target muscle i <- source muscle
+    let tgt_legs = model.legs();
+    let from: Vec<Option<usize>> = model
+        .muscles()
+        .iter()
+        .map(|m| {
+            let base = base_name(&m.name, &tgt_legs[m.leg].name);
+            src.iter().position(|s| s.base == base && s.leg == m.leg)
+        })
+        .collect();
+    let used: Vec<bool> = (0..src.len()).map(|j| from.contains(&Some(j))).collect();
+    let mut z = vec![0.0; layout.len()];
+    for k in 0..layout.phases {
+        z[layout.duration(k)] = x[k];
+    }
+    let node_len = nx + nu;
+    for (idx, node) in layout.all_nodes().enumerate() {
+        let s0 = layout.phases + idx * node_len;
+        let xs = layout.state(node).start;
+        z[xs..xs + nx].copy_from_slice(&x[s0..s0 + nx]);
+        let su = &x[s0 + nx..s0 + node_len];
+        let cs = layout.controls(node).start;
+        for (i, m) in model.muscles().iter().enumerate() {
+            z[cs + i] = match from[i] {
+                Some(j) => su[j] * src[j].f_iso / m.f_iso,
+                None => MISSING_MUSCLE,
+            };
+        }
+        for (a_i, a) in model.actuators().iter().enumerate() {
+            let leg = tgt_legs.iter().position(|l| l.ankle == a.coordinate);
+            let torque: f64 = src
+                .iter()
+                .enumerate()
+                .filter(|(j, s)| !used[*j] && Some(s.leg) == leg)
+                .map(|(j, s)| s.ankle_arm * su[j] * s.f_iso)
+                .sum();
+            z[cs + model.muscles().len() + a_i] = (torque / a.torque_limit).clamp(-1.0, 1.0);
+        }
+    }
+    Ok(WarmStart {
+        x: z,
+        multipliers: None,
+    })
+}
+
+/// `name` without its leg suffix `_<leg>`.
+fn base_name<'a>(name: &'a str, leg: &str) -> &'a str {
+    name.strip_suffix(leg)
+        .and_then(|n| n.strip_suffix('_'))
+        .unwrap_or(name)
+}

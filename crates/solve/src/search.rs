@@ -1,0 +1,406 @@
+//! Searching for the best optimum: which starts a solve has, the cheap screening of many
+//! starts on the one-sub-step problem, and the choice of the starts that are refined.
+//!
+//! Without `--init`, seed `k` starts from member `k` of the guess family
+//! ([`GuessParams::member`]; member 0 is the original built-in guess). When
+//! `strategy.starts` exceeds `seeds`, all `strategy.starts` members are first screened:
+//! each is solved on the one-sub-step problem for at most `strategy.screen_max_iter`
+//! iterations, and the `seeds` best by [`rank`] are refined through the full path
+//! ([`crate::run::refine`]). With `--init` files, seed `k < files` is file `k` and
+//! further seeds perturb the files in turn (no screening: the files are solved points).
+
+use crate::config::Config;
+use crate::run::{
+    hessian_threads, run_stage, summarize, with_substeps, InitStart, Progress, RunError,
+    RunOutcome, StageResult,
+};
+use gaitopt_ipopt::Multipliers;
+use gaitopt_transcription::guess::{guess_from, GuessParams};
+use gaitopt_transcription::{GaitNlp, GaitProblem};
+use serde_json::{json, Value};
+use std::time::{Duration, Instant};
+
+/// Where a seed started.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Origin {
+    /// Member `member` of the guess family with these parameters.
+    Guess {
+        /// Member number (0 = the original built-in guess).
+        member: u32,
+        /// Its parameters.
+        params: GuessParams,
+    },
+    /// An `--init` file, perturbed by perturbation number `perturbation` (0 = as read).
+    Init {
+        /// The file.
+        file: String,
+        /// Random perturbation number (0 = none).
+        perturbation: u32,
+    },
+}
+
+impl Origin {
+    /// The JSON record of `status.seeds[].origin`.
+    pub fn to_json(&self) -> Value {
+        match self {
+            Origin::Guess { member, params } => json!({
+                "kind": "guess",
+                "member": member,
+                "stride_time": params.stride_time,
+                "stance_height": params.stance_height,
+                "duty": params.duty,
+                "lean": params.lean,
+            }),
+            Origin::Init { file, perturbation } => {
+                json!({"kind": "init", "file": file, "perturbation": perturbation})
+            }
+        }
+    }
+
+    /// Reads [`Origin::to_json`] back.
+    pub fn from_json(v: &Value) -> Option<Self> {
+        match v["kind"].as_str()? {
+            "guess" => {
+                let duty = v["duty"].as_array()?;
+                Some(Origin::Guess {
+                    member: v["member"].as_u64()? as u32,
+                    params: GuessParams {
+                        stride_time: v["stride_time"].as_f64()?,
+                        stance_height: v["stance_height"].as_f64()?,
+                        duty: [duty.first()?.as_f64()?, duty.get(1)?.as_f64()?],
+                        lean: v["lean"].as_f64()?,
+                    },
+                })
+            }
+            "init" => Some(Origin::Init {
+                file: v["file"].as_str()?.to_string(),
+                perturbation: v["perturbation"].as_u64()? as u32,
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// One start before any solve.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// Seed number.
+    pub seed: u32,
+    /// Where it comes from.
+    pub origin: Origin,
+    /// Its point (before perturbation).
+    pub x: Vec<f64>,
+    /// Multipliers of a solved neighbour (`--init` files that store them).
+    pub multipliers: Option<Multipliers>,
+    /// `x` is a solved neighbour's.
+    pub warm_started: bool,
+    /// Random perturbation number applied to `x` (0 = none).
+    pub perturbation: u64,
+}
+
+/// The screening stage of a refined seed, as reported.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScreenInfo {
+    /// Solver status.
+    pub status: String,
+    /// Objective at the screened point.
+    pub objective: f64,
+    /// Largest violation at the screened point.
+    pub violation: f64,
+    /// Iterations.
+    pub iterations: usize,
+}
+
+impl ScreenInfo {
+    /// Of a screening stage.
+    pub fn of(r: &StageResult) -> Self {
+        Self {
+            status: r.status.clone(),
+            objective: r.objective,
+            violation: r.violation,
+            iterations: r.iterations,
+        }
+    }
+}
+
+/// Number of refined seeds: `seeds`, or every `--init` file when there are more.
+pub fn refined_count(config: &Config, n_init: usize) -> u32 {
+    config.seeds.max(n_init as u32)
+}
+
+/// Number of family members screened before `refined_count` of them are refined; 0 when
+/// nothing is screened (with `--init` files, or when `strategy.starts <= seeds`).
+pub fn screened_count(config: &Config, n_init: usize) -> u32 {
+    if n_init > 0 || config.strategy.starts <= config.seeds {
+        0
+    } else {
+        config.strategy.starts
+    }
+}
+
+/// The start of seed `seed`.
+pub fn candidate(
+    config: &Config,
+    problem: &GaitProblem,
+    inits: &[InitStart],
+    seed: u32,
+) -> Result<Candidate, RunError> {
+    let _ = config;
+    if inits.is_empty() {
+        let params = GuessParams::member(seed);
+        params
+            .validate()
+            .map_err(|e| RunError::Init(e.to_string()))?;
+        let layout = problem.layout();
+        return Ok(Candidate {
+            seed,
+            origin: Origin::Guess {
+                member: seed,
+                params,
+            },
+            x: guess_from(problem, &layout, &params),
+            multipliers: None,
+            warm_started: false,
+            perturbation: 0,
+        });
+    }
+    let n = inits.len() as u32;
+    let init = &inits[(seed % n) as usize];
+    let perturbation = seed / n;
+    Ok(Candidate {
+        seed,
+        origin: Origin::Init {
+            file: init.file.clone(),
+            perturbation,
+        },
+        x: init.start.x.clone(),
+        multipliers: init.start.multipliers.clone(),
+        warm_started: true,
+        perturbation: u64::from(perturbation),
+    })
+}
+
+/// One screened start.
+#[derive(Clone, Debug)]
+pub struct Screened {
+    /// Seed (family member) number.
+    pub seed: u32,
+    /// The screening stage.
+    pub result: StageResult,
+}
+
+/// Screens the family members `seeds` on the one-sub-step problem, each for at most
+/// `strategy.screen_max_iter` iterations, from its guess with the solver's own options.
+pub fn screen(
+    config: &Config,
+    problem: &GaitProblem,
+    seeds: &[u32],
+    progress: &mut dyn Progress,
+) -> Result<Vec<Screened>, RunError> {
+    let coarse = with_substeps(problem, 1);
+    let mut out = Vec::with_capacity(seeds.len());
+    let mut nlp: Option<GaitNlp> = None;
+    for &seed in seeds {
+        let c = candidate(config, problem, &[], seed)?;
+        let nlp = match nlp.as_mut() {
+            Some(n) => {
+                n.set_start(c.x.clone());
+                n
+            }
+            None => {
+                let mut n = GaitNlp::new(coarse.clone(), c.x.clone())?;
+                if config.solver.hessian == gaitopt_ipopt::Hessian::Exact {
+                    n.set_hessian(config.strategy.hessian.into());
+                    n.set_hessian_threads(hessian_threads(config));
+                }
+                nlp.insert(n)
+            }
+        };
+        nlp.reset_hessian();
+        let opts = gaitopt_ipopt::Options {
+            max_iter: config.strategy.screen_max_iter,
+            ..config.solver.clone()
+        };
+        let result = run_stage(nlp, &opts, None, progress, seed, "screen");
+        out.push(Screened { seed, result });
+    }
+    Ok(out)
+}
+
+/// The order in which screened starts are refined, best first: first the starts whose
+/// screened point violates the constraints by at most `strategy.screen_violation`, by
+/// objective; then the others by violation; starts whose evaluation failed last. Ties
+/// keep the seed order.
+pub fn rank(screened: &[Screened], screen_violation: f64) -> Vec<u32> {
+    let key = |s: &Screened| {
+        let r = &s.result;
+        if !(r.usable() && r.objective.is_finite()) {
+            (2, f64::INFINITY)
+        } else if r.violation <= screen_violation {
+            (0, r.objective)
+        } else {
+            (1, r.violation)
+        }
+    };
+    let mut order: Vec<&Screened> = screened.iter().collect();
+    order.sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(a.seed.cmp(&b.seed))
+    });
+    order.into_iter().map(|s| s.seed).collect()
+}
+
+/// The whole search in this process: the starts, their screening when there is one, the
+/// refinement of the chosen ones.
+pub fn run(
+    config: &Config,
+    inits: &[InitStart],
+    progress: &mut dyn Progress,
+) -> Result<RunOutcome, RunError> {
+    let t0 = Instant::now();
+    let problem = config.problem()?;
+    let refine_n = refined_count(config, inits.len());
+    let screen_n = screened_count(config, inits.len());
+    let chosen: Vec<(u32, Option<StageResult>)> = if screen_n > 0 {
+        let all: Vec<u32> = (0..screen_n).collect();
+        let screened = screen(config, &problem, &all, progress)?;
+        choose(&screened, config, refine_n)
+    } else {
+        (0..refine_n).map(|k| (k, None)).collect()
+    };
+    let cands = chosen
+        .into_iter()
+        .map(|(k, s)| candidate(config, &problem, inits, k).map(|c| (c, s)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let seeds = crate::run::refine(config, &problem, &cands, progress)?;
+    let mut outcome = summarize(config, seeds, t0.elapsed());
+    outcome.starts_screened = screen_n as usize;
+    Ok(outcome)
+}
+
+/// The `n` best screened starts by [`rank`], with their screening results.
+pub fn choose(screened: &[Screened], config: &Config, n: u32) -> Vec<(u32, Option<StageResult>)> {
+    rank(screened, config.strategy.screen_violation)
+        .into_iter()
+        .take(n as usize)
+        .map(|k| {
+            let s = screened.iter().find(|s| s.seed == k).map(|s| s.result.clone());
+            (k, s)
+        })
+        .collect()
+}
+
+/// A screened start as JSON (what a screening worker process writes).
+pub fn screened_to_json(s: &Screened) -> Value {
+    let r = &s.result;
+    let num = |v: f64| if v.is_finite() { json!(v) } else { Value::Null };
+    json!({
+        "seed": s.seed,
+        "status": r.status,
+        "solver_success": r.solver_success,
+        "objective": num(r.objective),
+        "violation": num(r.violation),
+        "iterations": r.iterations,
+        "wall_seconds": r.wall.as_secs_f64(),
+        "mu": num(r.mu),
+        "x": r.x,
+        "multipliers": r.multipliers.as_ref().map(|m| json!({
+            "constraints": m.g, "lower_bounds": m.x_l, "upper_bounds": m.x_u,
+        })),
+    })
+}
+
+/// Reads [`screened_to_json`] back.
+pub fn screened_from_json(v: &Value) -> Option<Screened> {
+    let nums = |v: &Value| -> Option<Vec<f64>> {
+        v.as_array()?.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>()
+    };
+    let f = |key: &str| v[key].as_f64().unwrap_or(f64::INFINITY);
+    let m = &v["multipliers"];
+    let multipliers = if m.is_null() {
+        None
+    } else {
+        Some(Multipliers {
+            g: nums(&m["constraints"])?,
+            x_l: nums(&m["lower_bounds"])?,
+            x_u: nums(&m["upper_bounds"])?,
+        })
+    };
+    Some(Screened {
+        seed: v["seed"].as_u64()? as u32,
+        result: StageResult {
+            status: v["status"].as_str()?.to_string(),
+            solver_success: v["solver_success"].as_bool().unwrap_or(false),
+            objective: f("objective"),
+            violation: f("violation"),
+            solver_violation: f("violation"),
+            iterations: v["iterations"].as_u64().unwrap_or(0) as usize,
+            wall: Duration::from_secs_f64(v["wall_seconds"].as_f64().unwrap_or(0.0)),
+            eval: Duration::ZERO,
+            x: nums(&v["x"])?,
+            multipliers,
+            mu: v["mu"].as_f64().unwrap_or(f64::NAN),
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn screened(seed: u32, objective: f64, violation: f64) -> Screened {
+        Screened {
+            seed,
+            result: StageResult {
+                status: "Maximum_Iterations_Exceeded".into(),
+                solver_success: false,
+                objective,
+                violation,
+                solver_violation: violation,
+                iterations: 150,
+                wall: Duration::ZERO,
+                eval: Duration::ZERO,
+                x: vec![0.0; 3],
+                multipliers: None,
+                mu: 1e-3,
+            },
+        }
+    }
+
+    #[test]
+    fn feasible_starts_rank_by_objective_before_the_others_by_violation() {
+        let s = vec![
+            screened(0, 0.30, 1e-6),
+            screened(1, 0.10, 1e-1),
+            screened(2, 0.20, 1e-5),
+            screened(3, 0.05, 1e-2),
+            screened(4, f64::INFINITY, f64::INFINITY),
+        ];
+        assert_eq!(rank(&s, 1e-4), vec![2, 0, 3, 1, 4]);
+        // a looser threshold lets the cheaper, less feasible starts in
+        assert_eq!(rank(&s, 0.2), vec![3, 1, 2, 0, 4]);
+    }
+
+    #[test]
+    fn origins_and_screened_points_round_trip_through_json() {
+        for o in [
+            Origin::Guess {
+                member: 7,
+                params: GuessParams::member(7),
+            },
+            Origin::Init {
+                file: "a/solution.json".into(),
+                perturbation: 2,
+            },
+        ] {
+            assert_eq!(Origin::from_json(&o.to_json()), Some(o));
+        }
+        let s = screened(3, 0.2, 1e-5);
+        let back = screened_from_json(&screened_to_json(&s)).unwrap();
+        assert_eq!(back.seed, 3);
+        assert_eq!(back.result.objective, 0.2);
+        assert_eq!(back.result.x, s.result.x);
+    }
+}
