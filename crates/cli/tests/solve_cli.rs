@@ -85,7 +85,7 @@ fn iteration_limit_exits_non_zero_and_keeps_its_point() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(
         dir.path(),
-        "seeds = 1\nsegments = 2\nsubsteps = 1\n[solver]\nmax_iter = 5\n",
+        "seeds = 1\nsegments = 2\nsubsteps = 1\n[strategy]\nstarts = 1\n[solver]\nmax_iter = 5\n",
     );
     let (code, out, _) = run(gaitopt()
         .args(["solve", "-q"])
@@ -119,7 +119,7 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(
         dir.path(),
-        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\ncontinuation = false\n",
+        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\ncontinuation = false\nstarts = 1\n",
     );
     let (code, out, err) = run(gaitopt()
         .args(["solve", "-q"])
@@ -156,7 +156,10 @@ fn iterations(path: &Path) -> u64 {
 #[test]
 fn warm_start_with_multipliers_skips_the_cold_path() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 3\nsubsteps = 4\n");
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\nstarts = 1\n",
+    );
     let solve = |out: &str, lambda: &str, init: Option<&Path>| {
         let mut cmd = gaitopt();
         cmd.arg("solve")
@@ -207,7 +210,10 @@ fn warm_start_with_multipliers_skips_the_cold_path() {
 #[test]
 fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 3\nsubsteps = 4\n");
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\nstarts = 1\n",
+    );
     let first = dir.path().join("a");
     let (code, out, err) = run(gaitopt()
         .args(["solve", "-q"])
@@ -241,4 +247,222 @@ fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("b/solution.json")).unwrap())
             .unwrap();
     assert_eq!(doc["status"]["converged"], true);
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// A tiny, unconverged solution (a few iterations) of `model` at `lambda` in `out`.
+fn tiny_solution(dir: &Path, model: &str, lambda: &str, out: &str) -> PathBuf {
+    let cfg = write_pointing_at(
+        dir,
+        &format!("{out}.toml"),
+        "model",
+        model,
+        "seeds = 1\nsegments = 2\nsubsteps = 1\n[strategy]\nstarts = 1\n[solver]\nmax_iter = 3\n",
+    );
+    let (_, out_text, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.join(out))
+        .args(["--set", lambda]));
+    let path = dir.join(out).join("solution.json");
+    assert!(path.exists(), "{out_text}\n{err}");
+    path
+}
+
+/// `--init` with several files, or with a folder of solutions, gives one seed per file,
+/// each recorded with its file as origin.
+#[test]
+fn init_with_several_files_or_a_folder_gives_one_seed_per_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = "configs/models/amputee.toml";
+    let runs = dir.path().join("runs");
+    std::fs::create_dir_all(&runs).unwrap();
+    let a = tiny_solution(&runs, model, "lambda=0.5", "a");
+    let b = tiny_solution(&runs, model, "lambda=0.6", "b");
+    let c = tiny_solution(&runs, model, "lambda=0.7", "c");
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 2\nsubsteps = 1\n[solver]\nmax_iter = 2\n",
+    );
+    let origins = |out: &str, inits: &[&Path], jobs: &str| {
+        let mut cmd = gaitopt();
+        cmd.args(["solve", "-q", "--jobs", jobs])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join(out))
+            .arg("--init")
+            .args(inits);
+        let (_, o, e) = run(&mut cmd);
+        let doc = json(&dir.path().join(out).join("solution.json"));
+        let seeds = doc["status"]["seeds"].as_array().cloned().unwrap_or_default();
+        assert_eq!(doc["status"]["seeds_tried"], seeds.len(), "{o}\n{e}");
+        assert_eq!(doc["status"]["starts_screened"], 0);
+        seeds
+            .iter()
+            .map(|s| {
+                assert_eq!(s["origin"]["kind"], "init", "{s}");
+                s["origin"]["file"].as_str().unwrap().to_string()
+            })
+            .collect::<Vec<_>>()
+    };
+    let two = origins("two", &[&a, &c], "1");
+    assert_eq!(two, [a.display().to_string(), c.display().to_string()]);
+    // a folder: every */solution.json in it, sorted; in worker processes too
+    let all = origins("folder", &[&runs], "2");
+    assert_eq!(all.len(), 3, "{all:?}");
+    for (f, want) in all.iter().zip([&a, &b, &c]) {
+        assert!(Path::new(f).ends_with(want.strip_prefix(&runs).unwrap()), "{f}");
+    }
+}
+
+/// With more starts than seeds, the starts are screened and the best are refined; the
+/// worker processes of `--jobs 2` choose the same seeds as one process, and the report
+/// has the seeds' origins, signatures and the distinct optima.
+#[test]
+fn screening_refines_the_best_starts_in_one_process_or_in_workers() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 2\nsegments = 2\nsubsteps = 2\n[strategy]\nstarts = 5\nscreen_max_iter = 8\n\
+         coarse_max_iter = 5\n[solver]\nmax_iter = 5\n",
+    );
+    let solve = |out: &str, jobs: &str| {
+        let (_, o, e) = run(gaitopt()
+            .args(["solve", "--jobs", jobs])
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join(out)));
+        assert!(e.contains("5 screened starts"), "{e}");
+        assert!(o.contains("distinct optima"), "{o}");
+        json(&dir.path().join(out).join("solution.json"))
+    };
+    let one = solve("one", "1");
+    let two = solve("two", "2");
+    for doc in [&one, &two] {
+        let st = &doc["status"];
+        assert_eq!(st["starts_screened"], 5);
+        assert_eq!(st["seeds_tried"], 2);
+        let seeds = st["seeds"].as_array().unwrap();
+        assert_eq!(seeds.len(), 2);
+        for s in seeds {
+            assert_eq!(s["origin"]["kind"], "guess");
+            assert_eq!(s["origin"]["member"], s["seed"]);
+            assert_eq!(s["screened"]["iterations"].as_u64().unwrap() <= 8, true);
+            assert!(s["signature"]["stride_time"].as_f64().unwrap() > 0.0);
+            assert_eq!(s["signature"]["duty_factor"].as_array().unwrap().len(), 2);
+        }
+        let n = st["optima"].as_array().unwrap().len();
+        assert_eq!(st["distinct_optima"], n);
+    }
+    let chosen = |doc: &serde_json::Value| -> Vec<u64> {
+        let mut v: Vec<u64> = doc["status"]["seeds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["seed"].as_u64().unwrap())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(chosen(&one), chosen(&two));
+    // the screened objectives the workers report are the ones of one process
+    let screened = |doc: &serde_json::Value| -> Vec<f64> {
+        doc["status"]["seeds"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["screened"]["objective"].as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(screened(&one), screened(&two));
+}
+
+/// A non-amputee solution starts the amputee problem: states as they are, muscles by name
+/// and leg, the motor's torque from the dropped ankle muscles.
+#[test]
+fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = tiny_solution(
+        dir.path(),
+        "configs/models/non-amputee.toml",
+        "lambda=0.5",
+        "n",
+    );
+    let cfg = write_config(dir.path(), "seeds = 1\nsegments = 2\nsubsteps = 1\n");
+    let config = gaitopt_solve::load(&cfg, &[]).unwrap();
+    let problem = config.problem().unwrap();
+    let start = gaitopt_solve::init::read_init(&src, &problem).unwrap();
+    let layout = problem.layout();
+    assert_eq!(start.x.len(), layout.len());
+    assert!(start.multipliers.is_none());
+    let doc = json(&src);
+    let zs: Vec<f64> = doc["decision_vector"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let muscles = doc["muscles"].as_array().unwrap();
+    let (nx, nu_src) = (layout.nx, muscles.len());
+    let model = &problem.model;
+    let act = &model.actuators()[0];
+    let pros = model.legs().iter().position(|l| l.ankle == act.coordinate).unwrap();
+    let src_legs: Vec<&str> = doc["legs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| l.as_str().unwrap())
+        .collect();
+    // the source muscles of the prosthesis-side leg with no amputee counterpart
+    let base = |name: &str, leg: &str| name.trim_end_matches(leg).trim_end_matches('_').to_string();
+    let kept: Vec<String> = model
+        .muscles()
+        .iter()
+        .map(|m| format!("{}@{}", base(&m.name, &model.legs()[m.leg].name), m.leg))
+        .collect();
+    let dropped: Vec<usize> = (0..nu_src)
+        .filter(|&j| {
+            let leg_name = muscles[j]["leg"].as_str().unwrap();
+            let leg = src_legs.iter().position(|l| *l == leg_name).unwrap();
+            let key = format!("{}@{leg}", base(muscles[j]["name"].as_str().unwrap(), leg_name));
+            leg == pros && !kept.contains(&key)
+        })
+        .collect();
+    assert_eq!(dropped.len(), nu_src - model.muscles().len(), "{dropped:?}");
+    let mut some_torque = false;
+    for node in layout.all_nodes() {
+        let s0 = layout.state(node).start;
+        let src0 = layout.phases
+            + (node.phase * layout.segments + node.seg) * (nx + nu_src);
+        assert_eq!(&start.x[s0..s0 + nx], &zs[src0..src0 + nx]);
+        let su = &zs[src0 + nx..src0 + nx + nu_src];
+        let torque: f64 = dropped
+            .iter()
+            .map(|&j| {
+                muscles[j]["moment_arm"]["ankle"].as_f64().unwrap()
+                    * su[j]
+                    * muscles[j]["f_iso"].as_f64().unwrap()
+            })
+            .sum();
+        let want = (torque / act.torque_limit).clamp(-1.0, 1.0);
+        let got = start.x[layout.controls(node).start + model.muscles().len()];
+        assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        some_torque |= want.abs() > 1e-6;
+    }
+    assert!(some_torque, "the dropped muscles carry no torque in this test");
+    // and the mapped start solves (a few iterations)
+    let (_, o, e) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path().join("mapped"))
+        .arg("--init")
+        .arg(&src)
+        .args(["--set", "solver.max_iter=3"]));
+    let out = json(&dir.path().join("mapped/solution.json"));
+    assert_eq!(out["status"]["seeds"][0]["origin"]["kind"], "init", "{o}\n{e}");
 }

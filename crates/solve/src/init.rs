@@ -6,7 +6,7 @@
 //! muscle force is taken from the source muscle of the same name (without its leg suffix,
 //! `_bio`, `_right`, ...) on the leg at the same position (first leg = first leg), as a
 //! force (scaled by the two `F_iso`); a muscle with no counterpart starts at 2% of
-//! `F_iso`; the actuator's torque is the net torque of the source muscles that have no
+//! `F_iso`; coordinates compare with the legs renamed by position (`hip_right` = `hip_bio`); the actuator's torque is the net torque of the source muscles that have no
 //! counterpart at the actuator's ankle (sum of moment arm x force), divided by the torque
 //! limit and clipped to +-1. Multipliers are dropped (the problem's rows differ).
 
@@ -90,13 +90,30 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
         .as_array()
         .map(|a| a.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
-    if coords != model.coordinate_names() {
-        return Err("the coordinates differ from this model's".into());
-    }
     let legs: Vec<&str> = doc["legs"]
         .as_array()
         .map(|a| a.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
+    // coordinates compare by name with the legs renamed by position (hip_right = hip_bio)
+    let renamed: Vec<String> = coords
+        .iter()
+        .map(|c| {
+            legs.iter()
+                .zip(model.legs())
+                .find_map(|(l, t)| {
+                    c.strip_suffix(l)
+                        .and_then(|b| b.strip_suffix('_'))
+                        .map(|b| format!("{b}_{}", t.name))
+                })
+                .unwrap_or_else(|| c.to_string())
+        })
+        .collect();
+    if renamed != model.coordinate_names() {
+        return Err(format!(
+            "the coordinates {coords:?} are not this model's {:?} (legs renamed by position)",
+            model.coordinate_names()
+        ));
+    }
     let src: Vec<SourceMuscle> = doc["muscles"]
         .as_array()
         .ok_or("no muscles")?
