@@ -298,7 +298,10 @@ fn init_with_several_files_or_a_folder_gives_one_seed_per_file() {
             .args(inits);
         let (_, o, e) = run(&mut cmd);
         let doc = json(&dir.path().join(out).join("solution.json"));
-        let seeds = doc["status"]["seeds"].as_array().cloned().unwrap_or_default();
+        let seeds = doc["status"]["seeds"]
+            .as_array()
+            .cloned()
+            .unwrap_or_default();
         assert_eq!(doc["status"]["seeds_tried"], seeds.len(), "{o}\n{e}");
         assert_eq!(doc["status"]["starts_screened"], 0);
         seeds
@@ -315,7 +318,10 @@ fn init_with_several_files_or_a_folder_gives_one_seed_per_file() {
     let all = origins("folder", &[&runs], "2");
     assert_eq!(all.len(), 3, "{all:?}");
     for (f, want) in all.iter().zip([&a, &b, &c]) {
-        assert!(Path::new(f).ends_with(want.strip_prefix(&runs).unwrap()), "{f}");
+        assert!(
+            Path::new(f).ends_with(want.strip_prefix(&runs).unwrap()),
+            "{f}"
+        );
     }
 }
 
@@ -351,7 +357,7 @@ fn screening_refines_the_best_starts_in_one_process_or_in_workers() {
         for s in seeds {
             assert_eq!(s["origin"]["kind"], "guess");
             assert_eq!(s["origin"]["member"], s["seed"]);
-            assert_eq!(s["screened"]["iterations"].as_u64().unwrap() <= 8, true);
+            assert!(s["screened"]["iterations"].as_u64().unwrap() <= 8);
             assert!(s["signature"]["stride_time"].as_f64().unwrap() > 0.0);
             assert_eq!(s["signature"]["duty_factor"].as_array().unwrap().len(), 2);
         }
@@ -410,7 +416,11 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
     let (nx, nu_src) = (layout.nx, muscles.len());
     let model = &problem.model;
     let act = &model.actuators()[0];
-    let pros = model.legs().iter().position(|l| l.ankle == act.coordinate).unwrap();
+    let pros = model
+        .legs()
+        .iter()
+        .position(|l| l.ankle == act.coordinate)
+        .unwrap();
     let src_legs: Vec<&str> = doc["legs"]
         .as_array()
         .unwrap()
@@ -428,7 +438,10 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
         .filter(|&j| {
             let leg_name = muscles[j]["leg"].as_str().unwrap();
             let leg = src_legs.iter().position(|l| *l == leg_name).unwrap();
-            let key = format!("{}@{leg}", base(muscles[j]["name"].as_str().unwrap(), leg_name));
+            let key = format!(
+                "{}@{leg}",
+                base(muscles[j]["name"].as_str().unwrap(), leg_name)
+            );
             leg == pros && !kept.contains(&key)
         })
         .collect();
@@ -436,8 +449,7 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
     let mut some_torque = false;
     for node in layout.all_nodes() {
         let s0 = layout.state(node).start;
-        let src0 = layout.phases
-            + (node.phase * layout.segments + node.seg) * (nx + nu_src);
+        let src0 = layout.phases + (node.phase * layout.segments + node.seg) * (nx + nu_src);
         assert_eq!(&start.x[s0..s0 + nx], &zs[src0..src0 + nx]);
         let su = &zs[src0 + nx..src0 + nx + nu_src];
         let torque: f64 = dropped
@@ -453,7 +465,10 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
         assert!((got - want).abs() < 1e-12, "{got} vs {want}");
         some_torque |= want.abs() > 1e-6;
     }
-    assert!(some_torque, "the dropped muscles carry no torque in this test");
+    assert!(
+        some_torque,
+        "the dropped muscles carry no torque in this test"
+    );
     // and the mapped start solves (a few iterations)
     let (_, o, e) = run(gaitopt()
         .args(["solve", "-q"])
@@ -464,5 +479,8 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
         .arg(&src)
         .args(["--set", "solver.max_iter=3"]));
     let out = json(&dir.path().join("mapped/solution.json"));
-    assert_eq!(out["status"]["seeds"][0]["origin"]["kind"], "init", "{o}\n{e}");
+    assert_eq!(
+        out["status"]["seeds"][0]["origin"]["kind"], "init",
+        "{o}\n{e}"
+    );
 }

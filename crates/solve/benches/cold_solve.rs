@@ -29,7 +29,11 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
-    let config = gaitopt_solve::load(&cfg, &["seeds=1".to_string()]).unwrap();
+    let config = gaitopt_solve::load(
+        &cfg,
+        &["seeds=1".to_string(), "strategy.starts=1".to_string()],
+    )
+    .unwrap();
     let runs: usize = std::env::var("GAITOPT_BENCH_RUNS")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -430,7 +430,11 @@ impl Config {
             ));
         }
         if st.screen_max_iter == 0 {
-            return Err(invalid("strategy.screen_max_iter", st.screen_max_iter, ">= 1"));
+            return Err(invalid(
+                "strategy.screen_max_iter",
+                st.screen_max_iter,
+                ">= 1",
+            ));
         }
         if !(st.screen_violation > 0.0) {
             return Err(invalid(
@@ -440,7 +444,11 @@ impl Config {
             ));
         }
         if !(st.reach_tolerance > 0.0) {
-            return Err(invalid("strategy.reach_tolerance", st.reach_tolerance, "> 0"));
+            return Err(invalid(
+                "strategy.reach_tolerance",
+                st.reach_tolerance,
+                "> 0",
+            ));
         }
         let ot = &st.optimum_tolerance;
         for (name, v) in [
@@ -448,7 +456,7 @@ impl Config {
             ("strategy.optimum_tolerance.duty", ot.duty),
             ("strategy.optimum_tolerance.peak_torque", ot.peak_torque),
         ] {
-            if !(v >= 0.0 && v < 1.0) {
+            if !(0.0..1.0).contains(&v) {
                 return Err(invalid(name, v, "0 <= tolerance < 1"));
             }
         }

@@ -121,7 +121,10 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
         .map(|m| {
             let name = m["name"].as_str().unwrap_or("");
             let leg_name = m["leg"].as_str().unwrap_or("");
-            let leg = legs.iter().position(|l| *l == leg_name).unwrap_or(usize::MAX);
+            let leg = legs
+                .iter()
+                .position(|l| *l == leg_name)
+                .unwrap_or(usize::MAX);
             SourceMuscle {
                 base: base_name(name, leg_name).to_string(),
                 leg,

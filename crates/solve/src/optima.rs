@@ -162,7 +162,8 @@ pub fn cluster(
         let sig = r.signature.as_ref().expect("filtered");
         let home = optima.iter_mut().find(|o| {
             let b = &reports[o.best];
-            let same_cost = (r.objective - b.objective).abs() <= reach_tolerance * b.objective.abs();
+            let same_cost =
+                (r.objective - b.objective).abs() <= reach_tolerance * b.objective.abs();
             same_cost
                 && b.signature
                     .as_ref()
@@ -208,7 +209,11 @@ pub fn optima_json(reports: &[SeedReport], optima: &[Optimum]) -> Value {
 }
 
 /// Reports and optima of a run.
-pub fn analyse(config: &Config, problem: &GaitProblem, outcome: &RunOutcome) -> (Vec<SeedReport>, Vec<Optimum>) {
+pub fn analyse(
+    config: &Config,
+    problem: &GaitProblem,
+    outcome: &RunOutcome,
+) -> (Vec<SeedReport>, Vec<Optimum>) {
     let reports = seed_reports(problem, outcome);
     let optima = cluster(
         &reports,
@@ -267,7 +272,9 @@ mod tests {
             .collect();
         assert_eq!(groups.len(), 5, "{groups:?}");
         assert_eq!(groups[0].len(), 1);
-        assert!(groups.iter().any(|g| g.len() == 2 && g.contains(&0) && g.contains(&1)));
+        assert!(groups
+            .iter()
+            .any(|g| g.len() == 2 && g.contains(&0) && g.contains(&1)));
         assert!(groups.iter().all(|g| !g.contains(&5)));
         assert!(groups.iter().any(|g| g == &vec![3]));
         assert!(groups.iter().any(|g| g == &vec![4]));

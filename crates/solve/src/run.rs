@@ -3,8 +3,8 @@
 //! problem; the best converged seed is the reported optimum.
 
 use crate::config::Config;
-use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
 pub use crate::search::{Candidate, Origin, ScreenInfo};
+use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
 use gaitopt_transcription::guess::perturb;
 use gaitopt_transcription::{GaitNlp, GaitProblem};
 use std::ops::ControlFlow;
@@ -204,7 +204,10 @@ pub fn run_stage(
 /// Options for a stage that starts from a solved point: keep the point where it is.
 /// Ipopt's defaults push a starting point 1e-3 into the bounds and restart the barrier at
 /// 0.1, which moves every muscle force at zero and undoes a converged point.
-pub(crate) fn warm_options(solver: &gaitopt_ipopt::Options, with_multipliers: bool) -> gaitopt_ipopt::Options {
+pub(crate) fn warm_options(
+    solver: &gaitopt_ipopt::Options,
+    with_multipliers: bool,
+) -> gaitopt_ipopt::Options {
     use gaitopt_ipopt::RawValue;
     let mut o = gaitopt_ipopt::Options {
         warm_start: with_multipliers,
@@ -558,7 +561,11 @@ fn cold_path(
     if let Some(s) = start.screened {
         from = s.x.clone();
         warm = s.multipliers.clone();
-        mu_init = Some(if s.mu.is_finite() { s.mu.max(1e-6) } else { 1e-6 });
+        mu_init = Some(if s.mu.is_finite() {
+            s.mu.max(1e-6)
+        } else {
+            1e-6
+        });
     }
     full.reset_hessian();
     if let Some(c) = coarse {

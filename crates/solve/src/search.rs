@@ -286,7 +286,10 @@ pub fn choose(screened: &[Screened], config: &Config, n: u32) -> Vec<(u32, Optio
         .into_iter()
         .take(n as usize)
         .map(|k| {
-            let s = screened.iter().find(|s| s.seed == k).map(|s| s.result.clone());
+            let s = screened
+                .iter()
+                .find(|s| s.seed == k)
+                .map(|s| s.result.clone());
             (k, s)
         })
         .collect()
@@ -315,7 +318,10 @@ pub fn screened_to_json(s: &Screened) -> Value {
 /// Reads [`screened_to_json`] back.
 pub fn screened_from_json(v: &Value) -> Option<Screened> {
     let nums = |v: &Value| -> Option<Vec<f64>> {
-        v.as_array()?.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>()
+        v.as_array()?
+            .iter()
+            .map(Value::as_f64)
+            .collect::<Option<Vec<f64>>>()
     };
     let f = |key: &str| v[key].as_f64().unwrap_or(f64::INFINITY);
     let m = &v["multipliers"];

@@ -491,9 +491,8 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         violation: c["constraint_violation"].as_f64().unwrap_or(f64::INFINITY),
         iterations: c["iterations"].as_u64().unwrap_or(0) as usize,
     });
-    let origin = crate::run::Origin::from_json(&s["origin"]).ok_or_else(|| {
-        format!("{}: status.seeds[0] has no readable origin", path.display())
-    })?;
+    let origin = crate::run::Origin::from_json(&s["origin"])
+        .ok_or_else(|| format!("{}: status.seeds[0] has no readable origin", path.display()))?;
     Ok(crate::run::SeedResult {
         seed,
         origin,

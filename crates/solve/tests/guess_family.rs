@@ -105,12 +105,11 @@ fn duty_factors_stride_time_and_lean_are_honoured() {
                 (t - want_t).abs() < 1e-12 * want_t,
                 "member {k}: {t} vs {want_t}"
             );
-            for leg in 0..2 {
+            assert_eq!(duty.len(), 2);
+            for (leg, (got, want)) in duty.iter().zip(params.duty).enumerate() {
                 assert!(
-                    (duty[leg] - params.duty[leg]).abs() < 1e-12,
-                    "member {k} leg {leg}: {} vs {}",
-                    duty[leg],
-                    params.duty[leg]
+                    (got - want).abs() < 1e-12,
+                    "member {k} leg {leg}: {got} vs {want}"
                 );
             }
             let (lo, hi) = p.duration_bounds;

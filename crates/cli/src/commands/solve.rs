@@ -130,9 +130,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         let screened = match &args.screened {
             Some(p) => {
                 let v = read_json(p)?;
-                let s = search::screened_from_json(&v).with_context(|| {
-                    format!("{}: not a screened point", p.display())
-                })?;
+                let s = search::screened_from_json(&v)
+                    .with_context(|| format!("{}: not a screened point", p.display()))?;
                 Some(s.result)
             }
             None => None,
@@ -237,7 +236,10 @@ fn parallel(
             }
         }
         if screened.is_empty() {
-            anyhow::bail!("no start was screened; see {}", args.out.join("screen").display());
+            anyhow::bail!(
+                "no start was screened; see {}",
+                args.out.join("screen").display()
+            );
         }
         if !args.quiet {
             eprintln!(
