@@ -190,7 +190,8 @@ pub struct Screened {
 }
 
 /// Screens the family members `seeds` on the one-sub-step problem, each for at most
-/// `strategy.screen_max_iter` iterations, from its guess with the solver's own options.
+/// `strategy.screen_max_iter` iterations (and at most `solver.max_iter`), from its guess
+/// with the solver's own options.
 pub fn screen(
     config: &Config,
     problem: &GaitProblem,
@@ -218,7 +219,8 @@ pub fn screen(
         };
         nlp.reset_hessian();
         let opts = gaitopt_ipopt::Options {
-            max_iter: config.strategy.screen_max_iter,
+            // never longer than the solver's own limit (tiny test problems)
+            max_iter: config.strategy.screen_max_iter.min(config.solver.max_iter),
             ..config.solver.clone()
         };
         let result = run_stage(nlp, &opts, None, progress, seed, "screen");
