@@ -1,5 +1,6 @@
-//! Seeded solves: every seed starts from the built-in guess (perturbed for seeds > 0) or a
-//! warm start, optionally runs a one-sub-step stage first (continuation), then the full
+//! Seeded solves: every seed starts from a member of the guess family (possibly screened
+//! first, [`crate::search`]) or a warm start (perturbed for the seeds beyond the `--init`
+//! files), optionally runs a one-sub-step stage first (continuation), then the full
 //! problem; the best converged seed is the reported optimum.
 
 use crate::config::Config;
@@ -85,7 +86,8 @@ impl StageResult {
 /// One seed's final result.
 #[derive(Clone, Debug)]
 pub struct SeedResult {
-    /// Seed number (0 = unperturbed start).
+    /// Seed number: the guess-family member, or the `--init` start (files first, then
+    /// perturbations of them).
     pub seed: u32,
     /// Where the seed started: a member of the guess family or an `--init` file.
     pub origin: Origin,
@@ -404,7 +406,7 @@ struct Start<'a> {
     screened: Option<&'a StageResult>,
 }
 
-/// One seed. From a warm start with multipliers, seed 0 first re-solves the full problem
+/// One seed. From a warm start with multipliers, an unperturbed seed first re-solves the full problem
 /// directly (a few dozen iterations for a nearby neighbour); otherwise, or when that does
 /// not converge, an optional one-sub-step stage and the full problem. When that fails too
 /// and the direct re-solve was stopped only by its cap, the direct re-solve goes on. A
