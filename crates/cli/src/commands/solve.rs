@@ -216,7 +216,7 @@ fn parallel(
                 extra: vec!["--screen".into(), format!("{i}/{n}")],
             })
             .collect();
-        run_jobs(args, &jobs, n)?;
+        run_jobs(args, &jobs, n, &mut |_| {})?;
         let mut screened = Vec::new();
         for job in &jobs {
             let path = job.dir.join("screen.json");
@@ -278,9 +278,16 @@ fn parallel(
             }
         })
         .collect();
-    run_jobs(args, &jobs, args.jobs.min(jobs.len()).max(1))?;
     let mut results = Vec::new();
-    for ((k, _), job) in chosen.iter().zip(&jobs) {
+    let mut collect = |job: &Job| {
+        let Some((k, _)) = chosen
+            .iter()
+            .zip(&jobs)
+            .find(|(_, j)| j.dir == job.dir)
+            .map(|(c, _)| c)
+        else {
+            return;
+        };
         match gaitopt_solve::solution::read_seed_result(&job.dir.join("solution.json"), *k) {
             Ok(s) => {
                 if !args.quiet {
@@ -300,7 +307,8 @@ fn parallel(
                 job.dir.join("solve.log").display()
             ),
         }
-    }
+    };
+    run_jobs(args, &jobs, args.jobs.min(jobs.len()).max(1), &mut collect)?;
     if results.is_empty() {
         anyhow::bail!(
             "no seed produced a solution; see {}",
@@ -323,7 +331,12 @@ struct Job {
 /// Runs `jobs` as `gaitopt solve` worker processes, at most `at_once` at a time, each
 /// with the parent's config, `--set`s and `--init`s and its own extra arguments, logging
 /// to `DIR/solve.log`.
-fn run_jobs(args: &Args, jobs: &[Job], at_once: usize) -> anyhow::Result<()> {
+fn run_jobs(
+    args: &Args,
+    jobs: &[Job],
+    at_once: usize,
+    on_done: &mut dyn FnMut(&Job),
+) -> anyhow::Result<()> {
     use std::process::{Command, Stdio};
     let exe = std::env::current_exe().context("locating the gaitopt executable")?;
     let mut pending: Vec<&Job> = jobs.iter().rev().collect();
@@ -363,6 +376,7 @@ fn run_jobs(args: &Args, jobs: &[Job], at_once: usize) -> anyhow::Result<()> {
                         job.dir.join("solve.log").display()
                     );
                 }
+                on_done(job);
             } else {
                 i += 1;
             }
