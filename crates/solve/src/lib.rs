@@ -10,7 +10,10 @@
 
 pub mod clearance;
 pub mod config;
+pub mod init;
+pub mod optima;
 pub mod run;
+pub mod search;
 pub mod solution;
 pub mod verify;
 
