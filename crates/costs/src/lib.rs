@@ -1,7 +1,7 @@
 //! Cost models of gaitopt: the human metabolic cost rates, the prosthesis cost rates, and
 //! the muscle activation and feasibility constraints they rest on.
 //!
-//! This crate owns the formulas of MODEL.md sections 3 (muscle state) and 5 (costs): the
+//! This crate owns the formulas of docs/model.md sections 3 (muscle state) and 5 (costs): the
 //! fibre velocity through a series tendon, the activation implied by the linear
 //! force-velocity relation and its constraints, the three human cost models
 //! (Alexander-Minetti, scaled force-squared, work-based) as per-muscle cost **rates**, the
@@ -20,7 +20,7 @@
 //! Stride cost rate (eq. 1, computed by the caller):
 //! `Cdot = (lambda C_met + (1 - lambda) C_pros) / T_stride`, `C = integral of a rate`.
 //!
-//! Muscle state ([`muscle`]; MODEL.md section 3, eq. 3):
+//! Muscle state ([`muscle`]; docs/model.md section 3, eq. 3):
 //! - `v_fibre = v_mtu + Fdot / k_tendon` (elastic) or `v_mtu` (rigid), shortening positive;
 //! - `vbar = v_fibre / v_max`;
 //! - `a = F / (F_iso max_δ(1 - vbar, m))` (linear force-velocity relation, safe denominator);

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
 
-/// A cost model (MODEL.md section 5): the human metabolic cost and the prosthesis cost that
+/// A cost model (docs/model.md section 5): the human metabolic cost and the prosthesis cost that
 /// goes with it. Written in configuration files and on the command line as
 /// `alexander-minetti`, `force-squared` or `work`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! Muscle state: fibre velocity, normalised velocity, activation and the feasibility
 //! constraints of the linear force-velocity relation.
 //!
-//! Muscle model (MODEL.md section 3, Table S3 caption): constant moment arms, no
+//! Muscle model (docs/model.md section 3, Table S3 caption): constant moment arms, no
 //! force-length dependence, linear force-velocity relation
 //!
 //! ```text
@@ -41,7 +41,7 @@ pub const DEFAULT_VBAR_MAX: f64 = 0.95;
 /// Lower bound on every muscle force (muscles pull): `F >= 0`.
 pub const MIN_FORCE: f64 = 0.0;
 
-/// Parameters of one muscle (non-dimensional; MODEL.md section 3, Table S3).
+/// Parameters of one muscle (non-dimensional; docs/model.md section 3, Table S3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MuscleParams {
     /// Maximum isometric force `F_iso`, in units of body weight `M g`.

@@ -1,4 +1,4 @@
-//! `solution.json` (SOLUTION_FORMAT.md): dense samples, summary and the decision vector,
+//! `solution.json` (format `gaitopt-solution/1`): dense samples, summary and the decision vector,
 //! written atomically.
 
 use crate::clearance::{swing_clearance, FINE_REFINE};

@@ -1,5 +1,5 @@
 //! The multiple-shooting transcription of the gait problem (Handford & Srinivasan 2016,
-//! Methods and MODEL.md section 6).
+//! Methods and docs/model.md section 6).
 //!
 //! This crate owns the decision-variable [`layout`], the RK4 shooting [`integrate`]r with
 //! exact sensitivities, the constraint rows and objective of the [`nlp`] (sparsity declared

@@ -3,7 +3,7 @@
 
 use gaitopt_costs::MuscleParams;
 
-/// Base scales of MODEL.md section 1.
+/// Base scales of docs/model.md section 1.
 pub const MASS: f64 = 73.917;
 pub const LENGTH: f64 = 0.9538;
 pub const GRAVITY: f64 = 9.81;
