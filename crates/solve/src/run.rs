@@ -269,6 +269,16 @@ pub struct WarmStart {
     pub multipliers: Option<Multipliers>,
 }
 
+/// The single `--init` start of [`solve`] and [`solve_seeds`] as a start list.
+fn one_init(init: Option<WarmStart>) -> Vec<InitStart> {
+    init.map(|start| InitStart {
+        file: "--init".into(),
+        start,
+    })
+    .into_iter()
+    .collect()
+}
+
 /// Solves `config` from its starts: the guess family (screened when
 /// `strategy.starts` exceeds `seeds`), or `init` and perturbations of it
 /// ([`crate::search`]).
@@ -277,13 +287,7 @@ pub fn solve(
     init: Option<WarmStart>,
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
-    let inits: Vec<InitStart> = init
-        .map(|start| InitStart {
-            file: "--init".into(),
-            start,
-        })
-        .into_iter()
-        .collect();
+    let inits = one_init(init);
     crate::search::run(config, &inits, progress)
 }
 
@@ -295,13 +299,7 @@ pub fn solve_seeds(
     seed_list: &[u32],
     progress: &mut dyn Progress,
 ) -> Result<RunOutcome, RunError> {
-    let inits: Vec<InitStart> = init
-        .map(|start| InitStart {
-            file: "--init".into(),
-            start,
-        })
-        .into_iter()
-        .collect();
+    let inits = one_init(init);
     let t0 = Instant::now();
     let problem = config.problem()?;
     let cands = seed_list

@@ -271,16 +271,17 @@ impl GaitNlp {
                 }
             }
         }
+        // the curvature of functions of the state alone (no control columns)
+        let zeros = vec![0.0; nu];
+        let state_only = ControlChain {
+            col_s0,
+            col_s1,
+            c0: &zeros,
+            c1: &zeros,
+        };
         if any_end {
-            let zeros = vec![0.0; nu];
-            let controls = ControlChain {
-                col_s0,
-                col_s1,
-                c0: &zeros,
-                c1: &zeros,
-            };
             chain_state_curvature(
-                &mut lower, np, &sens_x, &w_xx, None, controls, &mut m, &mut p,
+                &mut lower, np, &sens_x, &w_xx, None, state_only, &mut m, &mut p,
             );
         }
         // tendon-rate terms  c (s1 - s0) / T, c = sc N / (k v_max)
@@ -342,20 +343,13 @@ impl GaitNlp {
                 let sp = swing_point(&bounds, sample, nq, (h, dh_dt, col_t), true);
                 let (grad, hess) = self.point_height_hessian(&sp.q, point);
                 let weighted: Vec<f64> = hess.iter().map(|v| w * v).collect();
-                let zeros = vec![0.0; nu];
-                let controls = ControlChain {
-                    col_s0,
-                    col_s1,
-                    c0: &zeros,
-                    c1: &zeros,
-                };
                 chain_state_curvature(
                     &mut lower,
                     np,
                     &sp.tangent,
                     &weighted,
                     None,
-                    controls,
+                    state_only,
                     &mut m,
                     &mut p,
                 );
