@@ -119,7 +119,9 @@ fn reduced_problem_converges_from_the_built_in_guess_and_verifies() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(
         dir.path(),
-        "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\ncontinuation = false\nstarts = 1\n",
+        // the default grid: on 3 segments per phase the 4-step RK4 path itself lies 0.1 mm
+        // from the fine integration's, which verify's clearance check then catches
+        "seeds = 1\nsegments = 6\nsubsteps = 4\n[strategy]\nstarts = 1\n",
     );
     let (code, out, err) = run(gaitopt()
         .args(["solve", "-q"])
@@ -375,14 +377,22 @@ fn screening_refines_the_best_starts_in_one_process_or_in_workers() {
         v
     };
     assert_eq!(chosen(&one), chosen(&two));
-    // the screened objectives the workers report are the ones of one process
-    let screened = |doc: &serde_json::Value| -> Vec<f64> {
-        doc["status"]["seeds"]
+    // the screened objectives the workers report are the ones of one process, seed by
+    // seed (the two list their seeds in different orders)
+    let screened = |doc: &serde_json::Value| -> Vec<(u64, f64)> {
+        let mut v: Vec<(u64, f64)> = doc["status"]["seeds"]
             .as_array()
             .unwrap()
             .iter()
-            .map(|s| s["screened"]["objective"].as_f64().unwrap())
-            .collect()
+            .map(|s| {
+                (
+                    s["seed"].as_u64().unwrap(),
+                    s["screened"]["objective"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        v.sort_by_key(|p| p.0);
+        v
     };
     assert_eq!(screened(&one), screened(&two));
 }
