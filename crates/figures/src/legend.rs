@@ -254,14 +254,7 @@ pub(crate) fn markers<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let outline = marker_shape(shape, 6.0);
-    let inner = marker_shape(shape, 4.5);
-    chart.draw_series(points.iter().map(|&p| {
-        EmptyElement::at(p)
-            + Polygon::new(outline.clone(), WHITE.filled())
-            + Polygon::new(inner.clone(), color.filled())
-    }))?;
-    Ok(())
+    rimmed_markers(chart, points, shape, (WHITE, color), 4.5)
 }
 
 /// Draws open markers of one shape (a white inside with a rim of `color`): points that
@@ -275,12 +268,26 @@ pub(crate) fn open_markers<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    rimmed_markers(chart, points, shape, (color, WHITE), 3.5)
+}
+
+/// Markers of size 6 in the rim colour with an inner marker of `inner` in the fill colour.
+fn rimmed_markers<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    points: &[(f64, f64)],
+    shape: usize,
+    (rim, fill): (RGBColor, RGBColor),
+    inner: f64,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let outline = marker_shape(shape, 6.0);
-    let inner = marker_shape(shape, 3.5);
+    let inner = marker_shape(shape, inner);
     chart.draw_series(points.iter().map(|&p| {
         EmptyElement::at(p)
-            + Polygon::new(outline.clone(), color.filled())
-            + Polygon::new(inner.clone(), WHITE.filled())
+            + Polygon::new(outline.clone(), rim.filled())
+            + Polygon::new(inner.clone(), fill.filled())
     }))?;
     Ok(())
 }
