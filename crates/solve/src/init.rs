@@ -51,14 +51,11 @@ pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
 /// Reads `path` as a start of `problem`: as it is when its decision vector fits, else
 /// mapped from its model (see the module documentation).
 pub fn read_init(path: &Path, problem: &GaitProblem) -> Result<WarmStart, String> {
-    let start = crate::solution::read_warm_start(path)?;
+    let doc = crate::solution::read_document(path)?;
+    let start = crate::solution::warm_start_of(&doc, path)?;
     if start.x.len() == problem.layout().len() {
         return Ok(start);
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let doc: Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
     map_model(&doc, &start.x, problem).map_err(|e| format!("{}: {e}", path.display()))
 }
 

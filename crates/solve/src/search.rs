@@ -14,6 +14,7 @@ use crate::run::{
     hessian_threads, run_stage, summarize, with_substeps, InitStart, Progress, RunError,
     RunOutcome, StageResult,
 };
+use crate::solution::{multipliers_json, multipliers_of};
 use gaitopt_ipopt::Multipliers;
 use gaitopt_transcription::guess::{guess_from, GuessParams};
 use gaitopt_transcription::{GaitNlp, GaitProblem};
@@ -311,9 +312,7 @@ pub fn screened_to_json(s: &Screened) -> Value {
         "wall_seconds": r.wall.as_secs_f64(),
         "mu": num(r.mu),
         "x": r.x,
-        "multipliers": r.multipliers.as_ref().map(|m| json!({
-            "constraints": m.g, "lower_bounds": m.x_l, "upper_bounds": m.x_u,
-        })),
+        "multipliers": multipliers_json(r.multipliers.as_ref(), r.x.len()),
     })
 }
 
@@ -326,16 +325,7 @@ pub fn screened_from_json(v: &Value) -> Option<Screened> {
             .collect::<Option<Vec<f64>>>()
     };
     let f = |key: &str| v[key].as_f64().unwrap_or(f64::INFINITY);
-    let m = &v["multipliers"];
-    let multipliers = if m.is_null() {
-        None
-    } else {
-        Some(Multipliers {
-            g: nums(&m["constraints"])?,
-            x_l: nums(&m["lower_bounds"])?,
-            x_u: nums(&m["upper_bounds"])?,
-        })
-    };
+    let multipliers = multipliers_of(v, std::path::Path::new("screen.json")).ok()?;
     Some(Screened {
         seed: v["seed"].as_u64()? as u32,
         result: StageResult {

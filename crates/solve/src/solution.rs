@@ -395,7 +395,7 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
 
 /// The best seed's multipliers (for warm starts of a neighbour's solve), or null when the
 /// solver returned none or they do not belong to `z`.
-fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
+pub(crate) fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
     match m {
         Some(m)
             if m.x_l.len() == n
@@ -422,7 +422,7 @@ fn finite(v: f64) -> Value {
 }
 
 /// Reads a solution file as JSON, checking its format.
-fn read_document(path: &Path) -> Result<Value, String> {
+pub(crate) fn read_document(path: &Path) -> Result<Value, String> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let v: Value =
@@ -466,17 +466,23 @@ pub fn read_warm_start(path: &Path) -> Result<WarmStart, String> {
 }
 
 /// The warm start held by the solution document `doc` read from `path`.
-fn warm_start_of(doc: &Value, path: &Path) -> Result<WarmStart, String> {
+pub(crate) fn warm_start_of(doc: &Value, path: &Path) -> Result<WarmStart, String> {
     let x = numbers(doc, &["decision_vector"], path)?;
-    let multipliers = match doc.get("multipliers") {
+    let multipliers = multipliers_of(doc, path)?;
+    Ok(WarmStart { x, multipliers })
+}
+
+/// The `multipliers` of a document written with [`multipliers_json`] (`None` when null or
+/// absent).
+pub(crate) fn multipliers_of(doc: &Value, path: &Path) -> Result<Option<Multipliers>, String> {
+    Ok(match doc.get("multipliers") {
         None | Some(Value::Null) => None,
         Some(_) => Some(Multipliers {
             g: numbers(doc, &["multipliers", "constraints"], path)?,
             x_l: numbers(doc, &["multipliers", "lower_bounds"], path)?,
             x_u: numbers(doc, &["multipliers", "upper_bounds"], path)?,
         }),
-    };
-    Ok(WarmStart { x, multipliers })
+    })
 }
 
 /// Reads the result of a one-seed worker's solution file back as a seed result.
