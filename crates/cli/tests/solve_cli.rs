@@ -67,6 +67,15 @@ fn negative_speed_is_refused() {
 }
 
 #[test]
+fn a_hessian_finer_than_the_integration_is_refused_with_the_range() {
+    let err = refused("substeps = 2\n[strategy]\nhessian_substeps = 3\n", &[]);
+    assert!(
+        err.contains("strategy.hessian_substeps = 3") && err.contains("substeps = 2"),
+        "{err}"
+    );
+}
+
+#[test]
 fn missing_model_file_is_named() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("case.toml");

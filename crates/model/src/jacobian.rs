@@ -74,6 +74,7 @@ pub struct JacobianWorkspace {
     zq: Vec<f64>,
     zr: Vec<f64>,
     tmp: Vec<f64>,
+    adjoints: Vec<f64>,
 }
 
 impl JacobianWorkspace {
@@ -103,6 +104,7 @@ impl JacobianWorkspace {
             zq: vec![0.0; nq],
             zr: vec![0.0; rows],
             tmp: vec![0.0; rows],
+            adjoints: Vec::new(),
         }
     }
 }
@@ -182,46 +184,11 @@ pub fn forward_dynamics_jacobian(
     out.forces.extend_from_slice(&ws.data.contact_forces);
     out.d_qdd.resize(nq * ncol, 0.0);
     out.d_forces.resize(nr * ncol, 0.0);
-    for k in 0..nq {
-        ws.dqdd[k] = Dual::constant(ws.data.qdd[k]);
-    }
-    for r in 0..nr {
-        ws.dforces[r] = Dual::constant(ws.data.contact_forces[r]);
-    }
-    let alpha = stab.alpha;
+    seed_solution(ws, nq, nr);
     let mut start = 0;
     while start < 2 * nq {
         let end = (start + DYN_DIRS).min(2 * nq);
-        let seed = |v: f64, i: usize| {
-            if (start..end).contains(&i) {
-                Dual::variable(v, i - start)
-            } else {
-                Dual::constant(v)
-            }
-        };
-        for k in 0..nq {
-            ws.dq[k] = seed(q[k], k);
-            ws.dqd[k] = seed(qd[k], nq + k);
-        }
-        let d = &mut ws.dyn_data;
-        d.kin.compute(model, &ws.dq, Some(&ws.dqd), Some(&ws.dqdd));
-        backward_pass(
-            model,
-            d,
-            model.gravity(),
-            contacts,
-            &ws.dforces[..nr],
-            &mut ws.dr1,
-        );
-        for (r, row) in contacts.rows().iter().enumerate() {
-            let pk = d.kin.point(model, row.point);
-            ws.dr2[r] = match row.axis {
-                Axis::X => pk.acc[0] + pk.vel[0] * (2.0 * alpha),
-                Axis::Y => {
-                    pk.acc[1] + pk.vel[1] * (2.0 * alpha) + (pk.pos[1] + ws.dq[1]) * (alpha * alpha)
-                }
-            };
-        }
+        residual_tangents(model, ws, q, qd, contacts, stab, start, end);
         for j in start..end {
             for k in 0..nq {
                 ws.c1[k] = ws.dr1[k].eps[j - start];
@@ -280,6 +247,160 @@ pub fn forward_dynamics_jacobian(
             &ws.zr[..nr],
         );
     }
+    Ok(())
+}
+
+/// Sets the dual copies of `qdd` and the contact forces to the solution of the last
+/// forward dynamics (constants: the residual is differentiated at fixed `z`).
+fn seed_solution(ws: &mut JacobianWorkspace, nq: usize, nr: usize) {
+    for k in 0..nq {
+        ws.dqdd[k] = Dual::constant(ws.data.qdd[k]);
+    }
+    for r in 0..nr {
+        ws.dforces[r] = Dual::constant(ws.data.contact_forces[r]);
+    }
+}
+
+/// The residual's derivatives along the state directions `start..end` (at most
+/// [`DYN_DIRS`]) into `ws.dr1` (equations of motion) and `ws.dr2` (contact rows), at the
+/// solution seeded by [`seed_solution`]: one inverse-dynamics pass in dual numbers.
+#[allow(clippy::too_many_arguments)]
+fn residual_tangents(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    contacts: &ContactSet,
+    stab: Stabilization,
+    start: usize,
+    end: usize,
+) {
+    let nq = model.nq();
+    let nr = contacts.n_rows();
+    let alpha = stab.alpha;
+    let seed = |v: f64, i: usize| {
+        if (start..end).contains(&i) {
+            Dual::variable(v, i - start)
+        } else {
+            Dual::constant(v)
+        }
+    };
+    for k in 0..nq {
+        ws.dq[k] = seed(q[k], k);
+        ws.dqd[k] = seed(qd[k], nq + k);
+    }
+    let d = &mut ws.dyn_data;
+    d.kin.compute(model, &ws.dq, Some(&ws.dqd), Some(&ws.dqdd));
+    backward_pass(
+        model,
+        d,
+        model.gravity(),
+        contacts,
+        &ws.dforces[..nr],
+        &mut ws.dr1,
+    );
+    for (r, row) in contacts.rows().iter().enumerate() {
+        let pk = d.kin.point(model, row.point);
+        ws.dr2[r] = match row.axis {
+            Axis::X => pk.acc[0] + pk.vel[0] * (2.0 * alpha),
+            Axis::Y => {
+                pk.acc[1] + pk.vel[1] * (2.0 * alpha) + (pk.pos[1] + ws.dq[1]) * (alpha * alpha)
+            }
+        };
+    }
+}
+
+/// Weighted rows of the forward-dynamics Jacobian without the Jacobian: for each of the
+/// `m` weight vectors `w_i` on `[qdd; forces]` (`weights` holds them one after another,
+/// `nq + n_rows` each), `out[i] = w_i' d[qdd; forces] / d[q, qd, u]` (`m x (2 nq + nu)`,
+/// row-major, columns as [`DynamicsJacobian`]).
+///
+/// With the columns `z_c = -K^-1 c_c` of the Jacobian, `w' z_c = -mu' c_c` for the
+/// adjoint `mu = K^-T w`: one KKT solve per weight vector instead of one per column
+/// (`K^T [a; b] = w` is `K [a; -b] = [w_q; -w_f]`, so the same factorisations serve).
+///
+/// # Errors
+/// As [`forward_dynamics`]; `weights` must hold a whole number of vectors.
+#[allow(clippy::too_many_arguments)]
+pub fn forward_dynamics_weighted_jacobian(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    controls: &[f64],
+    contacts: &ContactSet,
+    stab: Stabilization,
+    weights: &[f64],
+    out: &mut Vec<f64>,
+) -> Result<(), ModelError> {
+    forward_dynamics(model, &mut ws.data, q, qd, controls, contacts, stab)?;
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let nr = contacts.n_rows();
+    let nw = nq + nr;
+    let ncol = 2 * nq + nu;
+    if weights.len() % nw != 0 {
+        return Err(ModelError::Dimension {
+            argument: "weights (a multiple of nq + contact rows)",
+            expected: nw * (weights.len() / nw + 1),
+            got: weights.len(),
+        });
+    }
+    let m = weights.len() / nw;
+    out.clear();
+    out.resize(m * ncol, 0.0);
+    // the adjoints first, from the f64 factorisations
+    let mut adjoints = std::mem::take(&mut ws.adjoints);
+    adjoints.clear();
+    for w in weights.chunks(nw) {
+        for k in 0..nq {
+            ws.c1[k] = -w[k];
+        }
+        ws.c2[..nr].copy_from_slice(&w[nq..]);
+        kkt_solve(
+            model,
+            &ws.data,
+            nq,
+            &ws.c1,
+            &ws.c2[..nr],
+            &mut ws.y,
+            &mut ws.zq,
+            &mut ws.zr,
+            &mut ws.tmp,
+        );
+        adjoints.extend_from_slice(&ws.zq);
+        adjoints.extend_from_slice(&ws.zr[..nr]);
+    }
+    seed_solution(ws, nq, nr);
+    let mut start = 0;
+    while start < 2 * nq {
+        let end = (start + DYN_DIRS).min(2 * nq);
+        residual_tangents(model, ws, q, qd, contacts, stab, start, end);
+        for (i, ab) in adjoints.chunks(nw).enumerate() {
+            let (a, b) = ab.split_at(nq);
+            let row = &mut out[i * ncol..(i + 1) * ncol];
+            for j in start..end {
+                let mut v = 0.0;
+                for k in 0..nq {
+                    v -= a[k] * ws.dr1[k].eps[j - start];
+                }
+                for r in 0..nr {
+                    v += b[r] * ws.dr2[r].eps[j - start];
+                }
+                row[j] = v;
+            }
+        }
+        start = end;
+    }
+    // controls: c = -[B_u; 0], so w' z_u = a' B_u
+    let map = model.control_map();
+    for (i, ab) in adjoints.chunks(nw).enumerate() {
+        let a = &ab[..nq];
+        for u in 0..nu {
+            out[i * ncol + 2 * nq + u] = (0..nq).map(|k| a[k] * map[k * nu + u]).sum();
+        }
+    }
+    ws.adjoints = adjoints;
     Ok(())
 }
 

@@ -6,8 +6,9 @@ mod common;
 use common::{amputee, non_amputee, random_controls, random_state, rng};
 use gaitopt_ad::Dual;
 use gaitopt_model::{
-    forward_dynamics, forward_dynamics_jacobian, impact, impact_jacobian, ContactSet, Data,
-    DynamicsJacobian, ImpactJacobian, JacobianWorkspace, Model, Stabilization,
+    forward_dynamics, forward_dynamics_jacobian, forward_dynamics_weighted_jacobian, impact,
+    impact_jacobian, ContactSet, Data, DynamicsJacobian, ImpactJacobian, JacobianWorkspace, Model,
+    Stabilization,
 };
 
 const H: f64 = 1e-6;
@@ -225,4 +226,74 @@ fn dual_run_equals_f64_run_and_its_derivatives_equal_the_jacobian() {
     for k in 0..nq {
         assert!((di.qd_plus[k].re - data.qd_plus[k]).abs() <= 1e-12);
     }
+}
+
+/// `w' J` from the adjoint form against the same product of the full Jacobian, for
+/// several weight vectors at once (the form the Hessian's dynamics curvature uses).
+fn check_weighted(model: &Model, phases: &[&str], alpha: f64, seed: u64) {
+    use rand::Rng;
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let ncol = 2 * nq + nu;
+    let mut ws = JacobianWorkspace::new(model);
+    let mut full = DynamicsJacobian::default();
+    let mut weighted = Vec::new();
+    let mut r = rng(seed);
+    let stab = Stabilization { alpha };
+    for phase in phases {
+        let set = ContactSet::from_phase_name(model, phase).unwrap();
+        let nr = set.n_rows();
+        let (q, qd) = random_state(model, &mut r);
+        let u = random_controls(model, &mut r);
+        let m = 3;
+        let w: Vec<f64> = (0..m * (nq + nr)).map(|_| r.gen_range(-1.0..1.0)).collect();
+        forward_dynamics_weighted_jacobian(
+            model,
+            &mut ws,
+            &q,
+            &qd,
+            &u,
+            &set,
+            stab,
+            &w,
+            &mut weighted,
+        )
+        .unwrap();
+        forward_dynamics_jacobian(model, &mut ws, &q, &qd, &u, &set, stab, &mut full).unwrap();
+        assert_eq!(weighted.len(), m * ncol);
+        for (i, wi) in w.chunks(nq + nr).enumerate() {
+            for c in 0..ncol {
+                let expect: f64 = (0..nq)
+                    .map(|k| wi[k] * full.d_qdd[k * ncol + c])
+                    .sum::<f64>()
+                    + (0..nr)
+                        .map(|k| wi[nq + k] * full.d_forces[k * ncol + c])
+                        .sum::<f64>();
+                let got = weighted[i * ncol + c];
+                assert!(
+                    (got - expect).abs() <= 1e-9 * (1.0 + expect.abs()),
+                    "{phase}: weight {i}, column {c}: adjoint form {got}, from the Jacobian {expect}"
+                );
+            }
+        }
+        // a weight vector of the wrong length is refused
+        assert!(forward_dynamics_weighted_jacobian(
+            model,
+            &mut ws,
+            &q,
+            &qd,
+            &u,
+            &set,
+            stab,
+            &w[1..],
+            &mut weighted
+        )
+        .is_err());
+    }
+}
+
+#[test]
+fn weighted_dynamics_jacobian_equals_the_weighted_full_jacobian() {
+    check_weighted(&amputee(), &["HT0T", "0T00", "0000", "HTHT"], 5.0, 47);
+    check_weighted(&with_toes(), &["HT0T", "0000"], 1.0, 48);
 }

@@ -1,7 +1,8 @@
 //! A full cold solve of the default paper case from the built-in guess, one seed: wall
 //! time, iterations and the share of time in Ipopt against evaluations, repeated
 //! `GAITOPT_BENCH_RUNS` times (default 3) with the median printed.
-//! Run: `cargo bench -p gaitopt-solve --bench cold_solve`.
+//! Run: `cargo bench -p gaitopt-solve --bench cold_solve`; `GAITOPT_BENCH_SET` adds
+//! config overrides separated by spaces (e.g. `strategy.hessian_substeps=2`).
 
 use gaitopt_ipopt::IterationInfo;
 use gaitopt_solve::run::{Progress, StageResult};
@@ -29,11 +30,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
-    let config = gaitopt_solve::load(
-        &cfg,
-        &["seeds=1".to_string(), "strategy.starts=1".to_string()],
-    )
-    .unwrap();
+    let mut sets = vec!["seeds=1".to_string(), "strategy.starts=1".to_string()];
+    if let Ok(extra) = std::env::var("GAITOPT_BENCH_SET") {
+        sets.extend(extra.split_whitespace().map(str::to_string));
+    }
+    println!("overrides: {}", sets.join(" "));
+    let config = gaitopt_solve::load(&cfg, &sets).unwrap();
     let runs: usize = std::env::var("GAITOPT_BENCH_RUNS")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -1,7 +1,10 @@
 //! Evaluation cost of the default amputee problem at the built-in guess: constraints
 //! (values only), constraints + Jacobian + objective gradient (one derivative pass), and
 //! the exact Hessian of the Lagrangian (at a point already evaluated, as Ipopt asks).
-//! Plain timing harness: median of repeated runs, printed per case.
+//! Plain timing harness: median of repeated runs, printed per case. `GAITOPT_BENCH_REPS`
+//! sets the repetitions (default 30) and `GAITOPT_BENCH_SUBSTEPS` the sub-step counts
+//! (default `1 4`), e.g. for a run under `valgrind --tool=callgrind`, whose instruction
+//! counts do not depend on what else the machine runs.
 
 use gaitopt_ipopt::Problem;
 use gaitopt_transcription::guess::initial_guess;
@@ -16,7 +19,19 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let cfg = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
-    for substeps in [1usize, 4] {
+    let reps: usize = std::env::var("GAITOPT_BENCH_REPS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(30);
+    let substep_list: Vec<usize> = std::env::var("GAITOPT_BENCH_SUBSTEPS")
+        .ok()
+        .map(|v| {
+            v.split_whitespace()
+                .filter_map(|k| k.parse().ok())
+                .collect()
+        })
+        .unwrap_or_else(|| vec![1, 4]);
+    for substeps in substep_list {
         let config = gaitopt_solve::load(&cfg, &[format!("substeps={substeps}")]).unwrap();
         let problem = config.problem().unwrap();
         let layout = problem.layout();
@@ -33,7 +48,7 @@ fn main() {
         let lambda: Vec<f64> = (0..nlp.num_rows())
             .map(|i| ((i % 7) as f64 - 3.0) * 0.1)
             .collect();
-        for k in 0..30 {
+        for k in 0..reps {
             let mut zk = z.clone();
             zk[8] += 1e-9 * (k as f64 + 1.0); // a new point each time
             let t = Instant::now();
@@ -68,7 +83,7 @@ fn main() {
             }
         }
         println!(
-            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms, Hessian ({hess_nnz} nonzeros) exact {:.1} ms, shared-stage {:.1} ms (median of 30)",
+            "substeps {substeps}: {} unknowns, {} rows, {} Jacobian nonzeros; constraints {:.2} ms, constraints + Jacobian + gradient {:.2} ms, objective + gradient {:.2} ms, Hessian ({hess_nnz} nonzeros) exact {:.1} ms, shared-stage {:.1} ms (median of {reps})",
             z.len(),
             nlp.num_rows(),
             nlp.pattern().len(),

@@ -159,6 +159,11 @@ pub struct StrategyConfig {
     /// Threads computing the segment Hessians; 0 = the cores shared among the worker
     /// processes running at once (`GAITOPT_WORKERS`, set by `solve --jobs` and `sweep`).
     pub hessian_threads: usize,
+    /// RK4 sub-steps of the integration that the exact Hessian differentiates twice in
+    /// the full problem: 0 = the problem's own `substeps` (the exact Hessian); fewer give
+    /// an inexact Hessian of the same NLP (same constraints, gradients and optimum; a
+    /// cheaper iteration, perhaps more of them). At most `substeps`.
+    pub hessian_substeps: usize,
     /// Members of the guess family screened when there is no `--init`; the best `seeds`
     /// of them are refined. At most `seeds`: no screening, seeds `0..seeds` are refined
     /// directly (member 0 is the original built-in guess).
@@ -207,6 +212,7 @@ impl Default for StrategyConfig {
             polish_max_iter: 500,
             hessian: HessianChoice::Shared,
             hessian_threads: 0,
+            hessian_substeps: 0,
             starts: 16,
             screen_max_iter: 150,
             screen_violation: 1e-3,
@@ -432,6 +438,13 @@ impl Config {
                 "strategy.starts",
                 st.starts,
                 "1 ..= 1024 (at most `seeds`: no screening)",
+            ));
+        }
+        if st.hessian_substeps > self.substeps {
+            return Err(invalid(
+                "strategy.hessian_substeps",
+                st.hessian_substeps,
+                &format!("0 (the problem's own) ..= substeps = {}", self.substeps),
             ));
         }
         if st.screen_max_iter == 0 {

@@ -353,6 +353,7 @@ pub fn refine(
     if own_hessian {
         full.set_hessian(config.strategy.hessian.into());
         full.set_hessian_threads(threads);
+        full.set_hessian_substeps(Some(config.strategy.hessian_substeps));
     }
     // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
     // passive prosthesis's stiff foot needs short steps)

@@ -219,3 +219,21 @@ fn exact_hessian_of_the_clearance_between_nodes() {
     eprintln!("clearance between nodes: relative error of H v {e:.2e}");
     assert!(e < 1e-5, "{e}");
 }
+
+/// `strategy.hessian_substeps`: the Hessian of a coarser integration than the constraints'
+/// is the exact one at the problem's own sub-steps and an approximation below, one whose
+/// error falls as its sub-steps approach the problem's.
+#[test]
+fn a_coarser_hessian_integration_is_exact_only_at_the_problems_own_substeps() {
+    let mut errors = Vec::new();
+    for hs in [4, 2, 1] {
+        let (mut nlp, z) = problem_nlp(&["substeps=4", "segments=2"], HessianModel::Exact);
+        nlp.set_hessian_substeps(Some(hs));
+        errors.push(worst_error(&mut nlp, &z, None, 1.0));
+    }
+    eprintln!(
+        "Hessian on 4 / 2 / 1 sub-steps of a 4-sub-step problem: relative error of H v {errors:?}"
+    );
+    assert!(errors[0] < 1e-5, "{errors:?}");
+    assert!(errors[1] > 1e-4 && errors[2] > errors[1], "{errors:?}");
+}

@@ -5,8 +5,8 @@
 
 use crate::problem::{GaitProblem, Prosthesis};
 use gaitopt_model::{
-    forward_dynamics, forward_dynamics_jacobian, ContactSet, Data, DynamicsJacobian,
-    JacobianWorkspace, ModelError,
+    forward_dynamics, forward_dynamics_jacobian, forward_dynamics_weighted_jacobian, ContactSet,
+    Data, DynamicsJacobian, JacobianWorkspace, ModelError,
 };
 
 /// Reusable buffers for dynamics evaluations of one problem.
@@ -90,26 +90,63 @@ impl StageDynamics {
             problem.stabilization,
             &mut self.jac,
         )?;
-        if let Prosthesis::Passive { stiffness, damping } = problem.prosthesis {
-            let nm = problem.model.muscles().len();
-            let ncol = 2 * nq + self.nu;
-            for (a, act) in problem.model.actuators().iter().enumerate() {
-                let (c, cu) = (act.coordinate, 2 * nq + nm + a);
-                for m in [&mut self.jac.d_qdd, &mut self.jac.d_forces] {
-                    for row in m.chunks_mut(ncol) {
-                        let g = row[cu];
-                        row[c] -= stiffness * g;
-                        row[nq + c] -= damping * g;
-                        row[cu] = 0.0;
-                    }
-                }
-            }
-        }
+        fold_passive_rows(problem, nq, self.nu, &mut self.jac.d_qdd);
+        fold_passive_rows(problem, nq, self.nu, &mut self.jac.d_forces);
+        Ok(())
+    }
+
+    /// Weighted rows `w_i' d[qdd; forces] / d[x, u]` for the weight vectors `weights`
+    /// (`nq + n_rows` each) into `out` (`m x (nx + nu)`), one KKT solve per weight
+    /// vector instead of one per column; the passive law folded in as in
+    /// [`StageDynamics::jacobian`].
+    pub fn weighted_jacobian(
+        &mut self,
+        problem: &GaitProblem,
+        contacts: &ContactSet,
+        x: &[f64],
+        u: &[f64],
+        weights: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<(), ModelError> {
+        let nq = self.nq;
+        self.controls(problem, x, u);
+        forward_dynamics_weighted_jacobian(
+            &problem.model,
+            &mut self.ws,
+            &x[..nq],
+            &x[nq..],
+            &self.u,
+            contacts,
+            problem.stabilization,
+            weights,
+            out,
+        )?;
+        fold_passive_rows(problem, nq, self.nu, out);
         Ok(())
     }
 
     /// The controls actually applied at the last evaluation (passive torque filled in).
     pub fn applied_controls(&self) -> &[f64] {
         &self.u
+    }
+}
+
+/// With a passive prosthesis, folds the actuator's control column of the row-major
+/// Jacobian rows `m` (columns `[q, qd, u]`) into the state columns of its joint, through
+/// `tau = -K angle - B rate`, and zeroes it (no-op for a robotic prosthesis).
+fn fold_passive_rows(problem: &GaitProblem, nq: usize, nu: usize, m: &mut [f64]) {
+    let Prosthesis::Passive { stiffness, damping } = problem.prosthesis else {
+        return;
+    };
+    let nm = problem.model.muscles().len();
+    let ncol = 2 * nq + nu;
+    for (a, act) in problem.model.actuators().iter().enumerate() {
+        let (c, cu) = (act.coordinate, 2 * nq + nm + a);
+        for row in m.chunks_mut(ncol) {
+            let g = row[cu];
+            row[c] -= stiffness * g;
+            row[nq + c] -= damping * g;
+            row[cu] = 0.0;
+        }
     }
 }

@@ -12,7 +12,7 @@
 mod second_order;
 
 pub(crate) use second_order::{
-    chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, FdBuffers,
+    add_curvature, chain_state_curvature, sym_add, weighted_curvature, FdBuffers,
 };
 pub use second_order::{SampleWeight, SegmentWeights};
 

@@ -100,12 +100,18 @@ pub struct GaitNlp {
     hess_jac: Vec<f64>,
     hess_extra: Vec<f64>,
     hess_grad: Vec<f64>,
+    /// Positions in the Hessian pattern of the duration rows, `phases x unknowns` (filled
+    /// with the pattern: no lookup per evaluation).
+    duration_pos: Vec<usize>,
     hess_exact: Vec<f64>,
     fd_hessian: Option<FdHessian>,
     /// Per segment, the nonlinear row terms `(row, term)` whose curvature it carries.
     seg_terms: Vec<Vec<(usize, Term)>>,
     exact_hessian: bool,
     hessian_threads: usize,
+    /// RK4 sub-steps of the integration that the exact Hessian models differentiate twice
+    /// (`None`: the problem's own).
+    hessian_substeps: Option<usize>,
     hess_workers: Vec<exact::HessianWorker>,
 }
 
@@ -167,11 +173,13 @@ impl GaitNlp {
             hess_jac: Vec::new(),
             hess_extra: Vec::new(),
             hess_grad: Vec::new(),
+            duration_pos: Vec::new(),
             hess_exact: Vec::new(),
             fd_hessian: None,
             seg_terms: Vec::new(),
             exact_hessian: false,
             hessian_threads: 1,
+            hessian_substeps: None,
             hess_workers: Vec::new(),
             problem,
         };
@@ -238,6 +246,15 @@ impl GaitNlp {
             extra,
             2,
         ));
+        let hess = self.hessian.as_ref().expect("Hessian pattern");
+        self.duration_pos = (0..l.phases)
+            .flat_map(|p| {
+                (0..n).map(move |j| {
+                    hess.position(l.duration(p), j)
+                        .expect("duration row in the pattern")
+                })
+            })
+            .collect();
     }
 
     /// Forgets the pairs of the block Hessian (a new seed starts from scratch).
@@ -373,6 +390,14 @@ impl GaitNlp {
         self.hessian_threads = threads.max(1);
     }
 
+    /// Sub-steps of the integration whose second derivatives the exact Hessian models take
+    /// (`None` or the problem's own: exact). Fewer sub-steps than the constraints use give
+    /// an inexact Hessian of the same NLP: the constraints and gradients stay those of
+    /// `problem.substeps`, so the optimum does not change, only the path to it.
+    pub fn set_hessian_substeps(&mut self, substeps: Option<usize>) {
+        self.hessian_substeps = substeps.filter(|&k| k > 0 && k < self.problem.substeps);
+    }
+
     /// Counters of the block updates (`None` without a block Hessian).
     pub fn hessian_stats(&self) -> Option<UpdateStats> {
         self.hessian.as_ref().map(PartitionedQuasiNewton::stats)
@@ -439,7 +464,7 @@ impl GaitNlp {
             }
         }
         let a = wm * cm + wp * cp;
-        let hess = self.hessian.as_ref().expect("Hessian pattern");
+        let n = l.len();
         for p in 0..l.phases {
             let tp = l.duration(p);
             for (j, &g) in grad_a.iter().enumerate() {
@@ -451,8 +476,7 @@ impl GaitNlp {
                 } else {
                     continue; // the (j, p) pair is written from row j
                 };
-                let pos = hess.position(tp, j).expect("duration row in the pattern");
-                values[pos] += sigma * v;
+                values[self.duration_pos[p * n + j]] += sigma * v;
             }
         }
         self.hess_grad = grad_a;

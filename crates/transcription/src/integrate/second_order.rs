@@ -77,8 +77,14 @@ pub(crate) struct Workspace {
     kbar: Vec<f64>,
     ybar_stage: Vec<f64>,
     fd: FdBuffers,
-    /// Recent dynamics tensors, by stage id.
-    tensors: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    /// First-order adjoints of every stage: `kbar`, the step's `ybar`, `Ybar_stage`.
+    kbars: Vec<f64>,
+    ybars: Vec<f64>,
+    ystages: Vec<f64>,
+    /// Weight vectors on `[qdd; forces]` of the stages sharing one dynamics curvature.
+    weights: Vec<f64>,
+    /// Their curvatures (`nx x ncol` each) from [`weighted_curvature`].
+    curv: Vec<f64>,
     w_xx: Vec<f64>,
     w_xu: Vec<f64>,
     m: Vec<f64>,
@@ -99,7 +105,11 @@ impl Workspace {
             kbar: vec![0.0; nz],
             ybar_stage: vec![0.0; nz],
             fd: FdBuffers::default(),
-            tensors: Vec::new(),
+            kbars: Vec::new(),
+            ybars: Vec::new(),
+            ystages: Vec::new(),
+            weights: Vec::new(),
+            curv: Vec::new(),
             w_xx: vec![0.0; nx * nx],
             w_xu: vec![0.0; nx * nu],
             m: vec![0.0; nx * np],
@@ -116,85 +126,67 @@ impl Workspace {
 #[derive(Clone, Debug, Default)]
 pub(crate) struct FdBuffers {
     xp: Vec<f64>,
-    base_qdd: Vec<f64>,
-    base_forces: Vec<f64>,
+    base_rows: Vec<f64>,
+    rows: Vec<f64>,
 }
 
-/// Forward differences of the exact dynamics Jacobian along the state directions at
-/// `(x, u)`: `qdd_t[(j nq + r) ncol + c] = d2 qdd_r / d x_j d[x, u]_c`, and the same for
-/// the contact forces in `forces_t` (`(j nf + r) ncol + c`). The dynamics are linear in
-/// the controls, so these hold every second derivative.
+/// Forward differences of the weighted dynamics Jacobian along the state directions at
+/// `(x, u)`: for each of the weight vectors `w_i` on `[qdd; forces]` (`nq + n_rows` each,
+/// one after another), `out[(i nx + j) ncol + c] = d (w_i' d[qdd; forces] / d[x, u]_c) / d x_j`
+/// (`ncol = nx + nu`). The dynamics are linear in the controls, so these hold every second
+/// derivative the weights see. Each direction costs one weighted Jacobian (one KKT solve
+/// per weight vector, [`gaitopt_model::forward_dynamics_weighted_jacobian`]) instead of a
+/// whole one (one solve per column).
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn dynamics_tensor(
+pub(crate) fn weighted_curvature(
     dyn_: &mut crate::dynamics::StageDynamics,
     problem: &GaitProblem,
     contacts: &gaitopt_model::ContactSet,
     x: &[f64],
     u: &[f64],
+    weights: &[f64],
     fd: &mut FdBuffers,
-    qdd_t: &mut Vec<f64>,
-    forces_t: &mut Vec<f64>,
+    out: &mut Vec<f64>,
 ) -> Result<(), ModelError> {
     let nx = x.len();
-    dyn_.jacobian(problem, contacts, x, u)?;
-    fd.base_qdd.clear();
-    fd.base_qdd.extend_from_slice(&dyn_.jac.d_qdd);
-    fd.base_forces.clear();
-    fd.base_forces.extend_from_slice(&dyn_.jac.d_forces);
-    qdd_t.clear();
-    forces_t.clear();
+    dyn_.weighted_jacobian(problem, contacts, x, u, weights, &mut fd.base_rows)?;
+    let ncol = nx + problem.nu();
+    let m = fd.base_rows.len() / ncol;
+    out.clear();
+    out.resize(m * nx * ncol, 0.0);
     for j in 0..nx {
         let hj = FD_STEP * (1.0 + x[j].abs());
         fd.xp.clear();
         fd.xp.extend_from_slice(x);
         fd.xp[j] += hj;
-        dyn_.jacobian(problem, contacts, &fd.xp, u)?;
-        let jac = &dyn_.jac;
-        qdd_t.extend(
-            jac.d_qdd
-                .iter()
-                .zip(&fd.base_qdd)
-                .map(|(a, b)| (a - b) / hj),
-        );
-        forces_t.extend(
-            jac.d_forces
-                .iter()
-                .zip(&fd.base_forces)
-                .map(|(a, b)| (a - b) / hj),
-        );
+        dyn_.weighted_jacobian(problem, contacts, &fd.xp, u, weights, &mut fd.rows)?;
+        for i in 0..m {
+            let dst = &mut out[(i * nx + j) * ncol..(i * nx + j + 1) * ncol];
+            let (a, b) = (
+                &fd.rows[i * ncol..(i + 1) * ncol],
+                &fd.base_rows[i * ncol..(i + 1) * ncol],
+            );
+            for c in 0..ncol {
+                dst[c] = (a[c] - b[c]) / hj;
+            }
+        }
     }
     Ok(())
 }
 
-/// `W = sum_r w_r T_r` from a tensor of [`dynamics_tensor`] (`nr` rows per direction):
-/// `w_xx` (`nx x nx`, symmetrised) and `w_xu` (`nx x nu`), added to.
-pub(crate) fn contract_tensor(
-    tensor: &[f64],
-    weights: &[f64],
-    nx: usize,
-    nu: usize,
-    w_xx: &mut [f64],
-    w_xu: &mut [f64],
-) {
-    let nr = weights.len();
+/// Adds one weight vector's curvature `t` (`nx x (nx + nu)`, from [`weighted_curvature`])
+/// to `w_xx` (`nx x nx`, symmetrised) and `w_xu` (`nx x nu`).
+pub(crate) fn add_curvature(t: &[f64], nx: usize, nu: usize, w_xx: &mut [f64], w_xu: &mut [f64]) {
     let ncol = nx + nu;
-    if nr == 0 || weights.iter().all(|w| *w == 0.0) {
-        return;
-    }
     for j in 0..nx {
-        for (r, &wr) in weights.iter().enumerate() {
-            if wr == 0.0 {
-                continue;
-            }
-            let row = &tensor[(j * nr + r) * ncol..(j * nr + r + 1) * ncol];
-            for c in 0..nx {
-                let v = 0.5 * wr * row[c];
-                w_xx[j * nx + c] += v;
-                w_xx[c * nx + j] += v;
-            }
-            for c in 0..nu {
-                w_xu[j * nu + c] += wr * row[nx + c];
-            }
+        let row = &t[j * ncol..(j + 1) * ncol];
+        for c in 0..nx {
+            let v = 0.5 * row[c];
+            w_xx[j * nx + c] += v;
+            w_xx[c * nx + j] += v;
+        }
+        for c in 0..nu {
+            w_xu[j * nu + c] += row[nx + c];
         }
     }
 }
@@ -320,12 +312,18 @@ impl Integrator {
 
         let mut ws = std::mem::replace(&mut self.so, Workspace::new(0, 0, 0));
         ws.h.fill(0.0);
-        ws.tensors.clear();
         ws.ybar.fill(0.0);
         ws.ybar[..nx].copy_from_slice(w.mu_x);
         ws.ybar[nx] = w.kappa[0];
         ws.ybar[nx + 1] = w.kappa[1];
         let result = (|| {
+            let nst = substeps * 4;
+            // pass 1: the first-order adjoint of every stage (it does not depend on the
+            // curvature), so that a stage's dynamics curvature can be taken together with
+            // the other stages that share it
+            ws.kbars.resize(nst * nz, 0.0);
+            ws.ybars.resize(nst * nz, 0.0);
+            ws.ystages.resize(nst * nz, 0.0);
             for step in (0..substeps).rev() {
                 ws.ysum.fill(0.0);
                 ws.ynext.fill(0.0);
@@ -355,190 +353,9 @@ impl Integrator {
                         ws.ybar_stage[j] +=
                             ws.kbar[nx] * rec.met_x[j] + ws.kbar[nx + 1] * rec.pros_x[j];
                     }
-
-                    // dynamics curvature by forward differences of the Jacobian
-                    let start = step == 0 && st == 0 && !w.start_forces.is_empty();
-                    let any_qdd = ws.kbar[nq..nx].iter().any(|v| *v != 0.0);
-                    if any_qdd || start {
-                        // the curvature of stages 3 and 4 is taken at stage 2 and at the
-                        // next step's stage 1 (the same time, states O(h^2) apart)
-                        let (src_step, src_st) = match st {
-                            _ if !self.share_curvature => (step, st),
-                            0 => (step, 0),
-                            1 | 2 => (step, 1),
-                            _ if step + 1 < substeps => (step + 1, 0),
-                            _ => (step, 3),
-                        };
-                        let id = src_step * 4 + src_st;
-                        if !ws.tensors.iter().any(|t| t.0 == id) {
-                            let src = &self.stages[id];
-                            let mut qdd_t = Vec::new();
-                            let mut forces_t = Vec::new();
-                            if ws.tensors.len() >= 3 {
-                                let (_, q, f) = ws.tensors.remove(0);
-                                qdd_t = q;
-                                forces_t = f;
-                            }
-                            dynamics_tensor(
-                                &mut self.dyn_,
-                                problem,
-                                contacts,
-                                &src.xs,
-                                &src.u,
-                                &mut ws.fd,
-                                &mut qdd_t,
-                                &mut forces_t,
-                            )?;
-                            ws.tensors.push((id, qdd_t, forces_t));
-                        }
-                        let (_, qdd_t, forces_t) =
-                            ws.tensors.iter().find(|t| t.0 == id).expect("tensor");
-                        ws.w_xx.fill(0.0);
-                        ws.w_xu.fill(0.0);
-                        contract_tensor(
-                            qdd_t,
-                            &ws.kbar[nq..nx],
-                            nx,
-                            nu,
-                            &mut ws.w_xx,
-                            &mut ws.w_xu,
-                        );
-                        if start {
-                            contract_tensor(
-                                forces_t,
-                                w.start_forces,
-                                nx,
-                                nu,
-                                &mut ws.w_xx,
-                                &mut ws.w_xu,
-                            );
-                        }
-                        let rec = &self.stages[n];
-                        let theta = rec.theta;
-                        for i in 0..nu {
-                            ws.c0[i] = (1.0 - theta) * self.scales[i];
-                            ws.c1[i] = theta * self.scales[i];
-                        }
-                        let controls = ControlChain {
-                            col_s0,
-                            col_s1,
-                            c0: &ws.c0,
-                            c1: &ws.c1,
-                        };
-                        chain_state_curvature(
-                            &mut ws.h,
-                            np,
-                            &rec.ds,
-                            &ws.w_xx,
-                            Some(&ws.w_xu),
-                            controls,
-                            &mut ws.m,
-                            &mut ws.p,
-                        );
-                    }
-
-                    // cost terms, exactly in their own inputs
-                    let (km, kp) = (ws.kbar[nx], ws.kbar[nx + 1]);
-                    if km != 0.0 || kp != 0.0 {
-                        let rec = &self.stages[n];
-                        stage_cost::hessians(
-                            problem,
-                            &self.params,
-                            &rec.xs,
-                            &rec.u_applied(problem, nq),
-                            &rec.udot,
-                            &mut self.cost,
-                        );
-                        let geom = TermGeometry {
-                            np,
-                            col_s0,
-                            col_s1,
-                            col_t,
-                            theta: rec.theta,
-                            h_seg,
-                            t_phase,
-                        };
-                        let muscles = problem.model.muscles();
-                        for (i, m) in muscles.iter().enumerate() {
-                            if km == 0.0 {
-                                break;
-                            }
-                            ws.g.fill(0.0);
-                            for (j, &d) in m.moment_arms.iter().enumerate() {
-                                if d != 0.0 {
-                                    let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
-                                    for (a, b) in ws.g.iter_mut().zip(src) {
-                                        *a += d * b;
-                                    }
-                                }
-                            }
-                            let sc = self.scales[i];
-                            geom.add(
-                                &mut ws.h,
-                                km,
-                                &self.cost.met_hess[i],
-                                i,
-                                sc,
-                                rec.udot[i],
-                                &ws.g,
-                            );
-                        }
-                        for (a, act) in problem.model.actuators().iter().enumerate() {
-                            let hm = &self.cost.pros_hess[a];
-                            if kp == 0.0 || hm.iter().flatten().all(|v| *v == 0.0) {
-                                continue;
-                            }
-                            let kk = muscles.len() + a;
-                            let c = nq + act.coordinate;
-                            ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
-                            let sc = self.scales[kk];
-                            geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
-                        }
-                        // udot = sc (s1 - s0) N / T is curved in T
-                        for k in 0..nu {
-                            let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
-                            if gk == 0.0 {
-                                continue;
-                            }
-                            let sc = self.scales[k];
-                            let udot = rec.udot[k];
-                            sym_add(&mut ws.h, np, col_t, col_t, gk * udot / (t_phase * t_phase));
-                            sym_add(
-                                &mut ws.h,
-                                np,
-                                col_t,
-                                col_s1 + k,
-                                -gk * sc / (h_seg * t_phase),
-                            );
-                            sym_add(
-                                &mut ws.h,
-                                np,
-                                col_t,
-                                col_s0 + k,
-                                gk * sc / (h_seg * t_phase),
-                            );
-                        }
-                    }
-
-                    // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
-                    let rec = &self.stages[n];
-                    for j in 0..np {
-                        let mut v = 0.0;
-                        for i in 0..nz {
-                            v += ws.ybar[i] * rec.dk[i * np + j];
-                        }
-                        v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
-                        if st > 0 {
-                            let prev = &self.stages[n - 1];
-                            let mut u = 0.0;
-                            for i in 0..nx {
-                                u += ws.ybar_stage[i] * prev.dk[i * np + j];
-                            }
-                            v += STAGE_OFFSET[st] * dh_dt * u;
-                        }
-                        sym_add(&mut ws.h, np, col_t, j, v);
-                    }
-
+                    ws.kbars[n * nz..(n + 1) * nz].copy_from_slice(&ws.kbar);
+                    ws.ybars[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar);
+                    ws.ystages[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar_stage);
                     ws.ynext.copy_from_slice(&ws.ybar_stage);
                     for i in 0..nz {
                         ws.ysum[i] += ws.ybar_stage[i];
@@ -553,6 +370,203 @@ impl Integrator {
                     for (a, v) in sw.mu_x.iter().enumerate() {
                         ws.ybar[a] += v;
                     }
+                }
+            }
+
+            // pass 2: the dynamics curvature, `dY' [d2 (kbar' F) / dY du] dY` per stage,
+            // by forward differences of the weighted dynamics Jacobian at the stage whose
+            // derivatives it takes (the curvature of stages 3 and 4 is taken at stage 2
+            // and at the next step's stage 1, the same times, states O(h^2) apart), every
+            // stage sharing a source in one pass
+            let nr = contacts.n_rows();
+            let nw = nq + nr;
+            let has_start = !w.start_forces.is_empty();
+            let source = |n: usize| -> usize {
+                let (step, st) = (n / 4, n % 4);
+                if !self.share_curvature {
+                    return n;
+                }
+                match st {
+                    0 => n,
+                    1 | 2 => step * 4 + 1,
+                    _ if step + 1 < substeps => (step + 1) * 4,
+                    _ => n,
+                }
+            };
+            let mut users: Vec<usize> = Vec::with_capacity(3);
+            for src in 0..nst {
+                users.clear();
+                users.extend((0..nst).filter(|&n| {
+                    source(n) == src
+                        && ((n == 0 && has_start)
+                            || ws.kbars[n * nz + nq..n * nz + nx].iter().any(|v| *v != 0.0))
+                }));
+                if users.is_empty() {
+                    continue;
+                }
+                ws.weights.clear();
+                for &n in &users {
+                    ws.weights
+                        .extend_from_slice(&ws.kbars[n * nz + nq..n * nz + nx]);
+                    if n == 0 && has_start {
+                        ws.weights.extend_from_slice(w.start_forces);
+                    } else {
+                        ws.weights.extend(std::iter::repeat_n(0.0, nr));
+                    }
+                }
+                debug_assert_eq!(ws.weights.len(), users.len() * nw);
+                let rec_src = &self.stages[src];
+                weighted_curvature(
+                    &mut self.dyn_,
+                    problem,
+                    contacts,
+                    &rec_src.xs,
+                    &rec_src.u,
+                    &ws.weights,
+                    &mut ws.fd,
+                    &mut ws.curv,
+                )?;
+                for (i, &n) in users.iter().enumerate() {
+                    ws.w_xx.fill(0.0);
+                    ws.w_xu.fill(0.0);
+                    add_curvature(
+                        &ws.curv[i * nx * ncol..(i + 1) * nx * ncol],
+                        nx,
+                        nu,
+                        &mut ws.w_xx,
+                        &mut ws.w_xu,
+                    );
+                    let rec = &self.stages[n];
+                    let theta = rec.theta;
+                    for k in 0..nu {
+                        ws.c0[k] = (1.0 - theta) * self.scales[k];
+                        ws.c1[k] = theta * self.scales[k];
+                    }
+                    let controls = ControlChain {
+                        col_s0,
+                        col_s1,
+                        c0: &ws.c0,
+                        c1: &ws.c1,
+                    };
+                    chain_state_curvature(
+                        &mut ws.h,
+                        np,
+                        &rec.ds,
+                        &ws.w_xx,
+                        Some(&ws.w_xu),
+                        controls,
+                        &mut ws.m,
+                        &mut ws.p,
+                    );
+                }
+            }
+
+            // pass 3, per stage: the cost terms, exactly in their own inputs, and the
+            // products of h(T) with the stage derivatives
+            for n in (0..nst).rev() {
+                let st = n % 4;
+                let kbar = &ws.kbars[n * nz..(n + 1) * nz];
+                let (km, kp) = (kbar[nx], kbar[nx + 1]);
+                if km != 0.0 || kp != 0.0 {
+                    let rec = &self.stages[n];
+                    stage_cost::hessians(
+                        problem,
+                        &self.params,
+                        &rec.xs,
+                        &rec.u_applied(problem, nq),
+                        &rec.udot,
+                        &mut self.cost,
+                    );
+                    let geom = TermGeometry {
+                        np,
+                        col_s0,
+                        col_s1,
+                        col_t,
+                        theta: rec.theta,
+                        h_seg,
+                        t_phase,
+                    };
+                    let muscles = problem.model.muscles();
+                    for (i, m) in muscles.iter().enumerate() {
+                        if km == 0.0 {
+                            break;
+                        }
+                        ws.g.fill(0.0);
+                        for (j, &d) in m.moment_arms.iter().enumerate() {
+                            if d != 0.0 {
+                                let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
+                                for (a, b) in ws.g.iter_mut().zip(src) {
+                                    *a += d * b;
+                                }
+                            }
+                        }
+                        let sc = self.scales[i];
+                        geom.add(
+                            &mut ws.h,
+                            km,
+                            &self.cost.met_hess[i],
+                            i,
+                            sc,
+                            rec.udot[i],
+                            &ws.g,
+                        );
+                    }
+                    for (a, act) in problem.model.actuators().iter().enumerate() {
+                        let hm = &self.cost.pros_hess[a];
+                        if kp == 0.0 || hm.iter().flatten().all(|v| *v == 0.0) {
+                            continue;
+                        }
+                        let kk = muscles.len() + a;
+                        let c = nq + act.coordinate;
+                        ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
+                        let sc = self.scales[kk];
+                        geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
+                    }
+                    // udot = sc (s1 - s0) N / T is curved in T
+                    for k in 0..nu {
+                        let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
+                        if gk == 0.0 {
+                            continue;
+                        }
+                        let sc = self.scales[k];
+                        let udot = rec.udot[k];
+                        sym_add(&mut ws.h, np, col_t, col_t, gk * udot / (t_phase * t_phase));
+                        sym_add(
+                            &mut ws.h,
+                            np,
+                            col_t,
+                            col_s1 + k,
+                            -gk * sc / (h_seg * t_phase),
+                        );
+                        sym_add(
+                            &mut ws.h,
+                            np,
+                            col_t,
+                            col_s0 + k,
+                            gk * sc / (h_seg * t_phase),
+                        );
+                    }
+                }
+
+                // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
+                let rec = &self.stages[n];
+                let ybar = &ws.ybars[n * nz..(n + 1) * nz];
+                let ystage = &ws.ystages[n * nz..(n + 1) * nz];
+                for j in 0..np {
+                    let mut v = 0.0;
+                    for i in 0..nz {
+                        v += ybar[i] * rec.dk[i * np + j];
+                    }
+                    v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
+                    if st > 0 {
+                        let prev = &self.stages[n - 1];
+                        let mut u = 0.0;
+                        for i in 0..nx {
+                            u += ystage[i] * prev.dk[i * np + j];
+                        }
+                        v += STAGE_OFFSET[st] * dh_dt * u;
+                    }
+                    sym_add(&mut ws.h, np, col_t, j, v);
                 }
             }
             Ok(())

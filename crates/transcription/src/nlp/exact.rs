@@ -21,7 +21,7 @@
 use super::swing::{hermite, swing_point, Boundaries, SwingSample};
 use super::GaitNlp;
 use crate::integrate::{
-    chain_state_curvature, contract_tensor, dynamics_tensor, sym_add, ControlChain, FdBuffers,
+    add_curvature, chain_state_curvature, sym_add, weighted_curvature, ControlChain, FdBuffers,
     Integrator, SampleWeight, SegmentInput, SegmentWeights,
 };
 use crate::rows::Term;
@@ -31,6 +31,28 @@ use gaitopt_model::{impact_jacobian, point_state, ImpactJacobian, JacobianWorksp
 
 /// Largest number of coordinates the point-height Hessians support.
 const MAX_NQ: usize = 16;
+/// Width of the second-order duals for models of up to this many coordinates.
+const NARROW_NQ: usize = 10;
+
+/// Height of `point` with its gradient and Hessian in `q`, in duals of width `N >= nq`.
+fn point_height_hessian_in<const N: usize>(
+    model: &gaitopt_model::Model,
+    q: &[f64],
+    point: usize,
+) -> (Vec<f64>, Vec<f64>) {
+    let nq = q.len();
+    let qv: Vec<Dual2<N>> = (0..nq).map(|i| Dual2::variable(q[i], i)).collect();
+    let zero = vec![Dual2::<N>::constant(0.0); nq];
+    let y = point_state(model, &qv, &zero, point)[1];
+    let grad = y.grad[..nq].to_vec();
+    let mut hess = vec![0.0; nq * nq];
+    for a in 0..nq {
+        for b in 0..nq {
+            hess[a * nq + b] = y.hess[a][b];
+        }
+    }
+    (grad, hess)
+}
 
 /// Relative step of the forward differences of the collision Jacobian.
 const FD_STEP: f64 = 1e-7;
@@ -60,17 +82,13 @@ impl GaitNlp {
             nq <= MAX_NQ,
             "models with more than {MAX_NQ} coordinates are not supported"
         );
-        let qv: Vec<Dual2<MAX_NQ>> = (0..nq).map(|i| Dual2::variable(q[i], i)).collect();
-        let zero = vec![Dual2::<MAX_NQ>::constant(0.0); nq];
-        let y = point_state(&self.problem.model, &qv, &zero, point)[1];
-        let grad = y.grad[..nq].to_vec();
-        let mut hess = vec![0.0; nq * nq];
-        for a in 0..nq {
-            for b in 0..nq {
-                hess[a * nq + b] = y.hess[a][b];
-            }
+        // the second-order duals cost the square of their width: the paper's models (9
+        // coordinates) take the narrow ones
+        if nq <= NARROW_NQ {
+            point_height_hessian_in::<NARROW_NQ>(&self.problem.model, q, point)
+        } else {
+            point_height_hessian_in::<MAX_NQ>(&self.problem.model, q, point)
         }
-        (grad, hess)
     }
 
     /// The dense `np x np` Hessian of segment `s`'s element into `out`, with the
@@ -156,27 +174,28 @@ impl GaitNlp {
             let contacts = &self.problem.phases[node.phase].contacts;
             let dy = worker.integrator.dynamics();
             let mut fd = FdBuffers::default();
-            let (mut qdd_t, mut forces_t) = (Vec::new(), Vec::new());
-            dynamics_tensor(
+            let weights: Vec<f64> = std::iter::repeat_n(0.0, nq)
+                .chain(end_w.iter().copied())
+                .collect();
+            let mut curv = Vec::new();
+            weighted_curvature(
                 dy,
                 &self.problem,
                 contacts,
                 &x_end,
                 &u_end,
+                &weights,
                 &mut fd,
-                &mut qdd_t,
-                &mut forces_t,
+                &mut curv,
             )
             .map_err(err)?;
-            contract_tensor(&forces_t, &end_w, nx, nu, &mut w_xx, &mut w_xu);
-            // first order: the Jacobian at the base point
-            dy.jacobian(&self.problem, contacts, &x_end, &u_end)
+            add_curvature(&curv, nx, nu, &mut w_xx, &mut w_xu);
+            // first order: the weighted row at the base point
+            let mut row = Vec::new();
+            dy.weighted_jacobian(&self.problem, contacts, &x_end, &u_end, &weights, &mut row)
                 .map_err(err)?;
-            let ncol = nx + nu;
-            for (r, &w) in end_w.iter().enumerate() {
-                for j in 0..nx {
-                    mu_x[j] += w * dy.jac.d_forces[r * ncol + j];
-                }
+            for j in 0..nx {
+                mu_x[j] += row[j];
             }
             let zeros = vec![0.0; nu];
             let controls = ControlChain {
@@ -388,7 +407,34 @@ impl GaitNlp {
             }
         }
 
-        // the integration
+        // the integration, differentiated twice on `hs` sub-steps: a coarser integration
+        // moves each interior sample's adjoint to the nearest coarse boundary (the start
+        // state is a parameter, so a sample nearest to it carries no curvature)
+        let hs = self.hessian_substeps.unwrap_or(substeps);
+        if hs != substeps {
+            let mut coarse: Vec<SampleWeight> = Vec::new();
+            for sw in samples.drain(..) {
+                let k = (sw.sample * hs + substeps / 2) / substeps;
+                if k == 0 {
+                    continue;
+                }
+                if k >= hs {
+                    for (a, v) in mu_x.iter_mut().zip(&sw.mu_x) {
+                        *a += v;
+                    }
+                } else if let Some(c) = coarse.iter_mut().find(|c| c.sample == k) {
+                    for (a, v) in c.mu_x.iter_mut().zip(&sw.mu_x) {
+                        *a += v;
+                    }
+                } else {
+                    coarse.push(SampleWeight {
+                        sample: k,
+                        mu_x: sw.mu_x,
+                    });
+                }
+            }
+            samples = coarse;
+        }
         let (wm, wp) = self.weights();
         let t: f64 = (0..l.phases).map(|k| z[l.duration(k)]).sum();
         let kappa = [sigma * wm / t, sigma * wp / t];
@@ -401,7 +447,7 @@ impl GaitNlp {
         let seg = SegmentInput::at(&self.problem, z, node);
         worker
             .integrator
-            .segment_hessian(&self.problem, &seg, self.problem.substeps, &weights, out)
+            .segment_hessian(&self.problem, &seg, hs, &weights, out)
             .map_err(err)
     }
 }
