@@ -214,7 +214,7 @@ impl Default for StrategyConfig {
             hessian_threads: 0,
             hessian_substeps: 0,
             starts: 16,
-            screen_max_iter: 150,
+            screen_max_iter: 1000,
             screen_violation: 1e-3,
             optimum_tolerance: OptimumTolerance::default(),
         }
