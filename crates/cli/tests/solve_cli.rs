@@ -243,7 +243,7 @@ fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
         .args(["--set", "lambda=0.6"])
         .args(["--set", "strategy.warm_max_iter=5"])
         .args(["--set", "strategy.coarse_max_iter=1"])
-        .args(["--set", "solver.max_iter=60"]));
+        .args(["--set", "solver.max_iter=40"]));
     assert!(
         err.contains("warm done: Maximum_Iterations_Exceeded"),
         "{err}"
