@@ -115,6 +115,9 @@ pub struct RunOutcome {
     pub seeds_reaching_best: usize,
     /// Starts screened before the seeds were chosen (0 = no screening).
     pub starts_screened: usize,
+    /// Refined seeds that returned no result at all (a worker process that died or
+    /// wrote no solution): counted as tried, never as converged.
+    pub seeds_lost: Vec<u32>,
     /// Total wall time.
     pub wall: Duration,
 }
@@ -631,6 +634,7 @@ pub fn summarize(config: &Config, seeds: Vec<SeedResult>, wall: Duration) -> Run
         best,
         seeds_reaching_best,
         starts_screened: 0,
+        seeds_lost: Vec::new(),
         wall,
     }
 }

@@ -279,6 +279,7 @@ fn parallel(
         })
         .collect();
     let mut results = Vec::new();
+    let mut lost = Vec::new();
     let mut collect = |job: &Job| {
         let Some((k, _)) = chosen
             .iter()
@@ -302,10 +303,13 @@ fn parallel(
                 }
                 results.push(s);
             }
-            Err(e) => eprintln!(
-                "seed {k} failed: {e}; see {}",
-                job.dir.join("solve.log").display()
-            ),
+            Err(e) => {
+                eprintln!(
+                    "seed {k} failed: {e}; see {}",
+                    job.dir.join("solve.log").display()
+                );
+                lost.push(*k);
+            }
         }
     };
     run_jobs(args, &jobs, args.jobs.min(jobs.len()).max(1), &mut collect)?;
@@ -318,6 +322,8 @@ fn parallel(
     results.sort_by_key(|s| s.seed);
     let mut outcome = gaitopt_solve::run::summarize(config, results, t0.elapsed());
     outcome.starts_screened = screen_n as usize;
+    lost.sort_unstable();
+    outcome.seeds_lost = lost;
     Ok(outcome)
 }
 
@@ -468,6 +474,17 @@ fn print_optima(st: &serde_json::Value) {
             String::new()
         }
     );
+    if let Some(lost) = st["seeds_without_result"]
+        .as_array()
+        .filter(|l| !l.is_empty())
+    {
+        let names: Vec<String> = lost.iter().map(|k| k.to_string()).collect();
+        println!(
+            "  {} refined seed(s) returned no result (seed {}): see their solve.log",
+            lost.len(),
+            names.join(", ")
+        );
+    }
     if optima.is_empty() {
         return;
     }
