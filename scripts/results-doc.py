@@ -471,8 +471,8 @@ def main():
         "```",
         "",
         f"run at commit {commit} on the project's 2-core machine (Debian 12, Ipopt 3.11.9 with "
-        f"MUMPS), from an empty `results/`: Fig. 3A's sweep with 2 worker processes, then the "
-        f"other sweeps as two streams of one worker process each. `all.sh` "
+        f"MUMPS), from an empty `results/`: every sweep from one queue of 2 worker processes "
+        f"(`gaitopt sweep ... --out-root results`, `docs/sweeps.md`). `all.sh` "
         + (
             f"was stopped after **{minutes(a.wall_seconds)}** ({a.stopped}), "
             if a.stopped

@@ -9,15 +9,26 @@ cargo build --release -q -p gaitopt-cli
 gaitopt=${CARGO_TARGET_DIR:-target}/release/gaitopt
 jobs=${JOBS:-$(nproc)}
 mkdir -p results/figures
-# runs (or resumes) one sweep, copying the jobs it shares with sweeps already in results/
-# (Fig. 4A's mass-1.0, Fig. 4B's 1.3 m/s and Fig. S3's Alexander-Minetti chains are
-# Fig. 3A's asymmetric chain); a sweep with non-converged jobs still lets the figure draw
-sweep() {
-    local reuse=() d
+# runs (or resumes) sweeps from one queue of $jobs worker processes, each into results/<name>
+# (gaitopt sweep A.toml B.toml ... --out-root results): a job ready when the one before it
+# in its chain has ended, the jobs that a sweep listed earlier solves the same way copied
+# as soon as it has (Fig. 4A's mass-1.0, Fig. 4B's 1.3 m/s and Fig. S3's
+# Alexander-Minetti chains are Fig. 3A's asymmetric chain), each sweep certified as soon
+# as its jobs are done. Other sweep folders already in results/ are passed with --reuse.
+# A sweep with non-converged jobs still lets the figures draw.
+sweeps() {
+    local reuse=() files=() d s listed
+    for s in "$@"; do files+=("configs/sweeps/$s.toml"); done
     for d in results/*/; do
         d=${d%/}
-        if [ "$d" != "results/$1" ] && [ -f "$d/summary.json" ]; then reuse+=(--reuse "$d"); fi
+        listed=0
+        for s in "$@"; do [ "$d" = "results/$s" ] && listed=1; done
+        if [ "$listed" = 0 ] && [ -f "$d/summary.json" ]; then reuse+=(--reuse "$d"); fi
     done
-    "$gaitopt" sweep "configs/sweeps/$1.toml" --out "results/$1" --jobs "$jobs" --resume \
+    "$gaitopt" sweep "${files[@]}" --out-root results --jobs "$jobs" --resume \
         "${reuse[@]}" || true
+}
+# one sweep: the queue of one
+sweep() {
+    sweeps "$1"
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fig. 2 and Video V1: gaits at lambda = 0.95 (asymmetric, symmetric) and the non-amputee.
 source "$(dirname "$0")/_common.sh"
-sweep fig3a; sweep fig3a-non-amputee
+sweeps fig3a fig3a-non-amputee
 a=results/fig3a/lambda=0.95_symmetry=false; s=results/fig3a/lambda=0.95_symmetry=true
 n=results/fig3a-non-amputee/base
 "$gaitopt" plot "$a" "$s" "$n" --label asymmetric --label symmetric --label non-amputee --out results/figures

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fig. S3 and Table S5: the three cost models, with non-amputee and replacement levels.
 source "$(dirname "$0")/_common.sh"
-sweep figS3; sweep figS3-non-amputee
+sweeps figS3 figS3-non-amputee
 "$gaitopt" plot --figure s3 --sweep results/figS3 --non-amputee results/figS3-non-amputee --out results/figures
 # the amputee column takes the lower objective of figS3's lambda = 0.95 point and, where
 # configs/sweeps/tableS5-amputee.toml was run, its cold solve of the same problem

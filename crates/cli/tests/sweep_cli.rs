@@ -483,3 +483,201 @@ fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certifie
         "{stdout}"
     );
 }
+
+/// `gaitopt sweep A.toml B.toml --out-root DIR` with `args` (not quiet): the progress lines
+/// go to stderr.
+fn queue(files: &[&Path], root: &Path, args: &[&str]) -> (i32, String, String) {
+    run(gaitopt()
+        .arg("sweep")
+        .args(files)
+        .arg("--out-root")
+        .arg(root)
+        .args(["--jobs", "2"])
+        .args(args))
+}
+
+#[test]
+fn several_sweeps_run_from_one_queue_each_into_its_own_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = write_pointing_at(
+        dir.path(),
+        "a.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &format!("{TINY}{GRID}"),
+    );
+    let b = write_pointing_at(
+        dir.path(),
+        "b.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &format!("continuation = \"lambda\"\n{TINY}[vary]\nlambda = [0.2, 0.3]\n"),
+    );
+    let root = dir.path().join("results");
+    let (code, stdout, err) = queue(&[&a, &b], &root, &[]);
+    assert_eq!(
+        code, 2,
+        "unconverged jobs: exit 2 as for one sweep\n{stdout}\n{err}"
+    );
+    for line in [
+        "a: 4 of 4 jobs did not converge:",
+        "b: 2 of 2 jobs did not converge:",
+        "queue: 2 worker slots busy",
+    ] {
+        assert!(stdout.contains(line), "{line:?} in\n{stdout}");
+    }
+    assert!(
+        stdout.contains(&format!("wrote {}", root.join("a/summary.csv").display()))
+            && stdout.contains(&format!("wrote {}", root.join("b/summary.csv").display())),
+        "{stdout}"
+    );
+    // every progress line names its sweep
+    for job in [
+        "a/lambda=0.1_symmetry=false",
+        "b/lambda=0.2",
+        "b/lambda=0.3",
+    ] {
+        assert!(
+            err.lines()
+                .any(|l| l.contains(&format!("] {job}: Maximum_Iterations_Exceeded"))),
+            "{job} in\n{err}"
+        );
+    }
+    // each summary is the one its sweep writes alone
+    let alone = dir.path().join("alone");
+    sweep(&b, &alone, &[]);
+    let (h, rows) = read_csv(&root.join("b/summary.csv"));
+    let (h_alone, rows_alone) = read_csv(&alone.join("summary.csv"));
+    assert_eq!(h, h_alone);
+    let cols = [
+        "job",
+        "status",
+        "converged",
+        "exit_code",
+        "iterations",
+        "init",
+        "lambda",
+    ];
+    for c in cols {
+        assert_eq!(
+            column(&h, &rows, c),
+            column(&h_alone, &rows_alone, c),
+            "{c}"
+        );
+    }
+    assert_eq!(read_csv(&root.join("a/summary.csv")).1.len(), 4);
+
+    // resumed, nothing runs again
+    let (code, _, err) = queue(&[&a, &b], &root, &["--resume", "-q"]);
+    assert_eq!(code, 2, "{err}");
+    let doc = json(&root.join("b/lambda=0.3/job.json"));
+    assert_eq!(doc["exit_code"], 2);
+}
+
+#[test]
+fn a_queue_of_several_sweeps_refuses_one_folder_options_and_shared_folders() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!("{TINY}[vary]\nlambda = [0.1]\n");
+    let a = write_pointing_at(
+        dir.path(),
+        "a.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &body,
+    );
+    let b = write_pointing_at(
+        dir.path(),
+        "b.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &body,
+    );
+    for extra in [
+        &["--out", "x"][..],
+        &["--shard", "1/2"],
+        &["--certify-only"],
+    ] {
+        let (code, _, err) = run(gaitopt().arg("sweep").arg(&a).arg(&b).args(extra));
+        assert_eq!(code, 1, "{extra:?}: {err}");
+        assert!(
+            err.contains("takes one sweep file (2 given)"),
+            "{extra:?}: {err}"
+        );
+    }
+    // two files of one name would share DIR/<name>
+    std::fs::create_dir(dir.path().join("other")).unwrap();
+    let a2 = write_pointing_at(
+        &dir.path().join("other"),
+        "a.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &body,
+    );
+    let root = dir.path().join("results");
+    let (code, _, err) = queue(&[&a, &a2], &root, &["-q"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("would both write into"), "{err}");
+    assert!(!root.exists(), "work started");
+    // --dry-run lists each
+    let (code, stdout, err) = run(gaitopt().arg("sweep").arg(&a).arg(&b).arg("--dry-run"));
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stdout.matches("1 jobs in 1 chains").count(), 2, "{stdout}");
+}
+
+/// The reduced problem of [`SMALL`] from a single screened start: one solve that
+/// converges in well under a minute.
+const ONE_START: &str = "[set]\nseeds = 1\nsegments = 3\nsubsteps = 4\nstrategy.starts = 1\n";
+
+/// A job that two listed sweeps share, on a reduced problem that converges: solved by the
+/// first sweep, copied into the second (one real solve in all).
+#[test]
+fn a_job_two_sweeps_share_is_solved_once_and_copied() {
+    let dir = tempfile::tempdir().unwrap();
+    let body = format!("{ONE_START}[vary]\nlambda = [0.5]\n");
+    let a = write_pointing_at(
+        dir.path(),
+        "a.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &body,
+    );
+    let b = write_pointing_at(
+        dir.path(),
+        "b.toml",
+        "base",
+        "configs/paper/amputee.toml",
+        &body,
+    );
+    let root = dir.path().join("results");
+    let (code, stdout, err) = queue(&[&a, &b], &root, &[]);
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    assert!(
+        stdout.contains(
+            "b: copied 1 jobs from other sweeps (the same problem, started the same way)"
+        ),
+        "{stdout}"
+    );
+    assert!(stdout.contains("(1 child processes"), "one solve: {stdout}");
+    let copy = root.join("b/lambda=0.5");
+    let facts = json(&copy.join("job.json"));
+    assert_eq!(
+        facts["reused_from"],
+        root.join("a/lambda=0.5").display().to_string()
+    );
+    assert_eq!(
+        std::fs::read_to_string(copy.join("solution.json")).unwrap(),
+        std::fs::read_to_string(root.join("a/lambda=0.5/solution.json")).unwrap()
+    );
+    assert!(
+        err.lines()
+            .any(|l| l.contains("] b/lambda=0.5: Solve_Succeeded")
+                && l.contains(&format!(
+                    "copied from {}",
+                    root.join("a/lambda=0.5").display()
+                ))),
+        "{err}"
+    );
+    let (h, rows) = read_csv(&root.join("b/summary.csv"));
+    assert_eq!(column(&h, &rows, "converged"), ["true"]);
+    assert_eq!(column(&h, &rows, "certified"), ["true"]);
+}

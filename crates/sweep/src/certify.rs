@@ -44,17 +44,12 @@
 //! folder.
 
 use crate::grid::Job;
-use crate::run::{
-    read_json, solve_into, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE,
-};
+use crate::run::{read_json, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
 use crate::spec::{CertifySettings, Sweep};
 use crate::summary::{row_from_solution, write_atomic, JobFacts, Row, Summary, SummaryError};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
-use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
-use std::sync::{mpsc, Mutex};
-use std::time::Instant;
 
 /// Default relative margin of the dominance check: a solution beats job i only when its
 /// objective under i's weights is lower than `J_i` by more than `1e-4 |J_i|` (the costs
@@ -355,6 +350,52 @@ struct Planned {
     from_costs: (f64, f64),
 }
 
+/// A certification under way: its rounds so far and the re-solves of the current one.
+#[derive(Default)]
+pub(crate) struct Progress {
+    /// Rounds started.
+    pub(crate) rounds: usize,
+    /// Whether the rounds cap stopped it.
+    capped: bool,
+    /// Re-solves planned so far.
+    attempts: usize,
+    /// Jobs whose solution a re-solve replaced.
+    repaired: Vec<String>,
+    /// The current round's re-solves in planned order, each with its row once finished.
+    round: Vec<(Planned, Option<Row>)>,
+    /// Re-solves of the current round not finished.
+    outstanding: usize,
+}
+
+impl Progress {
+    /// Re-solves in the current round.
+    pub(crate) fn len(&self) -> usize {
+        self.round.len()
+    }
+
+    /// The job (index into the sweep's jobs) of re-solve `k` of the current round.
+    pub(crate) fn job(&self, k: usize) -> usize {
+        self.round[k].0.job
+    }
+
+    /// Re-solves of the current round not finished.
+    pub(crate) fn outstanding(&self) -> usize {
+        self.outstanding
+    }
+}
+
+/// One re-solve as a worker process runs it.
+pub(crate) struct Resolve {
+    /// The job re-solved (its config).
+    pub(crate) job: Job,
+    /// The job whose solution starts it.
+    pub(crate) from: String,
+    /// That solution's file.
+    pub(crate) from_file: PathBuf,
+    /// The attempt's folder, `DIR/<job>/attempts/<n>`.
+    pub(crate) dir: PathBuf,
+}
+
 /// A job folder of a summary in folder `out`.
 fn job_dir(summary: &Summary, out: &Path, job: &str) -> PathBuf {
     out.join(summary.dirs.get(job).map(String::as_str).unwrap_or(job))
@@ -433,51 +474,129 @@ impl Certifier<'_> {
     }
 
     /// Checks the front of `summary`, re-solving beaten jobs round by round, marks every
-    /// row and writes the summary.
+    /// row and writes the summary. The re-solves run over `workers` processes: the queue of
+    /// [`crate::queue`] with this certification alone in it.
     pub fn run(
         &self,
         summary: &mut Summary,
         observer: &mut dyn Observer,
     ) -> Result<Report, SummaryError> {
+        crate::queue::certify_alone(self, summary, observer)
+    }
+
+    /// Plans the next round into `progress` and tells the observer (as sweep `sweep`):
+    /// `true` when it has re-solves to run, `false` when certification is over (nothing
+    /// left to try, or the rounds cap reached: then `progress` says so).
+    pub(crate) fn next_round(
+        &self,
+        summary: &Summary,
+        progress: &mut Progress,
+        sweep: usize,
+        observer: &mut dyn Observer,
+    ) -> bool {
+        let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
+        let pts = points(summary, self.out, &problem_of);
+        let planned = self.plan(summary, &pts);
+        if planned.is_empty() {
+            return false;
+        }
+        if progress.rounds == self.settings.rounds {
+            progress.capped = true;
+            return false;
+        }
+        progress.rounds += 1;
+        progress.attempts += planned.len();
+        observer.certify_round(sweep, progress.rounds, planned.len());
+        progress.round = planned.into_iter().map(|p| (p, None)).collect();
+        progress.outstanding = progress.round.len();
+        true
+    }
+
+    /// Re-solve `k` of the current round: the job and the solve (job, start, folder).
+    pub(crate) fn resolve(&self, progress: &Progress, k: usize) -> Resolve {
+        let p = &progress.round[k].0;
+        Resolve {
+            job: self.jobs[p.job].clone(),
+            from: p.from.clone(),
+            from_file: p.from_file.clone(),
+            dir: p.dir.join(ATTEMPTS_DIR).join(p.number.to_string()),
+        }
+    }
+
+    /// Records the end of re-solve `k` of the current round (its row and wall time in
+    /// seconds) and tells the observer; `true` when it was the round's last. The summary is
+    /// not changed before the round's end ([`Certifier::end_round`]).
+    pub(crate) fn resolved(
+        &self,
+        summary: &Summary,
+        progress: &mut Progress,
+        (k, row, seconds): (usize, Row, f64),
+        sweep: usize,
+        observer: &mut dyn Observer,
+    ) -> bool {
+        let p = &progress.round[k].0;
+        let job = &self.jobs[p.job].name;
+        let previous = summary
+            .rows
+            .iter()
+            .find(|r| &r.job == job)
+            .filter(|r| r.converged())
+            .and_then(|r| r.get("total_cost_rate"))
+            .and_then(Value::as_f64);
+        observer.attempt_finished(
+            sweep,
+            &AttemptEvent {
+                job: job.clone(),
+                from: p.from.clone(),
+                reason: p.reason,
+                status: row.status().to_string(),
+                objective: row.get("total_cost_rate").and_then(Value::as_f64),
+                previous,
+                seconds,
+            },
+        );
+        progress.round[k].1 = Some(row);
+        progress.outstanding -= 1;
+        progress.outstanding == 0
+    }
+
+    /// Applies the finished round's re-solves in the order they were planned (each kept
+    /// when better) and writes the summary.
+    pub(crate) fn end_round(
+        &self,
+        summary: &mut Summary,
+        progress: &mut Progress,
+    ) -> Result<(), SummaryError> {
+        let round = progress.rounds;
+        for (p, row) in std::mem::take(&mut progress.round) {
+            let Some(row) = row else { continue };
+            let kept = self.apply(summary, &p, row, round)?;
+            if kept && !progress.repaired.contains(&self.jobs[p.job].name) {
+                progress.repaired.push(self.jobs[p.job].name.clone());
+            }
+        }
+        summary.write(self.out)
+    }
+
+    /// Marks every row, records how certification went in the summary and writes it.
+    pub(crate) fn finish(
+        &self,
+        summary: &mut Summary,
+        progress: &Progress,
+    ) -> Result<Report, SummaryError> {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let margin = self.settings.margin;
-        let mut rounds = 0;
-        let mut capped = false;
-        let mut attempts = 0;
-        let mut repaired: Vec<String> = Vec::new();
-        loop {
-            let pts = points(summary, self.out, &problem_of);
-            let planned = self.plan(summary, &pts);
-            if planned.is_empty() {
-                break;
-            }
-            if rounds == self.settings.rounds {
-                capped = true;
-                break;
-            }
-            rounds += 1;
-            attempts += planned.len();
-            observer.certify_round(rounds, planned.len());
-            let results = self.solve_all(summary, planned, observer);
-            for (p, row) in results {
-                let kept = self.apply(summary, &p, row, rounds)?;
-                if kept && !repaired.contains(&self.jobs[p.job].name) {
-                    repaired.push(self.jobs[p.job].name.clone());
-                }
-            }
-            summary.write(self.out)?;
-        }
         let pts = points(summary, self.out, &problem_of);
         let mut report = mark(summary, self.out, &pts, margin);
-        report.rounds = rounds;
-        report.capped = capped;
-        report.attempts = attempts;
-        report.repaired = repaired;
+        report.rounds = progress.rounds;
+        report.capped = progress.capped;
+        report.attempts = progress.attempts;
+        report.repaired = progress.repaired.clone();
         summary.certify = Some(json!({
             "margin": margin,
             "max_rounds": self.settings.rounds,
-            "rounds": rounds,
-            "capped": capped,
+            "rounds": progress.rounds,
+            "capped": progress.capped,
             "scope": summary.shard.as_ref().map_or("sweep".to_string(), |s| format!("shard {s}")),
         }));
         summary.write(self.out)?;
@@ -566,69 +685,6 @@ impl Certifier<'_> {
             }
         }
         out
-    }
-
-    /// Runs the round's re-solves over the workers; results in the order they were
-    /// planned.
-    fn solve_all(
-        &self,
-        summary: &Summary,
-        planned: Vec<Planned>,
-        observer: &mut dyn Observer,
-    ) -> Vec<(Planned, Row)> {
-        let n = planned.len();
-        let workers = self.workers.max(1).min(n);
-        let queue = Mutex::new(planned.into_iter().enumerate().collect::<VecDeque<_>>());
-        let (tx, rx) = mpsc::channel::<(usize, Planned, Row, f64)>();
-        let mut results: Vec<Option<(Planned, Row)>> = (0..n).map(|_| None).collect();
-        std::thread::scope(|s| {
-            for _ in 0..workers {
-                let tx = tx.clone();
-                let queue = &queue;
-                s.spawn(move || loop {
-                    let Some((k, p)) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None)
-                    else {
-                        return;
-                    };
-                    let left = queue.lock().map(|q| q.len()).unwrap_or(0) + 1;
-                    let sharing = workers.min(left).max(1);
-                    let start = Instant::now();
-                    let job = &self.jobs[p.job];
-                    let dir = p.dir.join(ATTEMPTS_DIR).join(p.number.to_string());
-                    let row = solve_into(
-                        self.sweep,
-                        self.program,
-                        job,
-                        Some((&p.from, &p.from_file)),
-                        sharing,
-                        &dir,
-                    );
-                    let _ = tx.send((k, p, row, start.elapsed().as_secs_f64()));
-                });
-            }
-            drop(tx);
-            for (k, p, row, seconds) in rx {
-                let job = &self.jobs[p.job].name;
-                let previous = summary
-                    .rows
-                    .iter()
-                    .find(|r| &r.job == job)
-                    .filter(|r| r.converged())
-                    .and_then(|r| r.get("total_cost_rate"))
-                    .and_then(Value::as_f64);
-                observer.attempt_finished(&AttemptEvent {
-                    job: job.clone(),
-                    from: p.from.clone(),
-                    reason: p.reason,
-                    status: row.status().to_string(),
-                    objective: row.get("total_cost_rate").and_then(Value::as_f64),
-                    previous,
-                    seconds,
-                });
-                results[k] = Some((p, row));
-            }
-        });
-        results.into_iter().flatten().collect()
     }
 
     /// Records a finished re-solve in the job's `certify.json` and, when it is better

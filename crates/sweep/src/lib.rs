@@ -1,7 +1,8 @@
 //! Batch sweeps of gait solves: the sweep file (a base problem config, fixed overrides
 //! and a grid of varied config keys), its expansion into named jobs and continuation
-//! chains, shards of a sweep for clusters, running the jobs as child processes of the
-//! `gaitopt` binary over a pool of workers, the resumable summary table
+//! chains, shards of a sweep for clusters, running the jobs of one or several sweeps as
+//! child processes of the `gaitopt` binary from one queue of workers ([`queue`]), the
+//! resumable summary table
 //! (`summary.csv`, `summary.json`), the certification of the front after the chains
 //! (dominance check and repairs, [`certify`]) and the merge of shards' summaries.
 //!
@@ -17,6 +18,7 @@
 pub mod certify;
 pub mod grid;
 pub mod merge;
+pub mod queue;
 pub mod reuse;
 pub mod run;
 pub mod spec;
@@ -25,6 +27,7 @@ pub mod summary;
 pub use certify::{recheck, Certifier, Report};
 pub use grid::{chains, expand, Job, Shard, ShardError};
 pub use merge::{merge, MergeError};
+pub use queue::{run_queue, Listed, Queue, Stats};
 pub use reuse::Reuse;
 pub use run::{plan, run, Counts, Observer, Outcome, Plan, RunError, RunOptions, Silent};
 pub use spec::{CertifySettings, SpecError, Sweep};

@@ -88,6 +88,26 @@ impl Reuse {
     }
 }
 
+/// Whether job folder `dir` is a candidate of sweep folder `sweep_dir` (see
+/// [`Reuse::load`]): `Some(start)`, the decision vector of its warm start (`None`: cold).
+pub(crate) fn start_of_candidate(sweep_dir: &Path, dir: &Path) -> Option<Option<Vec<f64>>> {
+    candidate(sweep_dir, dir).map(|c| c.start)
+}
+
+/// The job folder a copy of job folder `dir` is taken from: the chain's own solution,
+/// `dir/attempts/original`, when a certification re-solve has replaced it (a job of
+/// another sweep of the same queue is copied as its chain solved it), else `dir`.
+pub(crate) fn chain_solution_dir(dir: &Path) -> PathBuf {
+    let original = dir
+        .join(crate::certify::ATTEMPTS_DIR)
+        .join(crate::certify::ORIGINAL_DIR);
+    if original.join(SOLUTION_FILE).exists() {
+        original
+    } else {
+        dir.to_path_buf()
+    }
+}
+
 /// The candidate in job folder `dir` of sweep folder `sweep_dir`: converged (exit code 0
 /// and `converged` in its solution), with its warm start still readable.
 fn candidate(sweep_dir: &Path, dir: &Path) -> Option<Candidate> {

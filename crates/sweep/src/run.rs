@@ -1,8 +1,9 @@
 //! Running a sweep: every job is a child process `gaitopt solve BASE --out DIR/<job>
 //! --set ... [--init DIR/<neighbour>/solution.json] -q` (Ipopt's linear solver MUMPS is
-//! not thread-safe, so solves never share a process). Worker threads only start children
-//! and wait for them; each takes a whole continuation chain, so a job can warm-start from
-//! the converged solution of the job before it.
+//! not thread-safe, so solves never share a process). The jobs run from the queue of
+//! [`crate::queue`] (a sweep alone is a queue of one sweep): a job starts once the job
+//! before it in its continuation chain has ended, so it can warm-start from that job's
+//! converged solution.
 //!
 //! Per job, `DIR/<job>/` receives `solution.json` (written by the child), `solve.log` (its
 //! stdout and stderr), `command.txt` (the exact command, shell-quoted) and `job.json`
@@ -10,15 +11,11 @@
 //! is rewritten after every finished job.
 
 use crate::grid::{chains, expand, Job, Shard};
-use crate::reuse::{decision_vector, Reuse};
 use crate::spec::{SpecError, Sweep};
 use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
 use serde_json::{json, Value};
-use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{mpsc, Mutex};
 use std::time::Instant;
 use thiserror::Error;
 
@@ -52,6 +49,25 @@ pub enum RunError {
     /// A worker count of zero.
     #[error("jobs = 0 is not allowed: at least one worker process")]
     NoWorkers,
+    /// Two sweeps of one queue with the same output folder.
+    #[error("{first} and {second} would both write into {out}: one output folder per sweep")]
+    SameFolder {
+        /// One sweep file.
+        first: String,
+        /// The other.
+        second: String,
+        /// Their output folder.
+        out: String,
+    },
+    /// An error of one sweep of a queue of several.
+    #[error("{sweep}: {source}")]
+    InSweep {
+        /// The sweep file.
+        sweep: String,
+        /// The error.
+        #[source]
+        source: Box<RunError>,
+    },
 }
 
 /// How to run a sweep.
@@ -95,18 +111,42 @@ pub struct Counts {
     pub reused: usize,
 }
 
-/// Receives progress on the thread that called [`run`].
+/// Receives progress on the thread that called [`run`] (or [`crate::queue::run_queue`]).
+/// `sweep` is the sweep's position in the queue's list (0 for a sweep run alone);
+/// `counts` are the whole queue's.
 pub trait Observer {
     /// Before the first job starts (resumed jobs are already counted).
     fn planned(&mut self, _counts: &Counts) {}
-    /// A child started; `init` is the job it warm-starts from.
-    fn started(&mut self, _job: &Job, _init: Option<&str>, _counts: &Counts) {}
-    /// A child ended and its row is in the summary.
-    fn finished(&mut self, _row: &Row, _counts: &Counts) {}
-    /// A certification round starts with this many re-solves.
-    fn certify_round(&mut self, _round: usize, _attempts: usize) {}
+    /// A job started (a child, or a copy from another sweep); `init` is the job it
+    /// warm-starts from.
+    fn started(&mut self, _sweep: usize, _job: &Job, _init: Option<&str>, _counts: &Counts) {}
+    /// A job ended and its row is in its sweep's summary; `copied_from` is the job folder
+    /// it was copied from instead of solved.
+    fn finished(
+        &mut self,
+        _sweep: usize,
+        _row: &Row,
+        _copied_from: Option<&Path>,
+        _counts: &Counts,
+    ) {
+    }
+    /// A certification round of a sweep starts with this many re-solves.
+    fn certify_round(&mut self, _sweep: usize, _round: usize, _attempts: usize) {}
     /// A certification re-solve ended (before the round's results are applied).
-    fn attempt_finished(&mut self, _attempt: &crate::certify::AttemptEvent) {}
+    fn attempt_finished(&mut self, _sweep: usize, _attempt: &crate::certify::AttemptEvent) {}
+}
+
+impl Counts {
+    /// Adds `other`'s counts to these (the counts of a queue of several sweeps).
+    pub fn add(&mut self, other: &Counts) {
+        self.total += other.total;
+        self.done += other.done;
+        self.running += other.running;
+        self.failed += other.failed;
+        self.resumed += other.resumed;
+        self.stale += other.stale;
+        self.reused += other.reused;
+    }
 }
 
 /// An observer that ignores everything.
@@ -159,224 +199,29 @@ pub fn plan(sweep: &Sweep, shard: Option<Shard>) -> Result<Plan, SpecError> {
     })
 }
 
-struct Task<'a> {
-    job: &'a Job,
-    /// The job's resolved config.
-    problem: &'a Value,
-    /// `Some(converged)` for a job resumed from an earlier run.
-    resumed: Option<bool>,
-}
-
-enum Event {
-    Started { job: usize, init: Option<String> },
-    Finished { row: Row, reused: bool },
-}
-
 /// Runs the sweep's jobs (those of `opts.shard`), writing `opts.out/summary.{csv,json}`
-/// after each. Every job's config is loaded first, so a bad one stops the sweep before
-/// any work starts.
+/// after each, then certifies its front (when `opts.certify` and the sweep file's
+/// `certify` are on). Every job's config is loaded first, so a bad one stops the sweep
+/// before any work starts. This is [`crate::queue::run_queue`] with one sweep.
 pub fn run(
     sweep: &Sweep,
     opts: &RunOptions,
     observer: &mut dyn Observer,
 ) -> Result<Outcome, RunError> {
-    if opts.workers == 0 {
-        return Err(RunError::NoWorkers);
-    }
-    let Plan {
-        jobs,
-        chains,
-        problems,
-    } = plan(sweep, opts.shard)?;
-    std::fs::create_dir_all(&opts.out).map_err(|source| RunError::Io {
-        path: opts.out.display().to_string(),
-        source,
-    })?;
-
-    let mut summary = Summary {
-        sweep: Some(sweep.file.display().to_string()),
-        shard: opts.shard.map(|s| s.to_string()),
-        varied: sweep.varied_keys(),
-        jobs: jobs.iter().map(|j| j.name.clone()).collect(),
-        ..Summary::default()
-    };
-    let mut counts = Counts::default();
-    let mut queue: VecDeque<Vec<Task>> = VecDeque::new();
-    for chain in &chains {
-        let mut tasks = Vec::new();
-        for &i in chain {
-            let job = &jobs[i];
-            let dir = opts.out.join(&job.name);
-            let resumed = if opts.resume {
-                match resumed_row(job, &dir, &problems[i]) {
-                    Resumed::Row(row) => Some(row),
-                    Resumed::Stale => {
-                        counts.stale += 1;
-                        None
-                    }
-                    Resumed::Missing => None,
-                }
-            } else {
-                None
-            };
-            counts.total += 1;
-            let converged = resumed.as_ref().map(Row::converged);
-            if let Some(row) = resumed {
-                counts.done += 1;
-                counts.resumed += 1;
-                counts.failed += usize::from(!row.converged());
-                summary.dirs.insert(job.name.clone(), job.name.clone());
-                summary.insert(row);
-            }
-            tasks.push(Task {
-                job,
-                problem: &problems[i],
-                resumed: converged,
-            });
-        }
-        if tasks.iter().any(|t| t.resumed.is_none()) {
-            queue.push_back(tasks);
-        }
-    }
-    summary.write(&opts.out)?;
-    observer.planned(&counts);
-    let reuse = Reuse::load(&opts.reuse);
-
-    let workers = opts.workers.min(queue.len());
-    // chains queued or running: when fewer than the workers are left, a job shares the
-    // cores with fewer processes and its solve takes more Hessian threads
-    let live = AtomicUsize::new(queue.len());
-    let queue = Mutex::new(queue);
-    let abort = AtomicBool::new(false);
-    let (tx, rx) = mpsc::channel::<Event>();
-    let mut failure = None;
-    let ctx = Context {
-        sweep,
-        opts,
-        reuse: &reuse,
-        abort: &abort,
-        live: &live,
-    };
-    std::thread::scope(|s| {
-        for _ in 0..workers {
-            let tx = tx.clone();
-            let (ctx, queue) = (&ctx, &queue);
-            s.spawn(move || worker(ctx, queue, tx));
-        }
-        drop(tx);
-        for event in rx {
-            match event {
-                Event::Started { job, init } => {
-                    counts.running += 1;
-                    observer.started(&jobs[job], init.as_deref(), &counts);
-                }
-                Event::Finished { row, reused } => {
-                    counts.running -= 1;
-                    counts.done += 1;
-                    counts.reused += usize::from(reused);
-                    counts.failed += usize::from(!row.converged());
-                    summary.dirs.insert(row.job.clone(), row.job.clone());
-                    summary.insert(row.clone());
-                    if let Err(e) = summary.write(&opts.out) {
-                        abort.store(true, Ordering::Relaxed);
-                        failure.get_or_insert(e);
-                    }
-                    observer.finished(&row, &counts);
-                }
-            }
-        }
-    });
-    if let Some(e) = failure {
-        return Err(e.into());
-    }
-    let certification = if opts.certify && sweep.certify.enabled {
-        let certifier = crate::certify::Certifier {
+    let queue = crate::queue::Queue {
+        program: opts.program.clone(),
+        workers: opts.workers,
+        sweeps: vec![crate::queue::Listed {
             sweep,
-            program: &opts.program,
-            out: &opts.out,
-            workers: opts.workers,
-            settings: sweep.certify,
-            jobs: &jobs,
-            problems: &problems,
-        };
-        Some(certifier.run(&mut summary, observer)?)
-    } else {
-        None
+            out: opts.out.clone(),
+            shard: opts.shard,
+            resume: opts.resume,
+            reuse: opts.reuse.clone(),
+            certify: opts.certify,
+        }],
     };
-    Ok(Outcome {
-        summary,
-        counts,
-        certification,
-    })
-}
-
-/// What every worker shares.
-struct Context<'a> {
-    sweep: &'a Sweep,
-    opts: &'a RunOptions,
-    reuse: &'a Reuse,
-    abort: &'a AtomicBool,
-    /// Chains not finished (queued or running).
-    live: &'a AtomicUsize,
-}
-
-/// Runs chains from the queue until it is empty, taking its chain off `live` when it ends.
-fn worker(ctx: &Context, queue: &Mutex<VecDeque<Vec<Task>>>, tx: mpsc::Sender<Event>) {
-    loop {
-        let Some(chain) = queue.lock().map(|mut q| q.pop_front()).unwrap_or(None) else {
-            return;
-        };
-        run_chain(ctx, chain, &tx);
-        ctx.live.fetch_sub(1, Ordering::SeqCst);
-        if ctx.abort.load(Ordering::Relaxed) {
-            return;
-        }
-    }
-}
-
-/// Runs the jobs of one chain in order, each warm-started from its converged predecessor
-/// (or copied from another sweep, when it holds the same job).
-fn run_chain(ctx: &Context, chain: Vec<Task>, tx: &mpsc::Sender<Event>) {
-    let (opts, abort, live) = (ctx.opts, ctx.abort, ctx.live);
-    // the previous job of the chain and whether it converged
-    let mut previous: Option<(&str, bool)> = None;
-    for task in chain {
-        if let Some(converged) = task.resumed {
-            previous = Some((&task.job.name, converged));
-            continue;
-        }
-        if abort.load(Ordering::Relaxed) {
-            return;
-        }
-        let init = previous.filter(|(_, c)| *c).map(|(name, _)| name);
-        let _ = tx.send(Event::Started {
-            job: task.job.index,
-            init: init.map(str::to_string),
-        });
-        let reused = if ctx.reuse.is_empty() {
-            None
-        } else {
-            let start =
-                init.and_then(|name| decision_vector(&opts.out.join(name).join(SOLUTION_FILE)));
-            if init.is_some() && start.is_none() {
-                None
-            } else {
-                ctx.reuse.find(task.problem, start.as_deref())
-            }
-        };
-        let row = match reused {
-            Some(src) => reuse_job(opts, task.job, init, src),
-            None => {
-                let sharing = opts.workers.min(live.load(Ordering::SeqCst)).max(1);
-                run_job(ctx.sweep, opts, task.job, init, sharing)
-            }
-        };
-        previous = Some((&task.job.name, row.converged()));
-        let _ = tx.send(Event::Finished {
-            row,
-            reused: reused.is_some(),
-        });
-    }
+    let (mut outcomes, _) = crate::queue::run_queue(&queue, observer)?;
+    Ok(outcomes.remove(0))
 }
 
 /// The JSON file at `path`, if it is readable JSON.
@@ -385,7 +230,7 @@ pub(crate) fn read_json(path: &Path) -> Option<Value> {
 }
 
 /// What `--resume` finds in a job folder.
-enum Resumed {
+pub(crate) enum Resumed {
     /// No readable `solution.json`.
     Missing,
     /// A `solution.json` of another config.
@@ -399,19 +244,23 @@ enum Resumed {
 /// record lacks is a setting added to gaitopt after the file was written; it matches when
 /// the expected value is that setting's default (what the older run used).
 pub(crate) fn same_problem(recorded: &Value, expected: &Value) -> bool {
-    let strip = |v: &Value| {
-        let mut v = v.clone();
-        if let Some(m) = v.get_mut("model") {
-            let name = m
-                .as_str()
-                .and_then(|s| Path::new(s).file_name())
-                .map(|n| n.to_string_lossy().into_owned());
-            *m = name.map(Value::String).unwrap_or(Value::Null);
-        }
-        v
-    };
     let defaults = serde_json::to_value(gaitopt_solve::Config::default()).unwrap_or(Value::Null);
-    matches_with_defaults(&strip(recorded), &strip(expected), &defaults)
+    matches_with_defaults(&problem_key(recorded), &problem_key(expected), &defaults)
+}
+
+/// A resolved config with its model by file name: two complete configs (every key
+/// present, as a plan's are) are the same problem for [`same_problem`] when their keys
+/// are equal.
+pub(crate) fn problem_key(problem: &Value) -> Value {
+    let mut v = problem.clone();
+    if let Some(m) = v.get_mut("model") {
+        let name = m
+            .as_str()
+            .and_then(|s| Path::new(s).file_name())
+            .map(|n| n.to_string_lossy().into_owned());
+        *m = name.map(Value::String).unwrap_or(Value::Null);
+    }
+    v
 }
 
 /// `recorded == expected`, where keys missing from `recorded` compare equal when
@@ -431,7 +280,7 @@ fn matches_with_defaults(recorded: &Value, expected: &Value, defaults: &Value) -
 
 /// The row of a job finished by an earlier run, if its `solution.json` is readable and
 /// was made with the job's config (a file without `problem` is taken as it is).
-fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
+pub(crate) fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
     let Some(doc) = read_json(&dir.join(SOLUTION_FILE)) else {
         return Resumed::Missing;
     };
@@ -460,21 +309,6 @@ fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
         },
         &doc,
     ))
-}
-
-/// Runs one job; `sharing` is the number of worker processes running at once (told to the
-/// solve, which divides the cores among them).
-fn run_job(sweep: &Sweep, opts: &RunOptions, job: &Job, init: Option<&str>, sharing: usize) -> Row {
-    let dir = opts.out.join(&job.name);
-    let start = init.map(|prev| (prev, opts.out.join(prev).join(SOLUTION_FILE)));
-    solve_into(
-        sweep,
-        &opts.program,
-        job,
-        start.as_ref().map(|(n, p)| (*n, p.as_path())),
-        sharing,
-        &dir,
-    )
 }
 
 /// Solves `job` into the folder `dir` (its own folder, or one of its certification
@@ -519,8 +353,8 @@ pub(crate) fn solve_into(
 /// Fills the job folder from the same job `src` of another sweep: its `solution.json` and
 /// `command.txt` (how it was solved), a `solve.log` and a `job.json` naming the origin.
 /// A copy that fails becomes the row's status.
-fn reuse_job(opts: &RunOptions, job: &Job, init: Option<&str>, src: &Path) -> Row {
-    let dir = opts.out.join(&job.name);
+pub(crate) fn reuse_job(out: &Path, job: &Job, init: Option<&str>, src: &Path) -> Row {
+    let dir = out.join(&job.name);
     let facts = JobFacts {
         job: &job.name,
         values: &job.values,

@@ -1,24 +1,37 @@
 //! `gaitopt sweep SWEEP.toml`: a grid of solves, each a `gaitopt solve` child process,
 //! warm-started along continuation chains, then certified (beaten jobs re-solved from the
-//! solutions that beat them), resumable and shardable. The format and the
-//! outputs are in `configs/sweeps/README.md` and `docs/sweeps.md`.
+//! solutions that beat them), resumable and shardable. `gaitopt sweep A.toml B.toml ...
+//! --out-root DIR` runs several sweeps from one queue of worker processes, each into
+//! `DIR/<file name>`. The format and the outputs are in `configs/sweeps/README.md` and
+//! `docs/sweeps.md`.
 
 use anyhow::Context;
 use clap::Args as ClapArgs;
 use gaitopt_sweep::certify::{short_list, AttemptEvent, Reason};
-use gaitopt_sweep::{Counts, Job, Observer, Report, Row, RunOptions, Shard, Sweep};
+use gaitopt_sweep::{Counts, Job, Listed, Observer, Outcome, Queue, Report, Row, Shard, Sweep};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `gaitopt sweep`.
 #[derive(Debug, ClapArgs)]
 pub struct Args {
-    /// Sweep file (TOML), e.g. configs/sweeps/fig3a.toml.
-    pub sweep: PathBuf,
-    /// Output folder [default: results/<sweep file name>, with /shard-K for a shard].
+    /// Sweep file (TOML), e.g. configs/sweeps/fig3a.toml; several run from one queue of
+    /// worker processes, each into <out-root>/<its file name>.
+    #[arg(required = true, num_args = 1.., value_name = "SWEEP")]
+    pub sweeps: Vec<PathBuf>,
+    /// Output folder of a single sweep [default: <out-root>/<sweep file name>, with
+    /// /shard-K for a shard].
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Parent of the output folders: each sweep goes into DIR/<its file name>.
+    #[arg(
+        long,
+        value_name = "DIR",
+        default_value = "results",
+        conflicts_with = "out"
+    )]
+    pub out_root: PathBuf,
     /// Worker processes at once [default: the number of cores].
     #[arg(long)]
     pub jobs: Option<usize>,
@@ -30,6 +43,7 @@ pub struct Args {
     pub resume: bool,
     /// Another sweep's output folder (repeatable): a job that is the same problem as one
     /// of its converged jobs, started the same way, is copied from it instead of solved.
+    /// Sweeps listed in one call copy each other's jobs without it.
     #[arg(long, value_name = "DIR")]
     pub reuse: Vec<PathBuf>,
     /// Check every job's config and list the jobs by chain, without solving.
@@ -50,14 +64,17 @@ pub struct Args {
 }
 
 /// The progress bar: jobs done, running, failed and an ETA; one line per finished job
-/// (printed plainly when stderr is not a terminal, e.g. in a cluster's log file).
+/// (printed plainly when stderr is not a terminal, e.g. in a cluster's log file). With
+/// several sweeps, each line names the sweep (`fig4a/lambda=0.1_...`).
 struct Bar {
     bar: ProgressBar,
     quiet: bool,
+    /// The sweeps' names when there are several (file names), else empty.
+    names: Vec<String>,
 }
 
 impl Bar {
-    fn new(quiet: bool) -> Bar {
+    fn new(quiet: bool, names: Vec<String>) -> Bar {
         let bar = if quiet {
             ProgressBar::hidden()
         } else {
@@ -69,7 +86,7 @@ impl Bar {
             )
             .expect("a valid template"),
         );
-        Bar { bar, quiet }
+        Bar { bar, quiet, names }
     }
 
     fn message(&self, c: &Counts) {
@@ -86,6 +103,22 @@ impl Bar {
         } else {
             self.bar.println(text);
         }
+    }
+
+    /// `sweep/job` with several sweeps, `job` with one.
+    fn job(&self, sweep: usize, job: &str) -> String {
+        match self.names.get(sweep) {
+            Some(name) => format!("{name}/{job}"),
+            None => job.to_string(),
+        }
+    }
+
+    /// `sweep: ` with several sweeps, nothing with one.
+    fn prefix(&self, sweep: usize) -> String {
+        self.names
+            .get(sweep)
+            .map(|n| format!("{n}: "))
+            .unwrap_or_default()
     }
 }
 
@@ -107,28 +140,36 @@ impl Observer for Bar {
             ));
         }
     }
-    fn started(&mut self, _job: &Job, _init: Option<&str>, c: &Counts) {
+    fn started(&mut self, _sweep: usize, _job: &Job, _init: Option<&str>, c: &Counts) {
         self.message(c);
     }
-    fn finished(&mut self, row: &Row, c: &Counts) {
+    fn finished(&mut self, sweep: usize, row: &Row, from: Option<&Path>, c: &Counts) {
         self.bar.set_position(c.done as u64);
         self.message(c);
         let secs = row
             .get("wall_seconds")
             .and_then(|v| v.as_f64())
             .unwrap_or(0.0);
+        // with several sweeps, a copy says where from (a sweep alone prints as it did)
+        let copied = match from {
+            Some(dir) if !self.names.is_empty() => format!(", copied from {}", dir.display()),
+            _ => String::new(),
+        };
         self.line(format!(
-            "[{}/{}] {}: {} ({secs:.1} s)",
+            "[{}/{}] {}: {} ({secs:.1} s{copied})",
             c.done,
             c.total,
-            row.job,
+            self.job(sweep, &row.job),
             row.status()
         ));
     }
-    fn certify_round(&mut self, round: usize, attempts: usize) {
-        self.line(format!("certify round {round}: {attempts} re-solves"));
+    fn certify_round(&mut self, sweep: usize, round: usize, attempts: usize) {
+        self.line(format!(
+            "{}certify round {round}: {attempts} re-solves",
+            self.prefix(sweep)
+        ));
     }
-    fn attempt_finished(&mut self, a: &AttemptEvent) {
+    fn attempt_finished(&mut self, sweep: usize, a: &AttemptEvent) {
         let why = match a.reason {
             Reason::Beaten => "beaten by",
             Reason::Neighbour => "neighbour",
@@ -136,7 +177,7 @@ impl Observer for Bar {
         let cost = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.6}"));
         self.line(format!(
             "  {} from {} ({why}): {}, objective {} (was {}) ({:.1} s)",
-            a.job,
+            self.job(sweep, &a.job),
             a.from,
             a.status,
             cost(a.objective),
@@ -146,10 +187,11 @@ impl Observer for Bar {
     }
 }
 
-/// Prints what certification did.
-fn print_report(r: &Report, sweep: &Sweep) {
+/// Prints what certification did; `p` starts each line that is not a list item (the
+/// sweep's name with several sweeps).
+fn print_report(r: &Report, sweep: &Sweep, p: &str) {
     println!(
-        "certified {} of {} converged jobs; {} repaired{}; {} re-solves in {} rounds",
+        "{p}certified {} of {} converged jobs; {} repaired{}; {} re-solves in {} rounds",
         r.certified,
         r.converged,
         r.repaired.len(),
@@ -163,52 +205,137 @@ fn print_report(r: &Report, sweep: &Sweep) {
     );
     if r.capped {
         println!(
-            "the rounds cap stopped certification with re-solves left to try (certify_rounds = {})",
+            "{p}the rounds cap stopped certification with re-solves left to try (certify_rounds = {})",
             sweep.certify.rounds
         );
     }
     if !r.beaten.is_empty() {
         let width = r.beaten.iter().map(|(j, _)| j.len()).max().unwrap_or(0);
-        println!("{} jobs not certified (beaten by):", r.beaten.len());
+        println!("{p}{} jobs not certified (beaten by):", r.beaten.len());
         for (job, by) in &r.beaten {
             println!("  {job:<width$}  {by}");
         }
     }
 }
 
+/// Prints how one sweep ended (`p` as for [`print_report`]); whether every job converged.
+fn print_outcome(outcome: &Outcome, sweep: &Sweep, p: &str, quiet: bool) -> bool {
+    if outcome.counts.reused > 0 {
+        let from = if p.is_empty() {
+            "from --reuse folders"
+        } else {
+            "from other sweeps"
+        };
+        println!(
+            "{p}copied {} jobs {from} (the same problem, started the same way)",
+            outcome.counts.reused
+        );
+    }
+    let failed = outcome.summary.failed();
+    if !failed.is_empty() {
+        let width = failed.iter().map(|(j, _)| j.len()).max().unwrap_or(0);
+        println!(
+            "{p}{} of {} jobs did not converge:",
+            failed.len(),
+            outcome.counts.total
+        );
+        for (job, status) in &failed {
+            println!("  {job:<width$}  {status}");
+        }
+    } else if outcome.counts.total == 0 {
+        println!("{p}no jobs in this shard");
+    } else if !quiet {
+        println!("{p}all {} jobs converged", outcome.counts.total);
+    }
+    if let Some(report) = &outcome.certification {
+        print_report(report, sweep, p);
+    }
+    failed.is_empty()
+}
+
+/// `1 h 02 min`, `3 min 05 s`, `12.3 s`.
+fn duration(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    if seconds < 60.0 {
+        format!("{seconds:.1} s")
+    } else if s < 3600 {
+        format!("{} min {:02} s", s / 60, s % 60)
+    } else {
+        format!("{} h {:02} min", s / 3600, (s % 3600) / 60)
+    }
+}
+
+/// A sweep's name in progress lines: its file name without `.toml`.
+fn stem(file: &Path) -> String {
+    file.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "sweep".into())
+}
+
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
-    let sweep = Sweep::load(&args.sweep)?;
-    if args.dry_run {
-        return dry_run(&sweep, args.shard);
-    }
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .sweep
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "sweep".into());
-        let dir = PathBuf::from("results").join(stem);
-        match args.shard {
-            Some(s) => dir.join(format!("shard-{}", s.k)),
-            None => dir,
+    let several = args.sweeps.len() > 1;
+    if several {
+        for (flag, given) in [
+            ("--out", args.out.is_some()),
+            ("--shard", args.shard.is_some()),
+            ("--certify-only", args.certify_only),
+        ] {
+            if given {
+                anyhow::bail!(
+                    "{flag} takes one sweep file ({} given); several sweeps go into --out-root DIR, each into DIR/<its file name>",
+                    args.sweeps.len()
+                );
+            }
         }
-    });
+    }
+    let sweeps = args
+        .sweeps
+        .iter()
+        .map(|f| Sweep::load(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    if args.dry_run {
+        for (k, sweep) in sweeps.iter().enumerate() {
+            if several {
+                if k > 0 {
+                    println!();
+                }
+                println!("{}:", sweep.file.display());
+            }
+            dry_run(sweep, args.shard)?;
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let outs: Vec<PathBuf> = args
+        .sweeps
+        .iter()
+        .map(|file| match &args.out {
+            Some(out) => out.clone(),
+            None => {
+                let dir = args.out_root.join(stem(file));
+                match args.shard {
+                    Some(s) => dir.join(format!("shard-{}", s.k)),
+                    None => dir,
+                }
+            }
+        })
+        .collect();
     let workers = match args.jobs {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };
     let program = std::env::current_exe().context("locating the gaitopt binary")?;
     if args.certify_only {
+        let (sweep, out) = (&sweeps[0], &outs[0]);
         if workers == 0 {
             anyhow::bail!("--jobs 0 is not allowed: at least one worker process");
         }
-        let mut bar = Bar::new(args.quiet);
+        let mut bar = Bar::new(args.quiet, Vec::new());
         let result =
-            gaitopt_sweep::certify::certify_folder(&sweep, &program, &out, workers, &mut bar);
+            gaitopt_sweep::certify::certify_folder(sweep, &program, out, workers, &mut bar);
         bar.bar.finish_and_clear();
         let (summary, report) = result?;
-        print_report(&report, &sweep);
+        print_report(&report, sweep, "");
         println!(
             "wrote {}",
             out.join(gaitopt_sweep::summary::CSV_FILE).display()
@@ -219,49 +346,54 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             ExitCode::from(2)
         });
     }
-    let opts = RunOptions {
+    let queue = Queue {
         program,
-        out: out.clone(),
         workers,
-        shard: args.shard,
-        resume: args.resume,
-        reuse: args.reuse.clone(),
-        certify: !args.no_certify,
+        sweeps: sweeps
+            .iter()
+            .zip(&outs)
+            .map(|(sweep, out)| Listed {
+                sweep,
+                out: out.clone(),
+                shard: args.shard,
+                resume: args.resume,
+                reuse: args.reuse.clone(),
+                certify: !args.no_certify,
+            })
+            .collect(),
     };
-    let mut bar = Bar::new(args.quiet);
-    let outcome = gaitopt_sweep::run(&sweep, &opts, &mut bar);
+    let names = if several {
+        args.sweeps.iter().map(|f| stem(f)).collect()
+    } else {
+        Vec::new()
+    };
+    let mut bar = Bar::new(args.quiet, names.clone());
+    let result = gaitopt_sweep::run_queue(&queue, &mut bar);
     bar.bar.finish_and_clear();
-    let outcome = outcome?;
-    if outcome.counts.reused > 0 {
+    let (outcomes, stats) = result?;
+    let mut all_converged = true;
+    for (k, outcome) in outcomes.iter().enumerate() {
+        let p = names.get(k).map(|n| format!("{n}: ")).unwrap_or_default();
+        all_converged &= print_outcome(outcome, &sweeps[k], &p, args.quiet);
+    }
+    if several {
         println!(
-            "copied {} jobs from --reuse folders (the same problem, started the same way)",
-            outcome.counts.reused
+            "queue: {} worker slots busy {:.1}% of {} ({} child processes, {} in all; at most {} at once)",
+            stats.workers,
+            100.0 * stats.busy_fraction(),
+            duration(stats.wall_seconds),
+            stats.processes,
+            duration(stats.busy_seconds),
+            stats.most_at_once
         );
     }
-    let failed = outcome.summary.failed();
-    if !failed.is_empty() {
-        let width = failed.iter().map(|(j, _)| j.len()).max().unwrap_or(0);
+    for out in &outs {
         println!(
-            "{} of {} jobs did not converge:",
-            failed.len(),
-            outcome.counts.total
+            "wrote {}",
+            out.join(gaitopt_sweep::summary::CSV_FILE).display()
         );
-        for (job, status) in &failed {
-            println!("  {job:<width$}  {status}");
-        }
-    } else if outcome.counts.total == 0 {
-        println!("no jobs in this shard");
-    } else if !args.quiet {
-        println!("all {} jobs converged", outcome.counts.total);
     }
-    if let Some(report) = &outcome.certification {
-        print_report(report, &sweep);
-    }
-    println!(
-        "wrote {}",
-        out.join(gaitopt_sweep::summary::CSV_FILE).display()
-    );
-    Ok(if failed.is_empty() {
+    Ok(if all_converged {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(2)

@@ -1,0 +1,985 @@
+//! One queue of worker processes for the jobs of several sweeps (`gaitopt sweep A.toml
+//! B.toml ... --out-root DIR`). A sweep run alone ([`crate::run()`]) is the queue of one
+//! sweep, and a certification alone ([`crate::certify::Certifier::run`]) the queue of one
+//! certification: every child process of `gaitopt sweep` is started here.
+//!
+//! **Ready jobs.** A job is ready when the job before it in its continuation chain (in its
+//! own sweep) has ended, or at once for a chain's first job; it warm-starts from that job
+//! when it converged, as before. Jobs resumed from an earlier run (`--resume`) count as
+//! ended. At most `workers` children run at once; whenever one ends, the ready task with
+//! the highest rank starts: the estimated work left on its path, so that long chains and
+//! long jobs start early and none is left alone at the end. For a chain job, the rank is
+//! the sum of the weights of the jobs of its chain from it to the chain's end that are
+//! still to run, a job weighing its `seeds` times [`COLD_WEIGHT`] when it starts cold (a
+//! chain's first job) and its `seeds` when it is warm-started; for a certification
+//! re-solve (warm-started), its job's `seeds` times the rounds its certification may still
+//! take (`certify_rounds` minus the rounds started, plus one). Ties go to the sweep listed
+//! first, then to the earlier chain (grid order), then to the earlier re-solve.
+//!
+//! **Copies.** A job is copied instead of solved when a converged job is the same problem
+//! (equal resolved configs, the model by file name) started the same way (both cold, or
+//! warm-started from solutions with equal decision vectors): first from the `--reuse`
+//! folders, as [`crate::reuse`] says, then from the jobs of the sweeps listed before its
+//! own, in list order and, within a sweep, by job name (the order in which running the
+//! sweeps one after another with `--reuse` of the earlier ones would look). Such a job
+//! waits for that other job to end (not for its sweep), and is solved when it did not
+//! converge or started another way. The copy is of the other job's chain solution
+//! (`attempts/original` once that sweep's certification has replaced it): what solving
+//! the job again would give. A `--reuse` folder that is another listed sweep's output
+//! folder is left out (its jobs are found as listed jobs).
+//!
+//! **Certification.** When every job of a sweep has ended, its certification starts
+//! ([`crate::certify`]): each round's re-solves go into the same queue, so they run beside
+//! other sweeps' jobs; the round's results are applied, in planned order, when its last
+//! re-solve has ended, and the next round is planned as before.
+//!
+//! **Sharing.** A child is told (`GAITOPT_WORKERS`) how many processes share the machine:
+//! the number of chains of all sweeps with jobs still to run plus the re-solves of the
+//! current rounds, at most `workers`, at least 1.
+//!
+//! Each sweep writes its own summary after every job of it, exactly as alone. A job that
+//! fails is a row; the next job of its chain starts cold, and nothing else changes. A
+//! summary that cannot be written stops the queue: no further task starts, the running
+//! ones are waited for and the error is returned.
+
+use crate::certify::{Certifier, Progress, Report};
+use crate::grid::{Job, Shard};
+use crate::reuse::{chain_solution_dir, decision_vector, start_of_candidate, Reuse};
+use crate::run::{
+    plan, problem_key, resumed_row, reuse_job, solve_into, Counts, Observer, Outcome, Plan,
+    Resumed, RunError, SOLUTION_FILE,
+};
+use crate::spec::{CertifySettings, Sweep};
+use crate::summary::{error_row, JobFacts, Row, Summary, SummaryError};
+use serde_json::Value;
+use std::cmp::Reverse;
+use std::path::{Component, Path, PathBuf};
+use std::sync::mpsc;
+use std::time::Instant;
+
+/// How many warm-started jobs a cold one counts for in a task's rank (see the module doc):
+/// in the all.sh run of `docs/results.md`, a cold job took 3 to 38 times as long as the
+/// median warm-started job of its sweep.
+pub const COLD_WEIGHT: usize = 10;
+
+/// A job's `seeds` (every seed is refined, warm-started or not), at least 1.
+fn seeds(problem: &Value) -> usize {
+    problem["seeds"]
+        .as_u64()
+        .and_then(|s| usize::try_from(s).ok())
+        .unwrap_or(1)
+        .max(1)
+}
+
+/// One sweep of a queue and where it goes.
+#[derive(Clone, Debug)]
+pub struct Listed<'a> {
+    /// The sweep.
+    pub sweep: &'a Sweep,
+    /// Its output folder.
+    pub out: PathBuf,
+    /// Run only this shard's chains.
+    pub shard: Option<Shard>,
+    /// Skip jobs whose `solution.json` exists, reading their results back.
+    pub resume: bool,
+    /// Finished sweeps' output folders whose converged jobs stand in for this sweep's jobs
+    /// ([`crate::reuse`]).
+    pub reuse: Vec<PathBuf>,
+    /// Certify the front after the chains when the sweep file's `certify` is on too.
+    pub certify: bool,
+}
+
+/// Sweeps run from one pool of worker processes.
+#[derive(Clone, Debug)]
+pub struct Queue<'a> {
+    /// The `gaitopt` binary that runs `solve`.
+    pub program: PathBuf,
+    /// Worker processes at once.
+    pub workers: usize,
+    /// The sweeps, in priority order (see the module doc).
+    pub sweeps: Vec<Listed<'a>>,
+}
+
+/// How busy a queue kept its worker slots.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Worker slots (`workers`).
+    pub workers: usize,
+    /// Wall time from the first task to the end, seconds.
+    pub wall_seconds: f64,
+    /// Sum of the wall times of the child processes (chain jobs and re-solves; copies
+    /// take none), seconds.
+    pub busy_seconds: f64,
+    /// Child processes run.
+    pub processes: usize,
+    /// Most child processes running at one time.
+    pub most_at_once: usize,
+}
+
+impl Stats {
+    /// `busy_seconds / (workers * wall_seconds)`: the share of the slots' time spent in
+    /// child processes (0 for an empty run).
+    pub fn busy_fraction(&self) -> f64 {
+        if self.workers == 0 || self.wall_seconds <= 0.0 {
+            0.0
+        } else {
+            self.busy_seconds / (self.workers as f64 * self.wall_seconds)
+        }
+    }
+}
+
+/// How a job starts, as far as copying is concerned.
+#[derive(Clone, Debug, PartialEq)]
+enum Start {
+    /// From the built-in guess.
+    Cold,
+    /// From a solution with this decision vector.
+    Warm(Vec<f64>),
+    /// From a solution whose decision vector cannot be read: never copied, never a copy's
+    /// source.
+    Unreadable,
+}
+
+/// Where a job is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Finished by an earlier run.
+    Resumed,
+    /// Waiting for the job before it in its chain.
+    Blocked,
+    /// Its start is known; waiting for a job of an earlier sweep that may be its copy.
+    Waiting,
+    /// To be solved, in the ready list.
+    Ready,
+    /// Being solved.
+    Running,
+    /// Ended (solved or copied) in this run.
+    Done,
+}
+
+struct Node {
+    /// Index into the sweep's jobs.
+    job: usize,
+    /// Its chain (index into `Unit::chains`) and position there.
+    chain: usize,
+    pos: usize,
+    phase: Phase,
+    /// Whether it converged (once resumed or done).
+    converged: bool,
+    /// The job it warm-starts from (once begun).
+    init: Option<String>,
+    /// How it starts (once begun, when it may be copied or be copied from; for a resumed
+    /// source, read back at the start).
+    start: Option<Start>,
+    /// Whether a job of a later sweep may be copied from it (once resumed or done).
+    usable: bool,
+    /// The listed jobs (unit, node) of earlier sweeps that are the same problem, in the
+    /// order they are tried, and the next one to try.
+    sources: Vec<(usize, usize)>,
+    next_source: usize,
+    /// Whether the `--reuse` folders were searched.
+    looked: bool,
+    /// Jobs of later sweeps waiting for this one.
+    waiters: Vec<(usize, usize)>,
+    /// Whether a job of a later sweep is the same problem.
+    wanted: bool,
+    /// Estimated work of its chain from it to the end (see the module doc).
+    rank: usize,
+}
+
+/// One sweep (or certification) in the queue.
+struct Unit<'a> {
+    sweep: &'a Sweep,
+    out: &'a Path,
+    jobs: &'a [Job],
+    problems: &'a [Value],
+    settings: CertifySettings,
+    /// Whether to certify after the chains.
+    certify: bool,
+    summary: Summary,
+    counts: Counts,
+    reuse: Reuse,
+    nodes: Vec<Node>,
+    /// Node ids of each chain, in order.
+    chains: Vec<Vec<usize>>,
+    /// Jobs of each chain still to end.
+    chain_left: Vec<usize>,
+    /// Jobs still to end.
+    left: usize,
+    /// Chains with jobs still to end.
+    live: usize,
+    /// Whether the chains are over (certification started or skipped).
+    chains_over: bool,
+    progress: Option<Progress>,
+    report: Option<Report>,
+    done: bool,
+}
+
+impl<'a> Unit<'a> {
+    /// A listed sweep's unit: its output folder made, resumed jobs read back, its first
+    /// summary written (as a sweep alone does before any job).
+    fn listed(l: &'a Listed<'a>, plan: &'a Plan) -> Result<Unit<'a>, RunError> {
+        let (sweep, out) = (l.sweep, l.out.as_path());
+        std::fs::create_dir_all(out).map_err(|source| RunError::Io {
+            path: out.display().to_string(),
+            source,
+        })?;
+        let mut summary = Summary {
+            sweep: Some(sweep.file.display().to_string()),
+            shard: l.shard.map(|s| s.to_string()),
+            varied: sweep.varied_keys(),
+            jobs: plan.jobs.iter().map(|j| j.name.clone()).collect(),
+            ..Summary::default()
+        };
+        let mut counts = Counts::default();
+        let mut nodes: Vec<Node> = Vec::new();
+        let mut chains = Vec::new();
+        let mut chain_left = Vec::new();
+        let mut live = 0;
+        for (c, chain) in plan.chains.iter().enumerate() {
+            let mut ids = Vec::new();
+            for (pos, &i) in chain.iter().enumerate() {
+                let job = &plan.jobs[i];
+                let resumed = if l.resume {
+                    match resumed_row(job, &out.join(&job.name), &plan.problems[i]) {
+                        Resumed::Row(row) => Some(row),
+                        Resumed::Stale => {
+                            counts.stale += 1;
+                            None
+                        }
+                        Resumed::Missing => None,
+                    }
+                } else {
+                    None
+                };
+                counts.total += 1;
+                let mut phase = Phase::Blocked;
+                let mut converged = false;
+                if let Some(row) = resumed {
+                    counts.done += 1;
+                    counts.resumed += 1;
+                    counts.failed += usize::from(!row.converged());
+                    converged = row.converged();
+                    phase = Phase::Resumed;
+                    summary.dirs.insert(job.name.clone(), job.name.clone());
+                    summary.insert(row);
+                }
+                ids.push(nodes.len());
+                nodes.push(Node {
+                    job: i,
+                    chain: c,
+                    pos,
+                    phase,
+                    converged,
+                    init: None,
+                    start: None,
+                    usable: false,
+                    sources: Vec::new(),
+                    next_source: 0,
+                    looked: false,
+                    waiters: Vec::new(),
+                    wanted: false,
+                    rank: 0,
+                });
+            }
+            let (mut left, mut work) = (0, 0);
+            for &id in ids.iter().rev() {
+                let node = &mut nodes[id];
+                if node.phase != Phase::Resumed {
+                    left += 1;
+                    let cold = if node.pos == 0 { COLD_WEIGHT } else { 1 };
+                    work += cold * seeds(&plan.problems[node.job]);
+                }
+                node.rank = work;
+            }
+            live += usize::from(left > 0);
+            chain_left.push(left);
+            chains.push(ids);
+        }
+        summary.write(out)?;
+        Ok(Unit {
+            sweep,
+            out,
+            jobs: &plan.jobs,
+            problems: &plan.problems,
+            settings: sweep.certify,
+            certify: l.certify && sweep.certify.enabled,
+            summary,
+            counts,
+            reuse: Reuse::default(),
+            nodes,
+            chains,
+            left: chain_left.iter().sum(),
+            chain_left,
+            live,
+            chains_over: false,
+            progress: None,
+            report: None,
+            done: false,
+        })
+    }
+}
+
+/// A task of the ready list or running.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Task {
+    /// A chain job.
+    Chain { unit: usize, node: usize },
+    /// Re-solve `k` of a certification's current round, ranked `rank`.
+    Resolve { unit: usize, k: usize, rank: usize },
+}
+
+/// A child process to run, with everything it needs.
+struct Work<'a> {
+    sweep: &'a Sweep,
+    program: &'a Path,
+    job: Job,
+    init: Option<(String, PathBuf)>,
+    sharing: usize,
+    dir: PathBuf,
+}
+
+impl Work<'_> {
+    fn run(&self) -> Row {
+        let solve = || {
+            solve_into(
+                self.sweep,
+                self.program,
+                &self.job,
+                self.init.as_ref().map(|(n, p)| (n.as_str(), p.as_path())),
+                self.sharing,
+                &self.dir,
+            )
+        };
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(solve)).unwrap_or_else(|_| {
+            let facts = JobFacts {
+                job: &self.job.name,
+                values: &self.job.values,
+                init: self.init.as_ref().map(|(n, _)| n.as_str()),
+                ..JobFacts::default()
+            };
+            error_row(&facts, "the worker thread running this job panicked")
+        })
+    }
+}
+
+/// A task that ended.
+struct Ended {
+    task: Task,
+    row: Row,
+    seconds: f64,
+}
+
+/// The scheduler: every unit's state, the ready list and the running count.
+struct Core<'a, 'o> {
+    units: Vec<Unit<'a>>,
+    program: &'a Path,
+    workers: usize,
+    ready: Vec<Task>,
+    running: usize,
+    /// The first summary that could not be written, and its unit.
+    failure: Option<(usize, SummaryError)>,
+    observer: &'o mut dyn Observer,
+    stats: Stats,
+}
+
+/// Runs the sweeps of `queue` from one pool of `queue.workers` worker processes (see the
+/// module doc); each sweep's outcome in list order, and how busy the pool was. Every job's
+/// config of every sweep is loaded first, so a bad one stops the queue before any work
+/// starts. Errors of a queue of several sweeps name the sweep ([`RunError::InSweep`]).
+pub fn run_queue(
+    queue: &Queue,
+    observer: &mut dyn Observer,
+) -> Result<(Vec<Outcome>, Stats), RunError> {
+    if queue.workers == 0 {
+        return Err(RunError::NoWorkers);
+    }
+    let several = queue.sweeps.len() > 1;
+    let in_sweep = |l: &Listed, e: RunError| {
+        if several {
+            RunError::InSweep {
+                sweep: l.sweep.file.display().to_string(),
+                source: Box::new(e),
+            }
+        } else {
+            e
+        }
+    };
+    let plans = queue
+        .sweeps
+        .iter()
+        .map(|l| plan(l.sweep, l.shard).map_err(|e| in_sweep(l, e.into())))
+        .collect::<Result<Vec<Plan>, RunError>>()?;
+    for (i, a) in queue.sweeps.iter().enumerate() {
+        if let Some(b) = queue.sweeps[..i].iter().find(|b| same_dir(&a.out, &b.out)) {
+            return Err(RunError::SameFolder {
+                first: b.sweep.file.display().to_string(),
+                second: a.sweep.file.display().to_string(),
+                out: a.out.display().to_string(),
+            });
+        }
+    }
+    let mut units = Vec::with_capacity(plans.len());
+    for (l, p) in queue.sweeps.iter().zip(&plans) {
+        units.push(Unit::listed(l, p).map_err(|e| in_sweep(l, e))?);
+    }
+    let mut total = Counts::default();
+    for u in &units {
+        total.add(&u.counts);
+    }
+    observer.planned(&total);
+    for (u, l) in units.iter_mut().zip(&queue.sweeps) {
+        let dirs: Vec<PathBuf> = l
+            .reuse
+            .iter()
+            .filter(|d| {
+                !queue
+                    .sweeps
+                    .iter()
+                    .any(|o| !std::ptr::eq(o, l) && same_dir(d, &o.out))
+            })
+            .cloned()
+            .collect();
+        u.reuse = Reuse::load(&dirs);
+    }
+    link_sources(&mut units);
+
+    let mut core = Core {
+        units,
+        program: &queue.program,
+        workers: queue.workers,
+        ready: Vec::new(),
+        running: 0,
+        failure: None,
+        observer,
+        stats: Stats {
+            workers: queue.workers,
+            ..Stats::default()
+        },
+    };
+    let t0 = Instant::now();
+    core.begin_all();
+    core.drive();
+    core.stats.wall_seconds = t0.elapsed().as_secs_f64();
+    if let Some((u, e)) = core.failure {
+        return Err(in_sweep(&queue.sweeps[u], e.into()));
+    }
+    let stats = core.stats;
+    let outcomes = core
+        .units
+        .into_iter()
+        .map(|u| Outcome {
+            summary: u.summary,
+            counts: u.counts,
+            certification: u.report,
+        })
+        .collect();
+    Ok((outcomes, stats))
+}
+
+/// Runs a certification alone: its re-solves over its own `workers` processes.
+pub(crate) fn certify_alone(
+    c: &Certifier,
+    summary: &mut Summary,
+    observer: &mut dyn Observer,
+) -> Result<Report, SummaryError> {
+    let unit = Unit {
+        sweep: c.sweep,
+        out: c.out,
+        jobs: c.jobs,
+        problems: c.problems,
+        settings: c.settings,
+        certify: true,
+        summary: std::mem::take(summary),
+        counts: Counts::default(),
+        reuse: Reuse::default(),
+        nodes: Vec::new(),
+        chains: Vec::new(),
+        chain_left: Vec::new(),
+        left: 0,
+        live: 0,
+        chains_over: false,
+        progress: None,
+        report: None,
+        done: false,
+    };
+    let mut core = Core {
+        units: vec![unit],
+        program: c.program,
+        workers: c.workers.max(1),
+        ready: Vec::new(),
+        running: 0,
+        failure: None,
+        observer,
+        stats: Stats::default(),
+    };
+    core.begin_all();
+    core.drive();
+    let unit = core.units.pop().expect("one unit");
+    *summary = unit.summary;
+    match core.failure {
+        Some((_, e)) => Err(e),
+        None => Ok(unit.report.unwrap_or_default()),
+    }
+}
+
+/// Gives every job the jobs of earlier sweeps that are the same problem (its possible
+/// sources, in the order they are tried), and reads back the start of resumed ones.
+fn link_sources(units: &mut [Unit]) {
+    let keys: Vec<Vec<Value>> = units
+        .iter()
+        .map(|u| {
+            u.nodes
+                .iter()
+                .map(|n| problem_key(&u.problems[n.job]))
+                .collect()
+        })
+        .collect();
+    for k in 1..units.len() {
+        for n in 0..units[k].nodes.len() {
+            if units[k].nodes[n].phase == Phase::Resumed {
+                continue;
+            }
+            let mut sources = Vec::new();
+            for (j, unit) in units[..k].iter().enumerate() {
+                let mut same: Vec<usize> = (0..unit.nodes.len())
+                    .filter(|&m| keys[j][m] == keys[k][n])
+                    .collect();
+                same.sort_by(|a, b| {
+                    let name = |m: &usize| &unit.jobs[unit.nodes[*m].job].name;
+                    name(a).cmp(name(b))
+                });
+                sources.extend(same.into_iter().map(|m| (j, m)));
+            }
+            for &(j, m) in &sources {
+                units[j].nodes[m].wanted = true;
+            }
+            units[k].nodes[n].sources = sources;
+        }
+    }
+    for unit in units.iter_mut() {
+        for node in &mut unit.nodes {
+            if node.wanted && node.phase == Phase::Resumed {
+                let dir = unit.out.join(&unit.jobs[node.job].name);
+                if let Some(start) = start_of_candidate(unit.out, &dir) {
+                    node.usable = true;
+                    node.start = Some(start.map_or(Start::Cold, Start::Warm));
+                }
+            }
+        }
+    }
+}
+
+/// Whether two output folders are the same (lexically, after making them absolute, or as
+/// the file system resolves them when both exist).
+fn same_dir(a: &Path, b: &Path) -> bool {
+    if let (Ok(x), Ok(y)) = (a.canonicalize(), b.canonicalize()) {
+        return x == y;
+    }
+    let normal = |p: &Path| {
+        let p = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            std::env::current_dir().unwrap_or_default().join(p)
+        };
+        let mut out = PathBuf::new();
+        for c in p.components() {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir => {
+                    out.pop();
+                }
+                other => out.push(other),
+            }
+        }
+        out
+    };
+    normal(a) == normal(b)
+}
+
+impl<'a> Core<'a, '_> {
+    /// The whole queue's counts.
+    fn total(&self) -> Counts {
+        let mut c = Counts::default();
+        for u in &self.units {
+            c.add(&u.counts);
+        }
+        c
+    }
+
+    /// Chains with jobs to run plus re-solves of current rounds.
+    fn live(&self) -> usize {
+        self.units
+            .iter()
+            .map(|u| u.live + u.progress.as_ref().map_or(0, Progress::outstanding))
+            .sum()
+    }
+
+    fn certifier(&self, u: usize) -> Certifier<'a> {
+        let unit = &self.units[u];
+        Certifier {
+            sweep: unit.sweep,
+            program: self.program,
+            out: unit.out,
+            workers: self.workers,
+            settings: unit.settings,
+            jobs: unit.jobs,
+            problems: unit.problems,
+        }
+    }
+
+    /// Priority of a ready task: higher first.
+    fn key(&self, t: &Task) -> (usize, Reverse<usize>, bool, Reverse<usize>) {
+        match *t {
+            Task::Chain { unit, node } => (
+                self.units[unit].nodes[node].rank,
+                Reverse(unit),
+                true,
+                Reverse(node),
+            ),
+            Task::Resolve { unit, k, rank } => (rank, Reverse(unit), false, Reverse(k)),
+        }
+    }
+
+    fn pop_ready(&mut self) -> Option<Task> {
+        let best = (0..self.ready.len()).max_by_key(|&i| self.key(&self.ready[i]))?;
+        Some(self.ready.remove(best))
+    }
+
+    /// Begins every chain whose first job to run can start, then the certification of
+    /// sweeps with nothing to run.
+    fn begin_all(&mut self) {
+        for u in 0..self.units.len() {
+            for n in 0..self.units[u].nodes.len() {
+                let unit = &self.units[u];
+                let node = &unit.nodes[n];
+                let free = node.pos == 0
+                    || unit.nodes[unit.chains[node.chain][node.pos - 1]].phase == Phase::Resumed;
+                if node.phase == Phase::Blocked && free {
+                    self.begin(u, n);
+                }
+            }
+        }
+        for u in 0..self.units.len() {
+            if self.units[u].left == 0 && !self.units[u].chains_over {
+                self.chains_done(u);
+            }
+        }
+    }
+
+    /// Runs tasks until none is ready or running.
+    fn drive(&mut self) {
+        let (tx, rx) = mpsc::channel::<Ended>();
+        std::thread::scope(|s| loop {
+            while self.failure.is_none() && self.running < self.workers {
+                let Some(task) = self.pop_ready() else { break };
+                let work = self.start(task);
+                self.running += 1;
+                self.stats.most_at_once = self.stats.most_at_once.max(self.running);
+                let tx = tx.clone();
+                s.spawn(move || {
+                    let t0 = Instant::now();
+                    let row = work.run();
+                    let seconds = t0.elapsed().as_secs_f64();
+                    let _ = tx.send(Ended { task, row, seconds });
+                });
+            }
+            if self.running == 0 {
+                if self.failure.is_none() && self.unstick() {
+                    continue;
+                }
+                break;
+            }
+            let Ok(ended) = rx.recv() else { break };
+            self.running -= 1;
+            self.stats.busy_seconds += ended.seconds;
+            self.stats.processes += 1;
+            self.ended(ended);
+        });
+    }
+
+    /// Nothing runs and nothing is ready, yet jobs wait: cannot happen (a job waits only
+    /// for jobs of earlier sweeps, which end), but if it did, the waiting jobs are solved
+    /// rather than left.
+    fn unstick(&mut self) -> bool {
+        let mut any = false;
+        for u in 0..self.units.len() {
+            for n in 0..self.units[u].nodes.len() {
+                if self.units[u].nodes[n].phase == Phase::Waiting {
+                    debug_assert!(false, "job {n} of sweep {u} waits for nothing");
+                    self.units[u].nodes[n].phase = Phase::Ready;
+                    self.ready.push(Task::Chain { unit: u, node: n });
+                    any = true;
+                }
+            }
+        }
+        any
+    }
+
+    /// Marks `task` running and returns its child process.
+    fn start(&mut self, task: Task) -> Work<'a> {
+        let sharing = self.workers.min(self.live()).max(1);
+        match task {
+            Task::Chain { unit: u, node: n } => {
+                let total = {
+                    let unit = &mut self.units[u];
+                    unit.nodes[n].phase = Phase::Running;
+                    unit.counts.running += 1;
+                    self.total()
+                };
+                let unit = &self.units[u];
+                let node = &unit.nodes[n];
+                let job = unit.jobs[node.job].clone();
+                self.observer.started(u, &job, node.init.as_deref(), &total);
+                let init = node
+                    .init
+                    .clone()
+                    .map(|name| (name.clone(), unit.out.join(&name).join(SOLUTION_FILE)));
+                Work {
+                    sweep: unit.sweep,
+                    program: self.program,
+                    dir: unit.out.join(&job.name),
+                    job,
+                    init,
+                    sharing,
+                }
+            }
+            Task::Resolve { unit: u, k, .. } => {
+                let c = self.certifier(u);
+                let r = c.resolve(self.units[u].progress.as_ref().expect("certifying"), k);
+                Work {
+                    sweep: c.sweep,
+                    program: self.program,
+                    job: r.job,
+                    init: Some((r.from, r.from_file)),
+                    sharing,
+                    dir: r.dir,
+                }
+            }
+        }
+    }
+
+    /// Takes in a task that ended.
+    fn ended(&mut self, e: Ended) {
+        match e.task {
+            Task::Chain { unit: u, node: n } => {
+                self.units[u].counts.running -= 1;
+                self.finish(u, n, e.row, None);
+            }
+            Task::Resolve { unit: u, k, .. } => {
+                let c = self.certifier(u);
+                let unit = &mut self.units[u];
+                let progress = unit.progress.as_mut().expect("certifying");
+                let last = c.resolved(
+                    &unit.summary,
+                    progress,
+                    (k, e.row, e.seconds),
+                    u,
+                    &mut *self.observer,
+                );
+                if last && self.failure.is_none() {
+                    match c.end_round(&mut unit.summary, progress) {
+                        Ok(()) => self.next_round(u),
+                        Err(err) => {
+                            self.failure.get_or_insert((u, err));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Job `n` of unit `u` can start: the job before it in its chain has ended. Its warm
+    /// start is that job when it converged.
+    fn begin(&mut self, u: usize, n: usize) {
+        let unit = &mut self.units[u];
+        let (chain, pos) = (unit.nodes[n].chain, unit.nodes[n].pos);
+        let init = if pos == 0 {
+            None
+        } else {
+            let prev = &unit.nodes[unit.chains[chain][pos - 1]];
+            prev.converged.then(|| unit.jobs[prev.job].name.clone())
+        };
+        let node = &unit.nodes[n];
+        let need_start = node.wanted || !node.sources.is_empty() || !unit.reuse.is_empty();
+        let start = need_start.then(|| match &init {
+            None => Start::Cold,
+            Some(name) => decision_vector(&unit.out.join(name).join(SOLUTION_FILE))
+                .map_or(Start::Unreadable, Start::Warm),
+        });
+        let node = &mut unit.nodes[n];
+        node.init = init;
+        node.start = start;
+        node.phase = Phase::Waiting;
+        // jobs that waited while its start was unknown can now compare starts
+        let waiters = std::mem::take(&mut node.waiters);
+        for (wu, wn) in waiters {
+            self.resolve(wu, wn);
+        }
+        self.resolve(u, n);
+    }
+
+    /// Decides how waiting job `n` of unit `u` ends: copied from a `--reuse` folder or from
+    /// an ended job of an earlier sweep, waiting for one that may still match, or solved.
+    fn resolve(&mut self, u: usize, n: usize) {
+        if self.failure.is_some() || self.units[u].nodes[n].phase != Phase::Waiting {
+            return;
+        }
+        let unit = &self.units[u];
+        let node = &unit.nodes[n];
+        if !unit.reuse.is_empty() || !node.sources.is_empty() {
+            let start = node.start.clone().expect("known once begun");
+            if start != Start::Unreadable {
+                if !node.looked {
+                    let vector = match &start {
+                        Start::Warm(v) => Some(v.as_slice()),
+                        _ => None,
+                    };
+                    let found = unit.reuse.find(&unit.problems[node.job], vector);
+                    if let Some(src) = found.map(Path::to_path_buf) {
+                        self.copy(u, n, src);
+                        return;
+                    }
+                    self.units[u].nodes[n].looked = true;
+                }
+                let node = &self.units[u].nodes[n];
+                let mut next = node.next_source;
+                let mut wait_on = None;
+                let mut copy_from = None;
+                while let Some(&(su, sn)) = node.sources.get(next) {
+                    let source_unit = &self.units[su];
+                    let s = &source_unit.nodes[sn];
+                    let same_start = s.start.as_ref() == Some(&start);
+                    match s.phase {
+                        Phase::Resumed | Phase::Done => {
+                            if s.usable && same_start {
+                                let dir = source_unit.out.join(&source_unit.jobs[s.job].name);
+                                copy_from = Some(chain_solution_dir(&dir));
+                                break;
+                            }
+                        }
+                        Phase::Blocked => {
+                            wait_on = Some((su, sn));
+                            break;
+                        }
+                        Phase::Waiting | Phase::Ready | Phase::Running => {
+                            if same_start || s.start.is_none() {
+                                wait_on = Some((su, sn));
+                                break;
+                            }
+                        }
+                    }
+                    next += 1;
+                }
+                self.units[u].nodes[n].next_source = next;
+                if let Some(src) = copy_from {
+                    self.copy(u, n, src);
+                    return;
+                }
+                if let Some((su, sn)) = wait_on {
+                    self.units[su].nodes[sn].waiters.push((u, n));
+                    return;
+                }
+            }
+        }
+        self.units[u].nodes[n].phase = Phase::Ready;
+        self.ready.push(Task::Chain { unit: u, node: n });
+    }
+
+    /// Copies job `n` of unit `u` from the job folder `src` (no worker slot taken).
+    fn copy(&mut self, u: usize, n: usize, src: PathBuf) {
+        let total = {
+            let unit = &mut self.units[u];
+            unit.nodes[n].phase = Phase::Running;
+            unit.counts.running += 1;
+            self.total()
+        };
+        let unit = &self.units[u];
+        let node = &unit.nodes[n];
+        let job = &unit.jobs[node.job];
+        self.observer.started(u, job, node.init.as_deref(), &total);
+        let row = reuse_job(unit.out, job, node.init.as_deref(), &src);
+        self.units[u].counts.running -= 1;
+        self.finish(u, n, row, Some(src));
+    }
+
+    /// Job `n` of unit `u` ended with `row` (copied from `from`): the row goes into the
+    /// summary, the next job of the chain and the jobs waiting for this one go on.
+    fn finish(&mut self, u: usize, n: usize, row: Row, from: Option<PathBuf>) {
+        let unit = &mut self.units[u];
+        let node = &mut unit.nodes[n];
+        node.phase = Phase::Done;
+        node.converged = row.converged();
+        node.usable =
+            node.converged && matches!(node.start, Some(Start::Cold) | Some(Start::Warm(_)));
+        let (chain, pos) = (node.chain, node.pos);
+        unit.counts.done += 1;
+        unit.counts.reused += usize::from(from.is_some());
+        unit.counts.failed += usize::from(!row.converged());
+        unit.summary.dirs.insert(row.job.clone(), row.job.clone());
+        unit.summary.insert(row.clone());
+        if let Err(e) = unit.summary.write(unit.out) {
+            self.failure.get_or_insert((u, e));
+        }
+        unit.left -= 1;
+        unit.chain_left[chain] -= 1;
+        if unit.chain_left[chain] == 0 {
+            unit.live -= 1;
+        }
+        let total = self.total();
+        self.observer.finished(u, &row, from.as_deref(), &total);
+        if self.failure.is_some() {
+            return;
+        }
+        let unit = &self.units[u];
+        if let Some(&next) = unit.chains[chain].get(pos + 1) {
+            if unit.nodes[next].phase == Phase::Blocked {
+                self.begin(u, next);
+            }
+        }
+        let waiters = std::mem::take(&mut self.units[u].nodes[n].waiters);
+        for (wu, wn) in waiters {
+            self.resolve(wu, wn);
+        }
+        if self.units[u].left == 0 && !self.units[u].chains_over {
+            self.chains_done(u);
+        }
+    }
+
+    /// Every job of unit `u` has ended: its certification starts, or it is done.
+    fn chains_done(&mut self, u: usize) {
+        if self.failure.is_some() {
+            return;
+        }
+        let unit = &mut self.units[u];
+        unit.chains_over = true;
+        if unit.certify {
+            unit.progress = Some(Progress::default());
+            self.next_round(u);
+        } else {
+            unit.done = true;
+        }
+    }
+
+    /// Plans unit `u`'s next certification round into the ready list, or ends it.
+    fn next_round(&mut self, u: usize) {
+        let c = self.certifier(u);
+        let unit = &mut self.units[u];
+        let progress = unit.progress.as_mut().expect("certifying");
+        if c.next_round(&unit.summary, progress, u, &mut *self.observer) {
+            let rounds_left = unit.settings.rounds.saturating_sub(progress.rounds) + 1;
+            for k in 0..progress.len() {
+                let rank = rounds_left * seeds(&unit.problems[progress.job(k)]);
+                self.ready.push(Task::Resolve { unit: u, k, rank });
+            }
+        } else {
+            match c.finish(&mut unit.summary, progress) {
+                Ok(report) => unit.report = Some(report),
+                Err(e) => {
+                    self.failure.get_or_insert((u, e));
+                }
+            }
+            unit.done = true;
+        }
+    }
+}
