@@ -109,19 +109,20 @@ impl JacobianWorkspace {
     }
 }
 
-/// Solves `[M, -J^T; J, 0] [zq; zr] = -[c1; c2]` with the factorisations in `data`.
-#[allow(clippy::too_many_arguments)]
-fn kkt_solve(
-    model: &Model,
-    data: &Data<f64>,
-    nq: usize,
-    c1: &[f64],
-    c2: &[f64],
-    y: &mut [f64],
-    zq: &mut [f64],
-    zr: &mut [f64],
-    tmp: &mut [f64],
-) {
+/// Solves `[M, -J^T; J, 0] [zq; zr] = -[c1; c2]` for the workspace's `c1` and `c2` into
+/// its `zq` and `zr`, with the factorisations of its last `f64` evaluation (`data`).
+fn kkt_solve(model: &Model, ws: &mut JacobianWorkspace) {
+    let JacobianWorkspace {
+        data,
+        c1,
+        c2,
+        y,
+        zq,
+        zr,
+        tmp,
+        ..
+    } = ws;
+    let nq = model.nq();
     let nr = data.n_rows;
     y.copy_from_slice(c1);
     ltdl_solve(&data.factor, nq, model.coordinate_parents(), y);
@@ -196,17 +197,7 @@ pub fn forward_dynamics_jacobian(
             for r in 0..nr {
                 ws.c2[r] = ws.dr2[r].eps[j - start];
             }
-            kkt_solve(
-                model,
-                &ws.data,
-                nq,
-                &ws.c1,
-                &ws.c2[..nr],
-                &mut ws.y,
-                &mut ws.zq,
-                &mut ws.zr,
-                &mut ws.tmp,
-            );
+            kkt_solve(model, ws);
             store_column(
                 &mut out.d_qdd,
                 &mut out.d_forces,
@@ -227,17 +218,7 @@ pub fn forward_dynamics_jacobian(
         for k in 0..nq {
             ws.c1[k] = -map[k * nu + u];
         }
-        kkt_solve(
-            model,
-            &ws.data,
-            nq,
-            &ws.c1,
-            &ws.c2[..nr],
-            &mut ws.y,
-            &mut ws.zq,
-            &mut ws.zr,
-            &mut ws.tmp,
-        );
+        kkt_solve(model, ws);
         store_column(
             &mut out.d_qdd,
             &mut out.d_forces,
@@ -357,17 +338,7 @@ pub fn forward_dynamics_weighted_jacobian(
             ws.c1[k] = -w[k];
         }
         ws.c2[..nr].copy_from_slice(&w[nq..]);
-        kkt_solve(
-            model,
-            &ws.data,
-            nq,
-            &ws.c1,
-            &ws.c2[..nr],
-            &mut ws.y,
-            &mut ws.zq,
-            &mut ws.zr,
-            &mut ws.tmp,
-        );
+        kkt_solve(model, ws);
         adjoints.extend_from_slice(&ws.zq);
         adjoints.extend_from_slice(&ws.zr[..nr]);
     }
@@ -463,17 +434,7 @@ pub fn impact_jacobian(
             for r in 0..nr {
                 ws.c2[r] = ws.ir2[r].eps[j - start];
             }
-            kkt_solve(
-                model,
-                &ws.data,
-                nq,
-                &ws.c1,
-                &ws.c2[..nr],
-                &mut ws.y,
-                &mut ws.zq,
-                &mut ws.zr,
-                &mut ws.tmp,
-            );
+            kkt_solve(model, ws);
             store_column(
                 &mut out.d_qd_plus,
                 &mut out.d_impulses,
@@ -493,17 +454,7 @@ pub fn impact_jacobian(
         for k in 0..nq {
             ws.c1[k] = -ws.data.mass[k * nq + j];
         }
-        kkt_solve(
-            model,
-            &ws.data,
-            nq,
-            &ws.c1,
-            &ws.c2[..nr],
-            &mut ws.y,
-            &mut ws.zq,
-            &mut ws.zr,
-            &mut ws.tmp,
-        );
+        kkt_solve(model, ws);
         store_column(
             &mut out.d_qd_plus,
             &mut out.d_impulses,
