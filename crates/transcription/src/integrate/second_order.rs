@@ -122,12 +122,20 @@ impl Workspace {
     }
 }
 
-/// Buffers of [`dynamics_curvature`].
+/// Buffers of [`weighted_curvature`].
 #[derive(Clone, Debug, Default)]
 pub(crate) struct FdBuffers {
     xp: Vec<f64>,
     base_rows: Vec<f64>,
     rows: Vec<f64>,
+}
+
+impl FdBuffers {
+    /// The weighted rows at the base point of the last [`weighted_curvature`]
+    /// (`m x (nx + nu)`): its first derivatives.
+    pub(crate) fn base_rows(&self) -> &[f64] {
+        &self.base_rows
+    }
 }
 
 /// Forward differences of the weighted dynamics Jacobian along the state directions at

@@ -191,11 +191,8 @@ impl GaitNlp {
             .map_err(err)?;
             add_curvature(&curv, nx, nu, &mut w_xx, &mut w_xu);
             // first order: the weighted row at the base point
-            let mut row = Vec::new();
-            dy.weighted_jacobian(&self.problem, contacts, &x_end, &u_end, &weights, &mut row)
-                .map_err(err)?;
-            for j in 0..nx {
-                mu_x[j] += row[j];
+            for (m, r) in mu_x.iter_mut().zip(&fd.base_rows()[..nx]) {
+                *m += r;
             }
             let zeros = vec![0.0; nu];
             let controls = ControlChain {
