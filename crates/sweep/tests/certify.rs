@@ -7,10 +7,14 @@
 
 #![cfg(unix)]
 
+mod common;
+
+use common::{repo, stand_in, StandIn};
+
 use gaitopt_sweep::certify::{certify_folder, Reason, State, ATTEMPTS_DIR, ORIGINAL_DIR};
 use gaitopt_sweep::{merge, recheck, run, RunOptions, Shard, Silent, Summary, Sweep};
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const FAKE_SOLVE: &str = r#"#!/bin/sh
 out=""; init=""; lambda=""; sym="false"
@@ -36,28 +40,10 @@ awk -v l="$lambda" -v stuck="$stuck" 'BEGIN {
 }' > "$out/solution.json"
 "#;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-struct Fixture {
-    _dir: tempfile::TempDir,
-    root: PathBuf,
-    program: PathBuf,
-}
+type Fixture = StandIn;
 
 fn fixture() -> Fixture {
-    let dir = tempfile::tempdir().unwrap();
-    let root = dir.path().to_path_buf();
-    let program = root.join("fake-gaitopt");
-    std::fs::write(&program, FAKE_SOLVE).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
-    Fixture {
-        _dir: dir,
-        root,
-        program,
-    }
+    stand_in(FAKE_SOLVE)
 }
 
 impl Fixture {

@@ -10,13 +10,17 @@
 
 #![cfg(unix)]
 
+mod common;
+
+use common::{repo, stand_in, StandIn};
+
 use gaitopt_sweep::certify::AttemptEvent;
 use gaitopt_sweep::{
     plan, run, run_queue, Counts, Job, Listed, Observer, Queue, Row, RunError, RunOptions, Silent,
     Summary, Sweep,
 };
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 const FAKE_SOLVE: &str = r#"#!/bin/sh
 out=""; init=""; lambda=""; speed=""
@@ -59,28 +63,10 @@ echo "end $rel" >> "$here/events.txt"
 exit $code
 "#;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-struct Fixture {
-    _dir: tempfile::TempDir,
-    root: PathBuf,
-    program: PathBuf,
-}
+type Fixture = StandIn;
 
 fn fixture() -> Fixture {
-    let dir = tempfile::tempdir().unwrap();
-    let root = dir.path().to_path_buf();
-    let program = root.join("fake-gaitopt");
-    std::fs::write(&program, FAKE_SOLVE).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
-    Fixture {
-        _dir: dir,
-        root,
-        program,
-    }
+    stand_in(FAKE_SOLVE)
 }
 
 /// Sweep `a`: two chains along lambda (speed 1.1 and 1.3). Sweep `b`: speed 1.3 (lambda

@@ -4,6 +4,10 @@
 
 #![cfg(unix)]
 
+mod common;
+
+use common::{repo, stand_in, StandIn};
+
 use gaitopt_sweep::{merge, plan, run, RunOptions, Shard, Silent, Summary, Sweep};
 use std::path::{Path, PathBuf};
 
@@ -37,35 +41,26 @@ JSON
 exit $code
 "#;
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
 struct Fixture {
-    _dir: tempfile::TempDir,
+    _stand_in: StandIn,
     root: PathBuf,
     sweep: Sweep,
     program: PathBuf,
 }
 
 fn fixture(vary: &str) -> Fixture {
-    let dir = tempfile::tempdir().unwrap();
-    let root = dir.path().to_path_buf();
-    let program = root.join("fake-gaitopt");
-    std::fs::write(&program, FAKE_SOLVE).unwrap();
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let stand = stand_in(FAKE_SOLVE);
     let base = repo().join("configs/paper/amputee.toml");
     let text = format!(
         "base = {:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}",
         base
     );
-    let sweep = Sweep::parse(&text, &root.join("sweep.toml")).unwrap();
+    let sweep = Sweep::parse(&text, &stand.root.join("sweep.toml")).unwrap();
     Fixture {
-        _dir: dir,
-        root,
+        root: stand.root.clone(),
+        program: stand.program.clone(),
+        _stand_in: stand,
         sweep,
-        program,
     }
 }
 

@@ -1,0 +1,32 @@
+//! What the sweep tests share: the repository root and a temporary folder with a stand-in
+//! for `gaitopt solve` (a shell script each test file writes for its own needs).
+
+use std::path::{Path, PathBuf};
+
+/// The repository root.
+pub fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A temporary folder (`root`, removed on drop) holding `script` as the executable
+/// `program` (`root/fake-gaitopt`).
+pub struct StandIn {
+    _dir: tempfile::TempDir,
+    pub root: PathBuf,
+    pub program: PathBuf,
+}
+
+/// Writes `script` as the stand-in solver into a new temporary folder.
+pub fn stand_in(script: &str) -> StandIn {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let root = dir.path().to_path_buf();
+    let program = root.join("fake-gaitopt");
+    std::fs::write(&program, script).unwrap();
+    std::fs::set_permissions(&program, std::fs::Permissions::from_mode(0o755)).unwrap();
+    StandIn {
+        _dir: dir,
+        root,
+        program,
+    }
+}
