@@ -8,12 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-3}
 shift || true
-scripts/setup.sh >/dev/null
-if ! command -v cargo >/dev/null 2>&1; then
-    export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
-fi
-cargo build --release -q -p gaitopt-cli
-gaitopt=${CARGO_TARGET_DIR:-target}/release/gaitopt
+source scripts/_gaitopt.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "peak RSS of one solve process, default case, 1 seed, $runs runs, $(nproc) cores, commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"

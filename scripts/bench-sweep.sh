@@ -9,12 +9,7 @@ cd "$(dirname "$0")/.."
 sweep=${1:-configs/sweeps/fig3a.toml}
 runs=${2:-3}
 jobs=${3:-2}
-scripts/setup.sh >/dev/null
-if ! command -v cargo >/dev/null 2>&1; then
-    export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
-fi
-cargo build --release -q -p gaitopt-cli
-gaitopt=${CARGO_TARGET_DIR:-target}/release/gaitopt
+source scripts/_gaitopt.sh
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "$sweep, --jobs $jobs, $runs runs, $(nproc) cores, commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"

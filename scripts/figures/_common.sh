@@ -1,12 +1,7 @@
 # Shared set-up of the figure scripts: build once, run sweeps into results/ (git-ignored).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
-scripts/setup.sh >/dev/null
-if ! command -v cargo >/dev/null 2>&1; then
-    export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
-fi
-cargo build --release -q -p gaitopt-cli
-gaitopt=${CARGO_TARGET_DIR:-target}/release/gaitopt
+source scripts/_gaitopt.sh
 jobs=${JOBS:-$(nproc)}
 mkdir -p results/figures
 # runs (or resumes) sweeps from one queue of $jobs worker processes, each into results/<name>
