@@ -76,6 +76,47 @@ fn a_hessian_finer_than_the_integration_is_refused_with_the_range() {
 }
 
 #[test]
+fn an_intermediate_stage_of_one_substep_is_refused_with_the_range() {
+    let err = refused("[strategy]\nmiddle_substeps = 1\n", &[]);
+    assert!(
+        err.contains("strategy.middle_substeps = 1") && err.contains("2 ..= 100"),
+        "{err}"
+    );
+}
+
+/// The cold path's stages, in the order the progress lines name them.
+fn stages_of(middle: &str, substeps: &str) -> Vec<String> {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        &format!(
+            "seeds = 1\nsegments = 2\nsubsteps = {substeps}\n[strategy]\nstarts = 1\n\
+             coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
+        ),
+    );
+    let (_, _, err) = run(gaitopt()
+        .arg("solve")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    // "seed 0 coarse done: ...", "seed 0   full done: ..."
+    err.lines()
+        .filter_map(|l| l.split_once(" done: ").map(|(head, _)| head))
+        .filter(|head| head.starts_with("seed "))
+        .filter_map(|head| head.split_whitespace().nth(2).map(String::from))
+        .collect()
+}
+
+/// `strategy.middle_substeps`: the one-sub-step point is re-solved at the intermediate
+/// resolution before the full problem, only when that resolution is below the problem's.
+#[test]
+fn the_cold_path_passes_through_the_intermediate_resolution_below_the_problems_own() {
+    assert_eq!(stages_of("2", "3"), ["coarse", "middle", "full"]);
+    assert_eq!(stages_of("0", "3"), ["coarse", "full"]);
+    assert_eq!(stages_of("3", "3"), ["coarse", "full"]);
+}
+
+#[test]
 fn missing_model_file_is_named() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("case.toml");

@@ -164,6 +164,11 @@ pub struct StrategyConfig {
     /// an inexact Hessian of the same NLP (same constraints, gradients and optimum; a
     /// cheaper iteration, perhaps more of them). At most `substeps`.
     pub hessian_substeps: usize,
+    /// RK4 sub-steps of an intermediate stage between the one-sub-step stage and the full
+    /// problem on the cold path (0 = none): the one-sub-step optimum is first re-solved at
+    /// this resolution, warm, then the full problem from that. Skipped unless it is below
+    /// `substeps`.
+    pub middle_substeps: usize,
     /// Members of the guess family screened when there is no `--init`; the best `seeds`
     /// of them are refined. At most `seeds`: no screening, seeds `0..seeds` are refined
     /// directly (member 0 is the original built-in guess).
@@ -213,6 +218,7 @@ impl Default for StrategyConfig {
             hessian: HessianChoice::Shared,
             hessian_threads: 0,
             hessian_substeps: 0,
+            middle_substeps: 2,
             starts: 16,
             screen_max_iter: 1000,
             screen_violation: 1e-3,
@@ -445,6 +451,13 @@ impl Config {
                 "strategy.hessian_substeps",
                 st.hessian_substeps,
                 &format!("0 (the problem's own) ..= substeps = {}", self.substeps),
+            ));
+        }
+        if st.middle_substeps == 1 || st.middle_substeps > 100 {
+            return Err(invalid(
+                "strategy.middle_substeps",
+                st.middle_substeps,
+                "0 (no intermediate stage) or 2 ..= 100 (the stage is skipped unless it is below `substeps`)",
             ));
         }
         if st.screen_max_iter == 0 {

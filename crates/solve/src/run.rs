@@ -7,7 +7,7 @@ use crate::config::Config;
 pub use crate::search::{Candidate, Origin, ScreenInfo};
 use gaitopt_ipopt::{IterationInfo, Multipliers, Observer, Status};
 use gaitopt_transcription::guess::perturb;
-use gaitopt_transcription::{GaitNlp, GaitProblem};
+use gaitopt_transcription::{GaitNlp, GaitProblem, RowMeta};
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 use thiserror::Error;
@@ -358,21 +358,31 @@ pub fn refine(
         full.set_hessian_threads(threads);
         full.set_hessian_substeps(Some(config.strategy.hessian_substeps));
     }
-    // the one-sub-step stage is skipped where one sub-step is not a valid problem (a
-    // passive prosthesis's stiff foot needs short steps)
-    let coarse_problem = with_substeps(problem, 1);
-    let coarse_stage =
-        config.strategy.continuation && problem.substeps > 1 && coarse_problem.validate().is_ok();
-    let mut coarse = if coarse_stage {
-        let mut c = GaitNlp::new(coarse_problem, first.0.x.clone())?;
+    // the stages before the full problem: one sub-step, then `strategy.middle_substeps`
+    // when set; the one-sub-step stage is skipped where one sub-step is not a valid problem
+    // (a passive prosthesis's stiff foot needs short steps), and the intermediate one with it
+    let stage_nlp = |substeps: usize| -> Result<Option<GaitNlp>, RunError> {
+        let p = with_substeps(problem, substeps);
+        if p.validate().is_err() {
+            return Ok(None);
+        }
+        let mut c = GaitNlp::new(p, first.0.x.clone())?;
         if own_hessian {
             c.set_hessian(config.strategy.hessian.into());
             c.set_hessian_threads(threads);
         }
-        Some(c)
-    } else {
-        None
+        Ok(Some(c))
     };
+    let mut pre = Vec::new();
+    if config.strategy.continuation && problem.substeps > 1 {
+        if let Some(c) = stage_nlp(1)? {
+            pre.push(c);
+            let m = config.strategy.middle_substeps;
+            if m > 1 && m < problem.substeps {
+                pre.extend(stage_nlp(m)?);
+            }
+        }
+    }
     let mut out = Vec::with_capacity(cands.len());
     for (c, screened) in cands {
         // a screened point comes from the one-sub-step problem, with that problem's rows
@@ -384,7 +394,7 @@ pub fn refine(
             perturbation: c.perturbation,
             screened,
         };
-        let mut r = solve_seed(config, c.seed, &start, &mut full, coarse.as_mut(), progress);
+        let mut r = solve_seed(config, c.seed, &start, &mut full, &mut pre, progress);
         r.origin = c.origin.clone();
         r.screened = screened.map(ScreenInfo::of);
         out.push(r);
@@ -417,7 +427,7 @@ fn solve_seed(
     seed: u32,
     start: &Start,
     full: &mut GaitNlp,
-    coarse: Option<&mut GaitNlp>,
+    pre: &mut [GaitNlp],
     progress: &mut dyn Progress,
 ) -> SeedResult {
     let tol = config.solver.constr_viol_tol;
@@ -450,7 +460,7 @@ fn solve_seed(
     let mut r = match direct {
         Ok(r) => r,
         Err(capped) => {
-            let (r, its, w) = cold_path(config, seed, start, full, coarse, progress);
+            let (r, its, w) = cold_path(config, seed, start, full, pre, progress);
             iterations += its;
             wall += w;
             // both ways failed: the warm stage stopped only by its cap goes on from where
@@ -540,15 +550,16 @@ fn warm_stage(
     run_stage(full, &opts, Some(m), progress, seed, stage)
 }
 
-/// The path without the neighbour's multipliers: the (perturbed) start, an optional
-/// one-sub-step stage, then the full problem. Returns the full stage with the iterations
-/// and wall time of both stages.
+/// The path without the neighbour's multipliers: the (perturbed) start, the stages before
+/// the full problem (`pre`: one sub-step, then the intermediate resolution, each warm from
+/// the one before), then the full problem. Returns the full stage with the iterations and
+/// wall time of all stages.
 fn cold_path(
     config: &Config,
     seed: u32,
     start: &Start,
     full: &mut GaitNlp,
-    coarse: Option<&mut GaitNlp>,
+    pre: &mut [GaitNlp],
     progress: &mut dyn Progress,
 ) -> (StageResult, usize, Duration) {
     let layout = full.layout;
@@ -558,7 +569,8 @@ fn cold_path(
         perturb(start.point, &layout, (lo, hi), start.perturbation, nm)
     };
     let (mut iterations, mut wall) = (0, Duration::ZERO);
-    let mut warm: Option<Multipliers> = None;
+    // multipliers for the next stage, with the rows of the stage they come from
+    let mut warm: Option<(Multipliers, Option<RowMeta>)> = None;
     // a screened start goes on from where its screening stopped, barrier included
     let mut mu_init = None;
     if let Some(s) = start.screened {
@@ -568,7 +580,8 @@ fn cold_path(
         warm = s
             .multipliers
             .clone()
-            .filter(|m| coarse.as_ref().is_some_and(|c| c.num_rows() == m.g.len()));
+            .filter(|m| pre.first().is_some_and(|c| c.num_rows() == m.g.len()))
+            .map(|m| (m, None));
         mu_init = Some(if s.mu.is_finite() {
             s.mu.max(1e-6)
         } else {
@@ -576,31 +589,39 @@ fn cold_path(
         })
         .filter(|_| warm.is_some());
     }
+    let adapt = |nlp: &GaitNlp, warm: Option<(Multipliers, Option<RowMeta>)>| match warm {
+        Some((m, Some(rows))) => nlp.adapt_multipliers(m, &rows),
+        Some((m, None)) => Some(m),
+        None => None,
+    };
     full.reset_hessian();
-    if let Some(c) = coarse {
+    for (i, c) in pre.iter_mut().enumerate() {
         c.reset_hessian();
         c.set_start(from.clone());
-        let mut opts = gaitopt_ipopt::Options {
-            max_iter: config.strategy.coarse_max_iter,
-            ..config.solver.clone()
+        let m = adapt(c, warm.clone());
+        let max_iter = config.strategy.coarse_max_iter;
+        let mut opts = if i == 0 && mu_init.is_none() {
+            config.solver.clone()
+        } else {
+            warm_options(&config.solver, m.is_some())
         };
+        opts.max_iter = max_iter;
         if let Some(mu) = mu_init {
-            opts = gaitopt_ipopt::Options {
-                max_iter: config.strategy.coarse_max_iter,
-                mu_init: mu,
-                ..warm_options(&config.solver, warm.is_some())
-            };
+            opts.mu_init = mu;
         }
-        let r = run_stage(c, &opts, warm.as_ref(), progress, seed, "coarse");
+        let label = if i == 0 { "coarse" } else { "middle" };
+        let r = run_stage(c, &opts, m.as_ref(), progress, seed, label);
         iterations += r.iterations;
         wall += r.wall;
-        if r.usable() {
-            from = r.x.clone();
-            warm = (r.multipliers.clone()).and_then(|m| full.adapt_multipliers(m, c.rows()));
-            mu_init = None;
+        if !r.usable() {
+            break;
         }
+        from = r.x.clone();
+        warm = r.multipliers.clone().map(|m| (m, Some(c.rows().clone())));
+        mu_init = None;
     }
     full.set_start(from);
+    let warm = adapt(full, warm);
     let mut opts = if warm.is_some() || start.warm_started {
         warm_options(&config.solver, warm.is_some())
     } else {
