@@ -7,12 +7,17 @@
 # first; the jobs other sweeps share with Fig. 3A's are copied as soon as Fig. 3A has
 # solved them; each sweep is certified as soon as its own jobs are done, its re-solves in
 # the same queue. A slot is idle only when no job is ready. Each figure script then finds its
-# sweeps finished and only draws.
+# sweeps finished and only draws. Table S5's cold amputee solves (tableS5-amputee) run in the
+# same queue. Last, docs/results.md is written from the run (scripts/results-doc.py).
 source "$(dirname "$0")/_common.sh"
 here=scripts/figures
 t0=$(date +%s)
-sweeps fig3a fig3a-passive fig3a-non-amputee figS3-non-amputee fig4a figS3 fig4b
+sweeps fig3a fig3a-passive fig3a-non-amputee figS3-non-amputee fig4a figS3 fig4b tableS5-amputee
 for s in fig3a fig3b fig2 fig4a fig4b figS3 figS5; do
     "$here/$s.sh"
 done
-echo "all figures: results/figures/ ($(( ($(date +%s) - t0) / 60 )) min)"
+wall=$(( $(date +%s) - t0 ))
+echo "all figures: results/figures/ ($(( wall / 60 )) min)"
+# docs/results.md from this run: every table and finding, each solution verified
+# (`gaitopt verify`, results/verify.csv); only the wall time and the commit come from here
+scripts/results-doc.py --wall-seconds "$wall" --commit "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
