@@ -30,8 +30,12 @@ SWEEPS = [
     ("figS3-non-amputee", "Table S5: non-amputee per cost model"),
     ("tableS5-amputee", "Table S5: amputee at lambda = 0.95 per cost model"),
 ]
-# sweeps of all.sh; tableS5-amputee is not one of them (a shorter path to Table S5)
-ALL_SH = [name for name, _ in SWEEPS if name != "tableS5-amputee"]
+# every sweep above is one of all.sh's (tableS5-amputee: Table S5's cold amputee solves)
+ALL_SH = [name for name, _ in SWEEPS]
+# the lambdas of the end of the front where the paper's headline comparison is made
+HIGH_LAMBDAS = [0.95, 0.99, 0.995, 0.999]
+# relative margin of the monotonicity checks: the dominance margin of the certification
+MARGIN = 1e-4
 FIGURES = [
     ("fig2", "Fig. 2: gaits at lambda = 0.95 (asymmetric, symmetric) and the non-amputee"),
     ("fig3a", "Fig. 3A: Pareto fronts, passive prostheses, non-amputee and replacement levels"),
@@ -81,6 +85,76 @@ def first_ankle_share(row):
     return None
 
 
+def job_dir(results, name, summary, job):
+    return results / name / summary["dirs"].get(job, job)
+
+
+def job_file(results, name, summary, job, file):
+    """A JSON file of a job folder, or None."""
+    path = job_dir(results, name, summary, job) / file
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def gaitopt_binary():
+    for p in (Path("target/release/gaitopt"), Path(shutil.which("gaitopt") or "")):
+        if p.is_file():
+            return p
+    return None
+
+
+def verify_all(results):
+    """Runs `gaitopt verify` on every converged job's solution.json; writes
+    results/verify.csv and returns {(sweep, job): (passed, lowest_mm per foot)}."""
+    binary = gaitopt_binary()
+    out = {}
+    if binary is None:
+        return out
+    lines = ["sweep,job,verify,lowest_clearance_mm"]
+    for name in ALL_SH:
+        s = load(results, name)
+        if s is None:
+            continue
+        for r in s["rows"]:
+            if not r.get("converged"):
+                continue
+            path = job_dir(results, name, s, r["job"]) / "solution.json"
+            run = subprocess.run([str(binary), "verify", str(path)], capture_output=True, text=True)
+            lowest = {}
+            for line in run.stdout.splitlines():
+                # "  swing clearance, bio foot     lowest -0.00 mm (toe_bio in 000T; ..."
+                if line.strip().startswith("swing clearance,") and " lowest " in line:
+                    foot = line.split(",")[1].split()[0]
+                    lowest[foot] = float(line.split(" lowest ")[1].split()[0])
+            out[(name, r["job"])] = (run.returncode == 0, lowest)
+            low = min(lowest.values()) if lowest else ""
+            lines.append(f"{name},{r['job']},{'PASSED' if run.returncode == 0 else 'FAILED'},{low}")
+    (results / "verify.csv").write_text("\n".join(lines) + "\n")
+    return out
+
+
+def optima_seen(results, name, summary, row):
+    """Distinct objectives this job's solves ended at: the seeds of its own solve (its
+    solution.json's optima, or the chain's original when a re-solve replaced it) and every
+    converged re-solve of the certification, merged within 1e-3 (relative)."""
+    objs = []
+    state = job_file(results, name, summary, row["job"], "certify.json") or {}
+    base = "solution.json"
+    if state.get("current") is not None:
+        base = "attempts/original/solution.json"
+    doc = job_file(results, name, summary, row["job"], base)
+    if doc:
+        objs += [o["objective"] for o in doc["status"].get("optima", []) if o.get("objective") is not None]
+    objs += [a["objective"] for a in state.get("attempts", []) if a.get("converged") and a.get("objective") is not None]
+    distinct = []
+    for o in sorted(objs):
+        if not distinct or o > distinct[-1] * (1 + 1e-3):
+            distinct.append(o)
+    return len(distinct), len(objs)
+
+
 def sweep_span(folder, summary):
     """Wall time of a sweep: from the first job's start (its command.txt is written when it
     starts) to the last job's solution.json."""
@@ -114,8 +188,9 @@ def run_table(results):
     out = [
         "| sweep | jobs | converged | not converged or not run | copied from another sweep | "
         "sweep wall time | job time (sum) | cold jobs: median s (count) | "
-        "warm-started: median s (range) | iterations (range) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "warm-started: median s (range) | iterations (range) | certified (of converged) | "
+        "re-solves kept / tried (rounds) |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     failures = []
     total_job = 0.0
@@ -123,7 +198,7 @@ def run_table(results):
         s = load(results, name)
         if s is None:
             if name in ALL_SH:
-                out.append(f"| {name} | not run | | | | | | | | |")
+                out.append(f"| {name} | not run | | | | | | | | | | |")
             continue
         rows = s["rows"]
         done = [r for r in rows if r.get("converged")]
@@ -143,10 +218,20 @@ def run_table(results):
         )
         cold_txt = f"{statistics.median(cold):.1f} ({len(cold)})" if cold else "-"
         its_txt = f"{min(its)}-{max(its)}" if its else "-"
+        cert = s.get("certify")
+        if cert:
+            n_cert = sum(1 for r in done if r.get("certified"))
+            kept = sum(r.get("repairs") or 0 for r in rows)
+            tried = sum(r.get("attempts") or 0 for r in rows)
+            cert_txt = f"{n_cert} of {len(done)}"
+            rounds = f"{cert.get('rounds')}{', capped' if cert.get('capped') else ''}"
+            rep_txt = f"{kept} / {tried} ({rounds})"
+        else:
+            cert_txt, rep_txt = "not certified", "-"
         out.append(
             f"| {name} | {len(s['jobs'])} | {len(done)} | {len(bad) + len(missing)} | "
             f"{len(rows) - len(solved)} | {minutes(span)} | {minutes(job)} | {cold_txt} | "
-            f"{warm_txt} | {its_txt} |"
+            f"{warm_txt} | {its_txt} | {cert_txt} | {rep_txt} |"
         )
     return out, failures, total_job
 
@@ -158,6 +243,7 @@ def job_table(summary):
     head = varied + [
         "status", "iterations", "wall s", "start", "human cost rate",
         "prosthesis cost rate", f"duty {legs[0]} / {legs[1]}", "stride time", "peak torque",
+        "certified (re-solves kept / tried)",
     ]
     out = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in summary["rows"]:
@@ -171,6 +257,8 @@ def job_table(summary):
             f"{f(r.get('duty_factor_' + legs[0]), 3)} / {f(r.get('duty_factor_' + legs[1]), 3)}",
             f(r.get("stride_time"), 3),
             f(r.get("prosthesis_peak_torque"), 3) if amputee else "-",
+            ("yes" if r.get("certified") else "no") + f" ({r.get('repairs') or 0} / {r.get('attempts') or 0})"
+            if "certified" in r else "-",
         ]
         out.append("| " + " | ".join(cells) + " |")
     return out
@@ -253,14 +341,14 @@ def findings(results):
             xs = [m for m, _ in pts]
             slope, _, r2 = linfit(xs, [r["human_cost_rate"] for _, r in pts])
             total += 1
-            if slope > 0 and r2 >= 0.8:
+            if slope > 0 and r2 >= 0.9:
                 linear.append(l)
             parts.append(f"{l}: slope {slope:+.4f}, R² {r2:.2f}")
         verdict = (
             "yes"
             if len(linear) == total
             else f"at {len(linear)} of {total} lambdas ({', '.join(map(str, linear))}): "
-            f"slope positive and R² >= 0.8"
+            f"slope positive and R² >= 0.9"
         )
         out.append(
             f"| lighter prostheses cost less, roughly linearly in mass | {verdict} | "
@@ -306,7 +394,7 @@ def findings(results):
         pv = [r for r in passive["rows"] if ok(r)]
         key = passive["varied"][0] if passive["varied"] else None
         txt = ", ".join(f"K = {r.get(key)}: {r['human_cost_rate']:.4f}" for r in pv)
-        hi_l = max(k[0] for k in by)
+        hi_l = max((k[0] for k in by), default=None)
         sym_hi, asym_hi = by.get((hi_l, True)), by.get((hi_l, False))
         best = min(pv, key=lambda r: r["human_cost_rate"]) if pv else None
         if best and ok(sym_hi) and ok(asym_hi):
@@ -384,6 +472,237 @@ def findings(results):
     return out
 
 
+def torque_bound(results):
+    """The motor's torque limit in M g l: configs/models/amputee.toml's `torque_limit` over
+    the units of a solution of the run."""
+    import tomllib
+
+    model = tomllib.loads(Path("configs/models/amputee.toml").read_text())
+    limit = next((a["torque_limit"] for a in model.get("actuator", []) if "torque_limit" in a), None)
+    s = load(results, "fig3a")
+    doc = job_file(results, "fig3a", s, s["rows"][0]["job"], "solution.json") if s and s["rows"] else None
+    if limit is None or doc is None:
+        return None
+    u = doc["units"]
+    return limit / (u["mass_kg"] * u["gravity_m_s2"] * u["length_m"])
+
+
+FRONTS = [("fig3a", "symmetry"), ("fig4a", "prosthesis.mass_factor"), ("fig4b", "speed"), ("figS3", "cost_model")]
+
+
+def fronts(results):
+    """Every Pareto front of the run: (sweep, key, value, [(lambda, row)] of its converged
+    rows by lambda)."""
+    out = []
+    for name, key in FRONTS:
+        s = load(results, name)
+        if not s:
+            continue
+        values = []
+        for r in s["rows"]:
+            if r.get(key) not in values:
+                values.append(r.get(key))
+        for v in values:
+            pts = sorted(
+                ((r["lambda"], r) for r in s["rows"] if r.get(key) == v and ok(r)),
+                key=lambda t: t[0],
+            )
+            out.append((name, key, v, pts))
+    return out
+
+
+def monotone(pts):
+    """The steps along lambda where the human cost rises or the prosthesis cost falls by
+    more than the margin."""
+    bad = []
+    for (l0, a), (l1, b) in zip(pts, pts[1:]):
+        h0, h1 = a["human_cost_rate"], b["human_cost_rate"]
+        p0, p1 = a["prosthesis_cost_rate"], b["prosthesis_cost_rate"]
+        if h1 > h0 + MARGIN * abs(h0):
+            bad.append(f"human {h0:.4f} -> {h1:.4f} from lambda {l0} to {l1}")
+        if p1 < p0 - MARGIN * abs(p0):
+            bad.append(f"prosthesis {p0:.4f} -> {p1:.4f} from lambda {l0} to {l1}")
+    return bad
+
+
+def search(results, verified):
+    """The search behind the fronts: distinct optima per job, certification, the fronts'
+    monotonicity, and the verification of every converged solution."""
+    out = [
+        "| sweep | converged jobs | certified | jobs whose solves found more than one optimum "
+        "(most found) | solves per job (seeds' optima + re-solves) | `gaitopt verify` passed |",
+        "|---|---|---|---|---|---|",
+    ]
+    failed = []
+    for name, _ in SWEEPS:
+        s = load(results, name)
+        if s is None:
+            continue
+        done = [r for r in s["rows"] if ok(r)]
+        seen = [optima_seen(results, name, s, r) for r in done]
+        multi = [n for n, _ in seen if n > 1]
+        solves = [m for _, m in seen]
+        ver = [verified.get((name, r["job"])) for r in done]
+        passed = sum(1 for v in ver if v and v[0])
+        failed += [(name, r["job"], v[1]) for r, v in zip(done, ver) if v and not v[0]]
+        cert = (
+            f"{sum(1 for r in done if r.get('certified'))} of {len(done)}"
+            if s.get("certify")
+            else "not certified"
+        )
+        out.append(
+            f"| {name} | {len(done)} | {cert} | {len(multi)} ({max(multi) if multi else 1}) | "
+            f"{min(solves) if solves else 0}-{max(solves) if solves else 0} | "
+            f"{passed} of {sum(1 for v in ver if v)} |"
+        )
+    out += [
+        "",
+        "A job's solves are the seeds of its own solve (each cold chain head screens 16 "
+        "starts and refines one; a lone job refines 4 or 2 of 16) and the re-solves of the "
+        "certification (from the solutions that beat it and, in the mass and speed sweeps, "
+        "from its neighbours at the same lambda); their end points are merged when their "
+        "objectives agree within 1e-3 (relative). `certified`: converged and beaten by no other "
+        "converged solution of its decision space under its own weights (`docs/sweeps.md`, "
+        "\"Certified fronts\"). `gaitopt verify` re-integrates each solution 16 times finer and "
+        "checks the constraints, the costs and the swing clearance (tolerance 0.1 mm) between "
+        "the nodes; per job in `results/verify.csv`.",
+        "",
+    ]
+    if failed:
+        out += ["Solutions that `gaitopt verify` failed:", ""]
+        out += [f"- {n} / {j}: lowest swing point {lo} mm" for n, j, lo in failed]
+        out += [""]
+    fr = fronts(results)
+    bad = [(n, k, v, monotone(p)) for n, k, v, p in fr]
+    bad = [b for b in bad if b[3]]
+    uncert = [
+        (n, k, v, [l for l, r in p if not r.get("certified")]) for n, k, v, p in fr
+    ]
+    uncert = [u for u in uncert if u[3]]
+    out.append(
+        f"**Monotone fronts.** Along lambda the human cost must not rise and the prosthesis "
+        f"cost must not fall (margin {MARGIN:g}, relative): {len(fr) - len(bad)} of {len(fr)} "
+        f"fronts are monotone in both."
+        + (
+            " Not monotone: "
+            + "; ".join(f"{n} {k} = {cell(v)}: {', '.join(b)}" for n, k, v, b in bad)
+            + "."
+            if bad
+            else ""
+        )
+        + (
+            " Fronts with points that are not certified: "
+            + "; ".join(f"{n} {k} = {cell(v)} at lambda {', '.join(map(str, ls))}" for n, k, v, ls in uncert)
+            + "."
+            if uncert
+            else f" Every point of every front is certified."
+        )
+    )
+    return out
+
+
+def headline(results):
+    """The paper's headline (amputee below the replacement strategy, below the non-amputee)
+    at the end of the front, for each cost model, next to Table S5's lambda = 0.95 cell."""
+    nons = load(results, "figS3-non-amputee")
+    s3 = load(results, "figS3")
+    fig3a = load(results, "fig3a")
+    if not (nons and (s3 or fig3a)):
+        return []
+    bound = torque_bound(results)
+    chains = {}
+    if s3:
+        for (m, l), r in rows_by(s3, "cost_model", "lambda").items():
+            chains.setdefault(m, {})[l] = r
+    if fig3a and "alexander-minetti" not in chains:
+        chains["alexander-minetti"] = {l: r for (l, sym), r in rows_by(fig3a, "lambda", "symmetry").items() if not sym}
+    head = ["cost model", "non-amputee", "replacement"] + [f"amputee λ = {l}" for l in HIGH_LAMBDAS]
+    out = [
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
+    verdicts = []
+    for (model,), n in rows_by(nons, "cost_model").items():
+        if not ok(n):
+            continue
+        h = n["human_cost_rate"]
+        rep = h * (1 - first_ankle_share(n))
+        cells = [model, f"{h:.4f}", f"{rep:.4f}"]
+        below = []
+        for l in HIGH_LAMBDAS:
+            a = chains.get(model, {}).get(l)
+            if not ok(a):
+                cells.append("-")
+                continue
+            ah = a["human_cost_rate"]
+            mark = "**" if ah < rep else ""
+            tq = a.get("prosthesis_peak_torque")
+            tq_txt = f", torque {tq:.3f}" + (f" ({100 * tq / bound:.0f}% of bound)" if bound and tq is not None else "") if tq is not None else ""
+            cells.append(f"{mark}{ah:.4f}{mark}{tq_txt}")
+            if ah < rep:
+                below.append(l)
+        out.append("| " + " | ".join(cells) + " |")
+        verdicts.append(f"{model}: below the replacement at lambda {', '.join(map(str, below)) or 'none'}")
+    out += [
+        "",
+        "Human cost rate of the asymmetric amputee (chains of `figS3`; Alexander-Minetti's is "
+        "Fig. 3A's chain) at the high-lambda end of the front, with the peak prosthesis torque "
+        "in M g l"
+        + (f" (bound {bound:.3f})" if bound else "")
+        + "; bold: below the replacement strategy. Non-amputee: `figS3-non-amputee`; "
+        "replacement = non-amputee × (1 − the share of the muscles crossing one ankle). "
+        + "; ".join(verdicts)
+        + ".",
+    ]
+    return out
+
+
+def default_case(results):
+    """The default case (lambda 0.95, r = 0.05 m, 1.3 m/s, Alexander-Minetti) as each
+    solve of the run found it, against the independent implementation's gait."""
+    rows = []
+    fig3a = load(results, "fig3a")
+    if fig3a:
+        r = rows_by(fig3a, "lambda", "symmetry").get((0.95, False))
+        if ok(r):
+            rows.append(("`fig3a` lambda = 0.95 (chain point, certified)" if r.get("certified") else "`fig3a` lambda = 0.95 (chain point)", r))
+    cold = load(results, "tableS5-amputee")
+    if cold:
+        r = rows_by(cold, "cost_model").get(("alexander-minetti",))
+        if ok(r):
+            rows.append(("`tableS5-amputee` alexander-minetti (cold: 16 starts screened, 2 refined)", r))
+    main_job = results / "amputee" / "solution.json"
+    if main_job.exists():
+        doc = json.loads(main_job.read_text())
+        if doc["status"]["converged"]:
+            sm = doc["summary"]
+            rows.append(("`scripts/main.sh` (16 starts screened, 4 refined)", {
+                "total_cost_rate": sm["total_cost_rate"], "human_cost_rate": sm["human_cost_rate"],
+                "prosthesis_cost_rate": sm["prosthesis_cost_rate"],
+                "duty_factor_bio": sm["duty_factor"]["bio"], "duty_factor_pros": sm["duty_factor"]["pros"]}))
+    if not rows:
+        return []
+    out = [
+        "| solve | total | human | prosthesis | duty bio / pros | target 0.174 |",
+        "|---|---|---|---|---|---|",
+    ]
+    for label, r in rows:
+        t = r["total_cost_rate"]
+        out.append(
+            f"| {label} | {t:.5f} | {r['human_cost_rate']:.5f} | {r['prosthesis_cost_rate']:.4f} | "
+            f"{r['duty_factor_bio']:.3f} / {r['duty_factor_pros']:.3f} | {'met' if t <= 0.174 else 'missed'} |"
+        )
+    out += [
+        "| independent implementation, as it solved the same specification | 0.1785 | 0.1577 | 0.573 | | |",
+        "| the same gait, recomputed with the corrected `v_max` | 0.1738 | 0.1527 | 0.573 | | |",
+        "",
+        "The last two rows are an independent implementation of the same model specification "
+        "(clearance at every RK4 sample, elastic tendon, 4 sub-steps), quoted as the reference "
+        "the default case must reach; every other number is this run's.",
+    ]
+    return out
+
+
 def differences(results):
     """The run's numbers where they differ from the paper's, with the reason."""
     out = []
@@ -406,23 +725,26 @@ def differences(results):
         pts = sorted((m, r["human_cost_rate"]) for (m, l), r in by.items() if l == 0.95 and ok(r))
         if pts:
             txt = ", ".join(f"{m}: {h:.4f}" for m, h in pts)
+            hs = [h for _, h in pts]
+            rising = all(b >= a for a, b in zip(hs, hs[1:]))
             out.append(
-                f"- **Local optima.** One seed per job, warm-started along each chain, "
-                f"finds local optima: at lambda = 0.95 the human cost against foot mass is "
-                f"{txt}, not monotonic. The chains that end at lambda = 0.95 from "
-                f"different masses land in different optima; the front of one chain is an "
-                f"upper bound on the global front."
+                f"- **Mass at lambda = 0.95.** The human cost against foot mass is {txt}: "
+                + ("non-decreasing in mass." if rising else
+                   "not monotonic in mass: the chains that reach lambda = 0.95 from different "
+                   "masses end in different basins, which the neighbour re-solves of the "
+                   "certification did not bring together.")
             )
     non = load(results, "fig3a-non-amputee")
     if non:
         n = [r for r in non["rows"] if ok(r)]
         if n:
             r = n[0]
+            dr, dl = r.get("duty_factor_right", 0), r.get("duty_factor_left", 0)
             out.append(
                 f"- **Non-amputee**: {r['human_cost_rate']:.4f} against the paper's 0.1054, "
                 f"{r.get('seeds_reaching_best')} of {r.get('seeds_tried')} seeds reaching the "
-                f"best, duty factors {r.get('duty_factor_right', 0):.3f} / "
-                f"{r.get('duty_factor_left', 0):.3f} (the paper's is symmetric), share of "
+                f"best, duty factors {dr:.3f} / {dl:.3f} "
+                f"({'symmetric within 0.02, as the paper' if abs(dr - dl) <= 0.02 else 'the paper: symmetric'}), share of "
                 f"the muscles crossing each ankle {100 * r.get('ankle_share_right', 0):.1f}% / "
                 f"{100 * r.get('ankle_share_left', 0):.1f}% (paper 41%). The rigid-tendon "
                 f"variant finds a symmetric optimum at 0.1528 with a 36% ankle share "
@@ -476,7 +798,7 @@ def main():
         + (
             f"was stopped after **{minutes(a.wall_seconds)}** ({a.stopped}), "
             if a.stopped
-            else f"took **{minutes(a.wall_seconds)}** wall time (target 60 min), "
+            else f"took **{minutes(a.wall_seconds)}** wall time (target 90 min), "
         )
         + f"including `scripts/setup.sh` (it installs Ipopt where it is missing) and the "
         f"release build; the own "
@@ -505,7 +827,13 @@ def main():
     else:
         o += ["Every job converged."]
     o += [""]
+    verified = verify_all(res)
+    o += ["## The default case", "", *default_case(res), ""]
+    o += ["## The search behind the fronts", "", *search(res, verified), ""]
     o += ["## Findings", "", *findings(res), ""]
+    hl = headline(res)
+    if hl:
+        o += ["## The end of the front: the paper's headline per cost model", "", *hl, ""]
     diff = differences(res)
     if diff:
         o += ["## Differences from the paper", "", *diff, ""]

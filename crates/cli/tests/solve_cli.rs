@@ -325,6 +325,46 @@ fn tiny_solution(dir: &Path, model: &str, lambda: &str, out: &str) -> PathBuf {
     path
 }
 
+/// `strategy.lambda_predictor`: a warm start from the same problem at another lambda is
+/// moved along the front's tangent before the re-solve (its stage is named `tangent`);
+/// from a problem that differs in more than lambda (here the speed) it is not.
+#[test]
+fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_lambda() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = tiny_solution(
+        dir.path(),
+        "configs/models/amputee.toml",
+        "lambda=0.5",
+        "src",
+    );
+    let stage_of = |sets: &[&str]| {
+        let cfg = write_config(
+            dir.path(),
+            "seeds = 1\nsegments = 2\nsubsteps = 1\n[strategy]\nstarts = 1\n\
+             lambda_predictor = true\n[solver]\nmax_iter = 3\n",
+        );
+        let mut cmd = gaitopt();
+        cmd.arg("solve")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join("out"));
+        cmd.arg("--init").arg(&src);
+        for s in sets {
+            cmd.args(["--set", s]);
+        }
+        let (_, _, err) = run(&mut cmd);
+        let first = err
+            .lines()
+            .find_map(|l| l.split_once(" done: ").map(|(head, _)| head.to_string()))
+            .unwrap_or_default();
+        (first, err)
+    };
+    let (stage, err) = stage_of(&["lambda=0.55"]);
+    assert!(stage.ends_with("tangent"), "{stage}\n{err}");
+    let (stage, err) = stage_of(&["lambda=0.55", "speed=1.2"]);
+    assert!(stage.ends_with("warm"), "{stage}\n{err}");
+}
+
 /// `--init` with several files, or with a folder of solutions, gives one seed per file,
 /// each recorded with its file as origin.
 #[test]
@@ -461,7 +501,7 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
     let cfg = write_config(dir.path(), "seeds = 1\nsegments = 2\nsubsteps = 1\n");
     let config = gaitopt_solve::load(&cfg, &[]).unwrap();
     let problem = config.problem().unwrap();
-    let start = gaitopt_solve::init::read_init(&src, &problem).unwrap();
+    let start = gaitopt_solve::init::read_init(&src, &config, &problem).unwrap();
     let layout = problem.layout();
     assert_eq!(start.x.len(), layout.len());
     assert!(start.multipliers.is_none());

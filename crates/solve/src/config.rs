@@ -169,6 +169,11 @@ pub struct StrategyConfig {
     /// this resolution, warm, then the full problem from that. Skipped unless it is below
     /// `substeps`.
     pub middle_substeps: usize,
+    /// Start a warm-started seed along the front's tangent: when the `--init` solution is
+    /// this problem at another `lambda`, its point and multipliers are moved by the
+    /// parametric sensitivity `d(x, y)/d lambda` times the step in `lambda` before the
+    /// warm re-solve.
+    pub lambda_predictor: bool,
     /// Members of the guess family screened when there is no `--init`; the best `seeds`
     /// of them are refined. At most `seeds`: no screening, seeds `0..seeds` are refined
     /// directly (member 0 is the original built-in guess).
@@ -219,6 +224,7 @@ impl Default for StrategyConfig {
             hessian_threads: 0,
             hessian_substeps: 0,
             middle_substeps: 2,
+            lambda_predictor: false,
             starts: 16,
             screen_max_iter: 1000,
             screen_violation: 1e-3,

@@ -10,6 +10,7 @@
 //! counterpart at the actuator's ankle (sum of moment arm x force), divided by the torque
 //! limit and clipped to +-1. Multipliers are dropped (the problem's rows differ).
 
+use crate::config::Config;
 use crate::run::WarmStart;
 use gaitopt_transcription::GaitProblem;
 use serde_json::Value;
@@ -50,10 +51,11 @@ pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
 
 /// Reads `path` as a start of `problem`: as it is when its decision vector fits, else
 /// mapped from its model (see the module documentation).
-pub fn read_init(path: &Path, problem: &GaitProblem) -> Result<WarmStart, String> {
+pub fn read_init(path: &Path, config: &Config, problem: &GaitProblem) -> Result<WarmStart, String> {
     let doc = crate::solution::read_document(path)?;
-    let start = crate::solution::warm_start_of(&doc, path)?;
+    let mut start = crate::solution::warm_start_of(&doc, path)?;
     if start.x.len() == problem.layout().len() {
+        start.source_lambda = crate::predict::same_but_lambda(&doc["problem"], config);
         return Ok(start);
     }
     map_model(&doc, &start.x, problem).map_err(|e| format!("{}: {e}", path.display()))
@@ -177,6 +179,7 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
     Ok(WarmStart {
         x: z,
         multipliers: None,
+        source_lambda: None,
     })
 }
 

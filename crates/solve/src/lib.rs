@@ -12,6 +12,7 @@ pub mod clearance;
 pub mod config;
 pub mod init;
 pub mod optima;
+pub mod predict;
 pub mod run;
 pub mod search;
 pub mod solution;

@@ -270,6 +270,9 @@ pub struct WarmStart {
     pub x: Vec<f64>,
     /// Constraint and bound multipliers of the neighbour's solution.
     pub multipliers: Option<Multipliers>,
+    /// The neighbour's cost weight `lambda`, when its problem is this one in every other
+    /// respect (then `strategy.lambda_predictor` may step along the front's tangent).
+    pub source_lambda: Option<f64>,
 }
 
 /// The single `--init` start of [`solve`] and [`solve_seeds`] as a start list.
@@ -391,6 +394,7 @@ pub fn refine(
             point: &c.x,
             warm_started: c.warm_started,
             multipliers: c.multipliers.as_ref().filter(|m| fits(m)),
+            source_lambda: c.source_lambda,
             perturbation: c.perturbation,
             screened,
         };
@@ -408,6 +412,8 @@ struct Start<'a> {
     point: &'a [f64],
     /// `point` is a solved neighbour's.
     warm_started: bool,
+    /// The neighbour's `lambda`, when only `lambda` differs from this problem.
+    source_lambda: Option<f64>,
     /// The neighbour's multipliers, when it has them and they fit.
     multipliers: Option<&'a Multipliers>,
     /// Random perturbation number of `point` (0 = none).
@@ -435,15 +441,31 @@ fn solve_seed(
     full.reset_hessian();
     let direct = match start.multipliers {
         Some(m) if start.perturbation == 0 && config.strategy.warm_max_iter > 0 => {
+            // along the front's tangent from the neighbour's solution, when asked and
+            // computable; else from the neighbour's point itself
+            let predicted = start
+                .source_lambda
+                .filter(|_| config.strategy.lambda_predictor)
+                .and_then(|from| {
+                    crate::predict::predict(config, &full.problem, start.point, m, from).ok()
+                });
+            let (point, m) = match &predicted {
+                Some((x, pm)) => (x.as_slice(), pm),
+                None => (start.point, m),
+            };
             let r = warm_stage(
                 config,
                 full,
-                start.point,
+                point,
                 m,
                 config.strategy.warm_max_iter,
                 progress,
                 seed,
-                "warm",
+                if predicted.is_some() {
+                    "tangent"
+                } else {
+                    "warm"
+                },
             );
             iterations += r.iterations;
             wall += r.wall;

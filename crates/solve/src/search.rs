@@ -95,6 +95,8 @@ pub struct Candidate {
     pub multipliers: Option<Multipliers>,
     /// `x` is a solved neighbour's.
     pub warm_started: bool,
+    /// The neighbour's `lambda`, when only `lambda` differs from this problem.
+    pub source_lambda: Option<f64>,
     /// Random perturbation number applied to `x` (0 = none).
     pub perturbation: u64,
 }
@@ -162,6 +164,7 @@ pub fn candidate(
             x: guess_from(problem, &layout, &params),
             multipliers: None,
             warm_started: false,
+            source_lambda: None,
             perturbation: 0,
         });
     }
@@ -177,6 +180,7 @@ pub fn candidate(
         x: init.start.x.clone(),
         multipliers: init.start.multipliers.clone(),
         warm_started: true,
+        source_lambda: init.start.source_lambda,
         perturbation: u64::from(perturbation),
     })
 }

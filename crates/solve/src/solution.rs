@@ -470,7 +470,11 @@ pub fn read_warm_start(path: &Path) -> Result<WarmStart, String> {
 pub(crate) fn warm_start_of(doc: &Value, path: &Path) -> Result<WarmStart, String> {
     let x = numbers(doc, &["decision_vector"], path)?;
     let multipliers = multipliers_of(doc, path)?;
-    Ok(WarmStart { x, multipliers })
+    Ok(WarmStart {
+        x,
+        multipliers,
+        source_lambda: None,
+    })
 }
 
 /// The `multipliers` of a document written with [`multipliers_json`] (`None` when null or
@@ -489,7 +493,7 @@ pub(crate) fn multipliers_of(doc: &Value, path: &Path) -> Result<Option<Multipli
 /// Reads the result of a one-seed worker's solution file back as a seed result.
 pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult, String> {
     let v = read_document(path)?;
-    let WarmStart { x, multipliers } = warm_start_of(&v, path)?;
+    let WarmStart { x, multipliers, .. } = warm_start_of(&v, path)?;
     let s = &v["status"]["seeds"][0];
     let num = |key: &str| s[key].as_f64().unwrap_or(f64::INFINITY);
     let status = s["status"].as_str().unwrap_or("unknown").to_string();

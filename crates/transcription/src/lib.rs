@@ -25,6 +25,7 @@ pub mod layout;
 pub mod nlp;
 pub mod problem;
 pub mod rows;
+pub mod sensitivity;
 pub mod stage_cost;
 
 pub use hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
@@ -34,3 +35,4 @@ pub use problem::{
     phase_sequence, GaitProblem, Phase, ProblemError, Prosthesis, Symmetry, PAPER_PHASES,
 };
 pub use rows::{RowKind, RowMeta};
+pub use sensitivity::{SensitivityError, Tangent};

@@ -785,6 +785,38 @@ impl GaitNlp {
         }
     }
 
+    /// Whether the Hessian given to Ipopt is the exact one (second-order adjoints or
+    /// differences of the exact gradient), not a quasi-Newton model.
+    pub fn has_exact_hessian(&self) -> bool {
+        self.hessian.is_some() && (self.exact_hessian || self.fd_hessian.is_some())
+    }
+
+    /// Gradients of the human and the prosthesis cost rates, `C_met / T` and
+    /// `C_pros / T`, at the cached point (requires derivatives): the objective's gradient
+    /// is `w_met` times the first plus `w_pros` times the second.
+    pub fn cost_rate_gradients(&self) -> [Vec<f64>; 2] {
+        let n = self.layout.len();
+        let mut grads = [vec![0.0; n], vec![0.0; n]];
+        let (cm, cp, t) = self.costs();
+        let np = self.integrator.np();
+        let nx = self.layout.nx;
+        for node in self.layout.all_nodes() {
+            let s = &self.cache.segs[self.layout.ordinal(node)];
+            let cols = self.seg_cols(node);
+            for (k, grad) in grads.iter_mut().enumerate() {
+                for (j, &c) in cols.iter().enumerate() {
+                    grad[c] += s.sens[(nx + k) * np + j] / t;
+                }
+            }
+        }
+        for (grad, rate) in grads.iter_mut().zip([cm / t, cp / t]) {
+            for p in 0..self.layout.phases {
+                grad[self.layout.duration(p)] -= rate / t;
+            }
+        }
+        grads
+    }
+
     /// Constraint values at the cached point.
     pub fn constraint_values(&mut self, g: &mut [f64]) {
         let mut buf = std::mem::take(&mut self.g_buf);

@@ -83,7 +83,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let inits = files
         .iter()
         .map(|p| {
-            gaitopt_solve::init::read_init(p, &problem).map(|start| InitStart {
+            gaitopt_solve::init::read_init(p, &config, &problem).map(|start| InitStart {
                 file: p.display().to_string(),
                 start,
             })
