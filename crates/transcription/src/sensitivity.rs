@@ -123,21 +123,21 @@ impl GaitNlp {
         };
         let mut col_of = vec![usize::MAX; n];
         let mut free = 0;
-        for j in 0..n {
+        for (j, c) in col_of.iter_mut().enumerate() {
             if !held(j) {
-                col_of[j] = free;
+                *c = free;
                 free += 1;
             }
         }
         let meta = self.rows();
         let mut row_of = vec![usize::MAX; rows];
         let mut active = 0;
-        for i in 0..rows {
+        for (i, r) in row_of.iter_mut().enumerate() {
             let (l, u) = (meta.lower[i], meta.upper[i]);
             let tight = (l.is_finite() && g[i] - l <= ACTIVE_SLACK * (1.0 + l.abs()))
                 || (u.is_finite() && u - g[i] <= ACTIVE_SLACK * (1.0 + u.abs()));
             if l == u || tight || m.g[i].abs() > ACTIVE_MULTIPLIER {
-                row_of[i] = free + active;
+                *r = free + active;
                 active += 1;
             }
         }
@@ -173,24 +173,19 @@ impl GaitNlp {
             .sp_lu()
             .map_err(|e| SensitivityError::Factor(format!("{e:?}")))?;
         let mut rhs = faer::Mat::<f64>::zeros(dim, 1);
-        for j in 0..n {
-            if col_of[j] != usize::MAX {
-                rhs[(col_of[j], 0)] = -(grad_h[j] - grad_p[j]);
+        for (j, &c) in col_of.iter().enumerate() {
+            if c != usize::MAX {
+                rhs[(c, 0)] = -(grad_h[j] - grad_p[j]);
             }
         }
         lu.solve_in_place(rhs.as_mut());
-        let mut dx = vec![0.0; n];
-        for j in 0..n {
-            if col_of[j] != usize::MAX {
-                dx[j] = rhs[(col_of[j], 0)];
-            }
-        }
-        let mut dy = vec![0.0; rows];
-        for i in 0..rows {
-            if row_of[i] != usize::MAX {
-                dy[i] = rhs[(row_of[i], 0)];
-            }
-        }
+        let unpack = |index: &[usize]| -> Vec<f64> {
+            index
+                .iter()
+                .map(|&k| if k == usize::MAX { 0.0 } else { rhs[(k, 0)] })
+                .collect()
+        };
+        let (dx, dy) = (unpack(&col_of), unpack(&row_of));
         if dx.iter().chain(&dy).any(|v| !v.is_finite()) {
             return Err(SensitivityError::NotFinite);
         }
