@@ -390,7 +390,7 @@ fn every_shipped_sweep_file_checks_out() {
         ("fig3a-non-amputee.toml", 1, 1),
         ("fig4a.toml", 50, 5),
         ("fig4b.toml", 45, 5),
-        ("figS3.toml", 30, 3),
+        ("figS3.toml", 39, 3),
         ("figS3-non-amputee.toml", 3, 3),
         ("tableS5-amputee.toml", 3, 3),
     ];
