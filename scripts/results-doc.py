@@ -56,8 +56,7 @@ def load(results, name):
         return None
     summary = json.loads(path.read_text())
     for r in summary["rows"]:
-        job = results / name / summary["dirs"].get(r["job"], r["job"]) / "job.json"
-        src = json.loads(job.read_text()).get("reused_from") if job.exists() else None
+        src = (job_file(results, name, summary, r["job"], "job.json") or {}).get("reused_from")
         r["_reused"] = Path(src).parent.name if src else None
     return summary
 
@@ -155,12 +154,12 @@ def optima_seen(results, name, summary, row):
     return len(distinct), len(objs)
 
 
-def sweep_span(folder, summary):
+def sweep_span(results, name, summary):
     """Wall time of a sweep: from the first job's start (its command.txt is written when it
     starts) to the last job's solution.json."""
     starts, ends = [], []
     for job in summary["rows"]:
-        d = folder / summary["dirs"].get(job["job"], job["job"])
+        d = job_dir(results, name, summary, job["job"])
         if (d / "command.txt").exists():
             starts.append((d / "command.txt").stat().st_mtime)
         if (d / "solution.json").exists():
@@ -211,7 +210,7 @@ def run_table(results):
         warm = [r["wall_seconds"] for r in solved if r.get("init")]
         its = [r["iterations"] for r in solved if r.get("iterations") is not None]
         job = sum(r["wall_seconds"] for r in solved)
-        span = sweep_span(results / name, s)
+        span = sweep_span(results, name, s)
         total_job += job if name in ALL_SH else 0.0
         warm_txt = (
             f"{statistics.median(warm):.1f} ({min(warm):.0f}-{max(warm):.0f})" if warm else "-"

@@ -99,7 +99,12 @@ fn stages_of(middle: &str, substeps: &str) -> Vec<String> {
         .arg(&cfg)
         .arg("--out")
         .arg(dir.path()));
-    // "seed 0 coarse done: ...", "seed 0   full done: ..."
+    stage_names(&err)
+}
+
+/// The stages a solve's progress output reports as done, in order ("seed 0 coarse
+/// done: ...", "seed 0   full done: ...").
+fn stage_names(err: &str) -> Vec<String> {
     err.lines()
         .filter_map(|l| l.split_once(" done: ").map(|(head, _)| head))
         .filter(|head| head.starts_with("seed "))
@@ -353,16 +358,13 @@ fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_l
             cmd.args(["--set", s]);
         }
         let (_, _, err) = run(&mut cmd);
-        let first = err
-            .lines()
-            .find_map(|l| l.split_once(" done: ").map(|(head, _)| head.to_string()))
-            .unwrap_or_default();
+        let first = stage_names(&err).into_iter().next().unwrap_or_default();
         (first, err)
     };
     let (stage, err) = stage_of(&["lambda=0.55"]);
-    assert!(stage.ends_with("tangent"), "{stage}\n{err}");
+    assert_eq!(stage, "tangent", "{err}");
     let (stage, err) = stage_of(&["lambda=0.55", "speed=1.2"]);
-    assert!(stage.ends_with("warm"), "{stage}\n{err}");
+    assert_eq!(stage, "warm", "{err}");
 }
 
 /// `--init` with several files, or with a folder of solutions, gives one seed per file,

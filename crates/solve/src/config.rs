@@ -48,6 +48,31 @@ pub enum ConfigError {
     Problem(#[from] gaitopt_transcription::ProblemError),
 }
 
+/// Config keys that change how a problem is solved or only weigh its costs (`lambda`), not
+/// its decision space.
+pub const SOLVE_KEYS: [&str; 4] = ["lambda", "seeds", "solver", "strategy"];
+
+/// A resolved config, as a solution file records it (`problem`), without the keys of
+/// `drop` and with its model by file name: the form in which two configs are compared.
+pub fn problem_without(problem: &serde_json::Value, drop: &[&str]) -> serde_json::Value {
+    let mut v = problem.clone();
+    if let Some(map) = v.as_object_mut() {
+        for k in drop {
+            map.remove(*k);
+        }
+        if let Some(m) = map.get_mut("model") {
+            let name = m
+                .as_str()
+                .and_then(|s| Path::new(s).file_name())
+                .map(|n| n.to_string_lossy().into_owned());
+            *m = name
+                .map(serde_json::Value::String)
+                .unwrap_or(serde_json::Value::Null);
+        }
+    }
+    v
+}
+
 fn invalid(field: &str, value: impl ToString, allowed: &str) -> ConfigError {
     ConfigError::Invalid {
         field: field.into(),

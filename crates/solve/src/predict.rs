@@ -3,12 +3,11 @@
 //! `lambda` ([`gaitopt_transcription::sensitivity`]) to this problem's `lambda`, starts the
 //! warm re-solve.
 
-use crate::config::{Config, HessianChoice};
+use crate::config::{problem_without, Config, SOLVE_KEYS};
 use crate::run::hessian_threads;
 use gaitopt_ipopt::Multipliers;
 use gaitopt_transcription::{GaitNlp, GaitProblem, HessianModel};
 use serde_json::Value;
-use std::path::Path;
 
 /// The `lambda` of a solution file's recorded problem when that problem is `config` in
 /// every other respect (the model compared by file name; `seeds`, `solver` and
@@ -16,22 +15,9 @@ use std::path::Path;
 /// differs or the file records no problem.
 pub fn same_but_lambda(recorded: &Value, config: &Config) -> Option<f64> {
     let lambda = recorded.get("lambda")?.as_f64()?;
-    let mut a = recorded.clone();
-    let mut b = serde_json::to_value(config).ok()?;
-    for v in [&mut a, &mut b] {
-        let o = v.as_object_mut()?;
-        for key in ["lambda", "seeds", "solver", "strategy"] {
-            o.remove(key);
-        }
-        if let Some(m) = o.get_mut("model") {
-            let name = m
-                .as_str()
-                .and_then(|s| Path::new(s).file_name())
-                .map(|n| n.to_string_lossy().into_owned());
-            *m = name.map(Value::String).unwrap_or(Value::Null);
-        }
-    }
-    (a == b).then_some(lambda)
+    let here = serde_json::to_value(config).ok()?;
+    (problem_without(recorded, &SOLVE_KEYS) == problem_without(&here, &SOLVE_KEYS))
+        .then_some(lambda)
 }
 
 /// The solution `(x, m)` of `problem` at `lambda = from`, moved to `problem.lambda` along
@@ -57,11 +43,12 @@ pub fn predict(
     if nlp.weights() == (1.0, 0.0) {
         return Err("the objective does not depend on lambda here".into());
     }
-    nlp.set_hessian(match config.strategy.hessian {
-        HessianChoice::FiniteDifference => HessianModel::FiniteDifference,
-        HessianChoice::Exact => HessianModel::Exact,
-        _ => HessianModel::Shared,
-    });
+    // the tangent needs the exact Hessian: a block quasi-Newton choice gives way to it
+    let model = match HessianModel::from(config.strategy.hessian) {
+        HessianModel::BlockBfgs | HessianModel::BlockSr1 => HessianModel::Shared,
+        exact => exact,
+    };
+    nlp.set_hessian(model);
     nlp.set_hessian_threads(hessian_threads(config));
     let t = nlp.lambda_tangent(x, m).map_err(|e| e.to_string())?;
     let (lo, hi) = nlp.variable_bounds();

@@ -47,6 +47,7 @@ use crate::grid::Job;
 use crate::run::{read_json, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
 use crate::spec::{CertifySettings, Sweep};
 use crate::summary::{row_from_solution, write_atomic, JobFacts, Row, Summary, SummaryError};
+use gaitopt_solve::config::{problem_without, SOLVE_KEYS};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
@@ -71,8 +72,6 @@ pub const CERTIFY_COLUMNS: [&str; 4] = ["certified", "repairs", "attempts", "rep
 
 /// Relative difference below which two cost rates are those of the same solution.
 const SAME_COSTS: f64 = 1e-12;
-/// Config keys that change how a problem is solved, not the problem.
-const SOLVE_KEYS: [&str; 4] = ["lambda", "seeds", "solver", "strategy"];
 /// Config keys of the symmetry constraint.
 const SYMMETRY_KEYS: [&str; 3] = ["symmetry", "symmetry_angle", "symmetry_rate"];
 /// Varied keys that are never neighbours: they change the problem size or only the solve.
@@ -99,28 +98,10 @@ pub struct Point {
     pub objective: f64,
 }
 
-/// `problem` without the keys of `drop`, its model by file name.
-fn strip(problem: &Value, drop: &[&str]) -> Value {
-    let mut v = problem.clone();
-    if let Some(map) = v.as_object_mut() {
-        for k in drop {
-            map.remove(*k);
-        }
-        if let Some(m) = map.get_mut("model") {
-            let name = m
-                .as_str()
-                .and_then(|s| Path::new(s).file_name())
-                .map(|n| n.to_string_lossy().into_owned());
-            *m = name.map(Value::String).unwrap_or(Value::Null);
-        }
-    }
-    v
-}
-
 /// The decision-space key of a resolved config: equal keys, equal problems apart from
 /// the objective's weights.
 pub fn decision_space(problem: &Value) -> Value {
-    strip(problem, &SOLVE_KEYS)
+    problem_without(problem, &SOLVE_KEYS)
 }
 
 impl Point {
@@ -149,7 +130,7 @@ impl Point {
         Some(Point {
             job: job.to_string(),
             space: decision_space(problem),
-            free_space: strip(problem, &free),
+            free_space: problem_without(problem, &free),
             symmetric: problem["symmetry"] == true,
             weights,
             human,

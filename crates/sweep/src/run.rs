@@ -252,15 +252,7 @@ pub(crate) fn same_problem(recorded: &Value, expected: &Value) -> bool {
 /// present, as a plan's are) are the same problem for [`same_problem`] when their keys
 /// are equal.
 pub(crate) fn problem_key(problem: &Value) -> Value {
-    let mut v = problem.clone();
-    if let Some(m) = v.get_mut("model") {
-        let name = m
-            .as_str()
-            .and_then(|s| Path::new(s).file_name())
-            .map(|n| n.to_string_lossy().into_owned());
-        *m = name.map(Value::String).unwrap_or(Value::Null);
-    }
-    v
+    gaitopt_solve::config::problem_without(problem, &[])
 }
 
 /// `recorded == expected`, where keys missing from `recorded` compare equal when

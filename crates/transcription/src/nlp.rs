@@ -767,10 +767,15 @@ impl GaitNlp {
 
     /// Objective gradient at the cached point (requires derivatives).
     pub fn objective_gradient(&self, grad: &mut [f64]) {
+        self.weighted_cost_gradient(self.weights(), grad);
+    }
+
+    /// Gradient of `(w_met C_met + w_pros C_pros) / T` at the cached point (requires
+    /// derivatives).
+    fn weighted_cost_gradient(&self, (wm, wp): (f64, f64), grad: &mut [f64]) {
         grad.fill(0.0);
-        let (wm, wp) = self.weights();
-        let (_, _, t) = self.costs();
-        let f = self.objective_value();
+        let (cm, cp, t) = self.costs();
+        let f = (wm * cm + wp * cp) / t;
         let np = self.integrator.np();
         let nx = self.layout.nx;
         for node in self.layout.all_nodes() {
@@ -797,23 +802,8 @@ impl GaitNlp {
     pub fn cost_rate_gradients(&self) -> [Vec<f64>; 2] {
         let n = self.layout.len();
         let mut grads = [vec![0.0; n], vec![0.0; n]];
-        let (cm, cp, t) = self.costs();
-        let np = self.integrator.np();
-        let nx = self.layout.nx;
-        for node in self.layout.all_nodes() {
-            let s = &self.cache.segs[self.layout.ordinal(node)];
-            let cols = self.seg_cols(node);
-            for (k, grad) in grads.iter_mut().enumerate() {
-                for (j, &c) in cols.iter().enumerate() {
-                    grad[c] += s.sens[(nx + k) * np + j] / t;
-                }
-            }
-        }
-        for (grad, rate) in grads.iter_mut().zip([cm / t, cp / t]) {
-            for p in 0..self.layout.phases {
-                grad[self.layout.duration(p)] -= rate / t;
-            }
-        }
+        self.weighted_cost_gradient((1.0, 0.0), &mut grads[0]);
+        self.weighted_cost_gradient((0.0, 1.0), &mut grads[1]);
         grads
     }
 
