@@ -84,6 +84,15 @@ fn an_intermediate_stage_of_one_substep_is_refused_with_the_range() {
     );
 }
 
+#[test]
+fn a_clearance_margin_beyond_a_centimetre_is_refused_with_the_range() {
+    let err = refused("clearance_margin = 0.02\n", &[]);
+    assert!(
+        err.contains("clearance_margin = 0.02") && err.contains("0 <= clearance_margin <= 0.01 m"),
+        "{err}"
+    );
+}
+
 /// The cold path's stages, in the order the progress lines name them.
 fn stages_of(middle: &str, substeps: &str) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();

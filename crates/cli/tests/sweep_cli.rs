@@ -411,6 +411,16 @@ fn every_shipped_sweep_file_checks_out() {
         assert_eq!(code, 0, "{name}: {err}");
         let head = format!("{jobs} jobs in {chains} chains");
         assert!(stdout.starts_with(&head), "{name}: {stdout}");
+        if name == "fig4b.toml" {
+            // the chain heads start outward from 1.3 m/s (heads_along)
+            for line in [
+                "chain 1: speed=0.9_lambda=0.1 => speed=0.7_lambda=0.1 -> ",
+                "chain 4: speed=1.3_lambda=0.1 -> ",
+                "chain 5: speed=1.3_lambda=0.1 => speed=1.5_lambda=0.1 -> ",
+            ] {
+                assert!(stdout.contains(line), "{line}: {stdout}");
+            }
+        }
     }
 }
 

@@ -48,6 +48,13 @@ pub enum ConfigError {
     Problem(#[from] gaitopt_transcription::ProblemError),
 }
 
+/// The default `clearance_margin`, m. On the fine re-integration of `gaitopt verify`, the
+/// swing toes of the front's high-torque end (Fig. 3A at lambda 0.995 and 0.999) were 0.28
+/// and 0.31 mm lower than on the problem's RK4 path at its clearance samples (the state
+/// drift between the two was 3e-3): below the 0.1 mm that verify allows. Half a millimetre
+/// covers that with room to spare (docs/solve.md, "Swing clearance between the nodes").
+pub const DEFAULT_CLEARANCE_MARGIN: f64 = 5e-4;
+
 /// Config keys that change how a problem is solved or only weigh its costs (`lambda`), not
 /// its decision space.
 pub const SOLVE_KEYS: [&str; 4] = ["lambda", "seeds", "solver", "strategy"];
@@ -292,8 +299,12 @@ pub struct Config {
     pub vbar_max: f64,
     /// Friction coefficient; 0 = unlimited friction.
     pub friction: f64,
-    /// Minimum height of swing points, m.
+    /// Minimum height of swing points, m: what `gaitopt verify` checks on its fine
+    /// integration.
     pub clearance: f64,
+    /// Extra height the clearance rows ask for, m: a margin for the difference between the
+    /// problem's RK4 path and the true one, which no sampling of the RK4 path sees.
+    pub clearance_margin: f64,
     /// Clearance samples per RK4 sub-step between the nodes: 0 = at the nodes only
     /// (which lets a swing foot dip through the floor between them), 1 = also at every
     /// sub-step boundary, `m` = the boundaries and `m - 1` points inside each sub-step.
@@ -352,6 +363,7 @@ impl Default for Config {
             vbar_max: 0.95,
             friction: 0.0,
             clearance: 0.0,
+            clearance_margin: DEFAULT_CLEARANCE_MARGIN,
             clearance_per_substep: 2,
             duration_min: 0.005,
             duration_max: 0.6,
@@ -544,6 +556,13 @@ impl Config {
                 "0 <= clearance < 0.2 m",
             ));
         }
+        if !(self.clearance_margin >= 0.0 && self.clearance_margin <= 0.01) {
+            return Err(invalid(
+                "clearance_margin",
+                self.clearance_margin,
+                "0 <= clearance_margin <= 0.01 m",
+            ));
+        }
         if self.clearance_per_substep > 16 {
             return Err(invalid(
                 "clearance_per_substep",
@@ -657,7 +676,7 @@ impl Config {
             },
             vbar_max: self.vbar_max,
             friction: (self.friction > 0.0).then_some(self.friction),
-            clearance: self.clearance / length,
+            clearance: (self.clearance + self.clearance_margin) / length,
             clearance_per_substep: self.clearance_per_substep,
             duration_bounds: (self.duration_min / time, self.duration_max / time),
             symmetry: self.symmetry.then_some(Symmetry {
@@ -683,5 +702,21 @@ mod tests {
         let (_, v) = parse_set("lambda=0.5").unwrap();
         assert_eq!(v, toml::Value::Float(0.5));
         assert!(parse_set("lambda").is_err());
+    }
+
+    #[test]
+    fn the_clearance_rows_ask_for_the_margin_on_top_of_the_clearance() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../configs/paper/amputee.toml");
+        let mut config = crate::load(&path, &["clearance=0.01".to_string()]).unwrap();
+        let length = config.problem().unwrap().model.units().length;
+        let rows = config.problem().unwrap().clearance * length;
+        assert!(
+            (rows - (0.01 + DEFAULT_CLEARANCE_MARGIN)).abs() < 1e-12,
+            "{rows}"
+        );
+        config.clearance_margin = 0.0;
+        let rows = config.problem().unwrap().clearance * length;
+        assert!((rows - 0.01).abs() < 1e-12, "{rows}");
     }
 }

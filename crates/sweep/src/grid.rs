@@ -10,6 +10,10 @@
 //! equal), in the order of that key's list; without continuation each job is its own
 //! chain. Chains are numbered by their first job in grid order, and shard `K/N` takes the
 //! chains `K-1`, `K-1+N`, `K-1+2N`, ... so that continuation stays inside a shard.
+//!
+//! With `heads_along` (see [`crate::spec::Heads`]) the chains form trees: a chain's first
+//! job starts from its parent chain's first job. A tree is then one unit of sharding: its
+//! root chain's number decides the shard of every chain in it.
 
 use crate::spec::{set_literal, SpecError, Sweep};
 use std::fmt;
@@ -155,6 +159,66 @@ pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
         .collect()
 }
 
+/// The parent of every chain (indices into `chains`): the chain whose first job its first
+/// job starts from (`heads_along`), `None` for a chain that starts cold. The parent has the
+/// same varied values but for `heads_along`, whose value is one step nearer to
+/// `heads_from` in its list.
+pub fn head_parents(sweep: &Sweep, jobs: &[Job], chains: &[Vec<usize>]) -> Vec<Option<usize>> {
+    let Some(heads) = &sweep.heads else {
+        return vec![None; chains.len()];
+    };
+    let along = sweep
+        .vary
+        .iter()
+        .position(|a| a.key == heads.along)
+        .expect("heads_along is a varied key (checked when parsing)");
+    let axis = &sweep.vary[along];
+    let index_of = |job: &Job| {
+        axis.values
+            .iter()
+            .position(|v| *v == job.values[along].1)
+            .expect("a job's value is one of its axis's")
+    };
+    let continuation = sweep
+        .continuation
+        .as_ref()
+        .and_then(|key| sweep.vary.iter().position(|a| &a.key == key));
+    // a chain's values other than the continuation key's and `along`'s
+    let others = |job: &Job| -> Vec<toml::Value> {
+        job.values
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| Some(*k) != continuation && *k != along)
+            .map(|(_, (_, v))| v.clone())
+            .collect()
+    };
+    chains
+        .iter()
+        .map(|chain| {
+            let head = &jobs[chain[0]];
+            let i = index_of(head);
+            let nearer = match i.cmp(&heads.from) {
+                std::cmp::Ordering::Equal => return None,
+                std::cmp::Ordering::Less => i + 1,
+                std::cmp::Ordering::Greater => i - 1,
+            };
+            let key = others(head);
+            chains.iter().position(|c| {
+                let job = &jobs[c[0]];
+                index_of(job) == nearer && others(job) == key
+            })
+        })
+        .collect()
+}
+
+/// The root of chain `c`'s tree: `c` itself when it has no parent.
+pub fn root(parents: &[Option<usize>], mut c: usize) -> usize {
+    while let Some(p) = parents[c] {
+        c = p;
+    }
+    c
+}
+
 /// Shard `k` of `n` (1-based): every `n`-th chain starting at chain `k - 1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shard {
@@ -294,6 +358,38 @@ mod tests {
         let s = sweep("continuation = \"none\"\n[vary]\nlambda = [0.1, 0.2]\n");
         let jobs = expand(&s).unwrap();
         assert_eq!(chains(&s, &jobs), [vec![0], vec![1]]);
+    }
+
+    #[test]
+    fn chain_heads_start_outward_from_the_root_value() {
+        let s = sweep(
+            "continuation = \"lambda\"\nheads_along = \"speed\"\nheads_from = 1.3\n\
+             [vary]\nspeed = [0.9, 1.1, 1.3, 1.5]\nlambda = [0.1, 0.2]\nsymmetry = [false, true]\n",
+        );
+        let jobs = expand(&s).unwrap();
+        let chains = chains(&s, &jobs);
+        let parents = head_parents(&s, &jobs, &chains);
+        let head = |c: usize| jobs[chains[c][0]].name.as_str();
+        let parent = |c: usize| parents[c].map(head);
+        for c in 0..chains.len() {
+            let name = head(c);
+            let expected = match &name[..9] {
+                "speed=1.3" => None,
+                "speed=1.1" => Some(name.replace("speed=1.1", "speed=1.3")),
+                "speed=0.9" => Some(name.replace("speed=0.9", "speed=1.1")),
+                "speed=1.5" => Some(name.replace("speed=1.5", "speed=1.3")),
+                other => panic!("{other}"),
+            };
+            assert_eq!(parent(c), expected.as_deref(), "{name}");
+            // every tree has its root at the root value, the symmetry value kept
+            assert!(head(root(&parents, c)).starts_with("speed=1.3"));
+            assert_eq!(head(root(&parents, c))[9..], name[9..]);
+        }
+        // without heads_along every chain starts on its own
+        let plain = sweep("[vary]\nspeed = [0.9, 1.3]\nlambda = [0.1, 0.2]\n");
+        let jobs = expand(&plain).unwrap();
+        let chains = super::chains(&plain, &jobs);
+        assert_eq!(head_parents(&plain, &jobs, &chains), [None, None]);
     }
 
     #[test]

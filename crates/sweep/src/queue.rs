@@ -4,14 +4,16 @@
 //! certification: every child process of `gaitopt sweep` is started here.
 //!
 //! **Ready jobs.** A job is ready when the job before it in its continuation chain (in its
-//! own sweep) has ended, or at once for a chain's first job; it warm-starts from that job
-//! when it converged, as before. Jobs resumed from an earlier run (`--resume`) count as
+//! own sweep) has ended, or at once for a chain's first job, unless the sweep's chains
+//! start from each other (`heads_along`): then a chain's first job waits for its parent
+//! chain's first job. It warm-starts from the job it waited for when that converged. Jobs resumed from an earlier run (`--resume`) count as
 //! ended. At most `workers` children run at once; whenever one ends, the ready task with
 //! the highest rank starts: the estimated work left on its path, so that long chains and
 //! long jobs start early and none is left alone at the end. For a chain job, the rank is
 //! the sum of the weights of the jobs of its chain from it to the chain's end that are
 //! still to run, a job weighing its `seeds` times [`COLD_WEIGHT`] when it starts cold (a
-//! chain's first job) and its `seeds` when it is warm-started; for a certification
+//! chain's first job without a parent chain) and its `seeds` when it is warm-started, and
+//! a chain's first job also carrying the rank of its child chains' first jobs; for a certification
 //! re-solve (warm-started), its job's `seeds` times the rounds its certification may still
 //! take (`certify_rounds` minus the rounds started, plus one). Ties go to the sweep listed
 //! first, then to the earlier chain (grid order), then to the earlier re-solve.
@@ -202,6 +204,10 @@ struct Unit<'a> {
     nodes: Vec<Node>,
     /// Node ids of each chain, in order.
     chains: Vec<Vec<usize>>,
+    /// Each chain's parent chain, whose first job its first job starts from
+    /// (`heads_along`), and each chain's children.
+    parents: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
     /// Jobs of each chain still to end.
     chain_left: Vec<usize>,
     /// Jobs still to end.
@@ -216,6 +222,17 @@ struct Unit<'a> {
 }
 
 impl<'a> Unit<'a> {
+    /// The node that node `n` starts after and from: the job before it in its chain, or
+    /// for a chain's first job the first job of its parent chain (`heads_along`).
+    fn before(&self, n: usize) -> Option<usize> {
+        let node = &self.nodes[n];
+        if node.pos > 0 {
+            Some(self.chains[node.chain][node.pos - 1])
+        } else {
+            self.parents[node.chain].map(|p| self.chains[p][0])
+        }
+    }
+
     /// A listed sweep's unit: its output folder made, resumed jobs read back, its first
     /// summary written (as a sweep alone does before any job).
     fn listed(l: &'a Listed<'a>, plan: &'a Plan) -> Result<Unit<'a>, RunError> {
@@ -287,7 +304,11 @@ impl<'a> Unit<'a> {
                 let node = &mut nodes[id];
                 if node.phase != Phase::Resumed {
                     left += 1;
-                    let cold = if node.pos == 0 { COLD_WEIGHT } else { 1 };
+                    let cold = if node.pos == 0 && plan.parents[c].is_none() {
+                        COLD_WEIGHT
+                    } else {
+                        1
+                    };
                     work += cold * seeds(&plan.problems[node.job]);
                 }
                 node.rank = work;
@@ -295,6 +316,29 @@ impl<'a> Unit<'a> {
             live += usize::from(left > 0);
             chain_left.push(left);
             chains.push(ids);
+        }
+        // a chain's first job also gates its child chains: their work counts on it, the
+        // deepest chains first so that a grandchild's work reaches the root
+        let mut children = vec![Vec::new(); chains.len()];
+        for (c, p) in plan.parents.iter().enumerate() {
+            if let Some(p) = p {
+                children[*p].push(c);
+            }
+        }
+        let depth = |mut c: usize| {
+            let mut d = 0;
+            while let Some(p) = plan.parents[c] {
+                (c, d) = (p, d + 1);
+            }
+            d
+        };
+        let mut order: Vec<usize> = (0..chains.len()).collect();
+        order.sort_by_key(|&c| Reverse(depth(c)));
+        for c in order {
+            if let Some(p) = plan.parents[c] {
+                let below = nodes[chains[c][0]].rank;
+                nodes[chains[p][0]].rank += below;
+            }
         }
         summary.write(out)?;
         Ok(Unit {
@@ -309,6 +353,8 @@ impl<'a> Unit<'a> {
             reuse: Reuse::default(),
             nodes,
             chains,
+            parents: plan.parents.clone(),
+            children,
             left: chain_left.iter().sum(),
             chain_left,
             live,
@@ -495,6 +541,8 @@ pub(crate) fn certify_alone(
         reuse: Reuse::default(),
         nodes: Vec::new(),
         chains: Vec::new(),
+        parents: Vec::new(),
+        children: Vec::new(),
         chain_left: Vec::new(),
         left: 0,
         live: 0,
@@ -653,8 +701,9 @@ impl<'a> Core<'a, '_> {
             for n in 0..self.units[u].nodes.len() {
                 let unit = &self.units[u];
                 let node = &unit.nodes[n];
-                let free = node.pos == 0
-                    || unit.nodes[unit.chains[node.chain][node.pos - 1]].phase == Phase::Resumed;
+                let free = unit
+                    .before(n)
+                    .is_none_or(|b| unit.nodes[b].phase == Phase::Resumed);
                 if node.phase == Phase::Blocked && free {
                     self.begin(u, n);
                 }
@@ -789,17 +838,15 @@ impl<'a> Core<'a, '_> {
         }
     }
 
-    /// Job `n` of unit `u` can start: the job before it in its chain has ended. Its warm
-    /// start is that job when it converged.
+    /// Job `n` of unit `u` can start: the job before it in its chain (or, for a chain's
+    /// first job, its parent chain's first job) has ended. Its warm start is that job when
+    /// it converged.
     fn begin(&mut self, u: usize, n: usize) {
         let unit = &mut self.units[u];
-        let (chain, pos) = (unit.nodes[n].chain, unit.nodes[n].pos);
-        let init = if pos == 0 {
-            None
-        } else {
-            let prev = &unit.nodes[unit.chains[chain][pos - 1]];
+        let init = unit.before(n).and_then(|b| {
+            let prev = &unit.nodes[b];
             prev.converged.then(|| unit.jobs[prev.job].name.clone())
-        };
+        });
         let node = &unit.nodes[n];
         let need_start = node.wanted || !node.sources.is_empty() || !unit.reuse.is_empty();
         let start = need_start.then(|| match &init {
@@ -932,8 +979,16 @@ impl<'a> Core<'a, '_> {
             return;
         }
         let unit = &self.units[u];
-        if let Some(&next) = unit.chains[chain].get(pos + 1) {
-            if unit.nodes[next].phase == Phase::Blocked {
+        let mut next: Vec<usize> = unit.chains[chain]
+            .get(pos + 1)
+            .copied()
+            .into_iter()
+            .collect();
+        if pos == 0 {
+            next.extend(unit.children[chain].iter().map(|&c| unit.chains[c][0]));
+        }
+        for next in next {
+            if self.units[u].nodes[next].phase == Phase::Blocked {
                 self.begin(u, next);
             }
         }

@@ -10,7 +10,7 @@
 //! (exit code, warm start, process wall time: what `--resume` reads back). The summary
 //! is rewritten after every finished job.
 
-use crate::grid::{chains, expand, Job, Shard};
+use crate::grid::{chains, expand, head_parents, root, Job, Shard};
 use crate::spec::{SpecError, Sweep};
 use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
 use serde_json::{json, Value};
@@ -173,6 +173,9 @@ pub struct Plan {
     pub jobs: Vec<Job>,
     /// The chains of this shard (all chains without a shard): indices into `jobs`.
     pub chains: Vec<Vec<usize>>,
+    /// Each chain's parent (an index into `chains`): the chain whose first job its first
+    /// job starts from (`heads_along`); `None` for a chain that starts cold.
+    pub parents: Vec<Option<usize>>,
     /// Each job's resolved config as `solution.json` records it (its `problem`).
     pub problems: Vec<Value>,
 }
@@ -186,15 +189,21 @@ pub fn plan(sweep: &Sweep, shard: Option<Shard>) -> Result<Plan, SpecError> {
         .iter()
         .map(|c| serde_json::to_value(c).unwrap_or(Value::Null))
         .collect();
-    let chains = chains(sweep, &jobs)
-        .into_iter()
-        .enumerate()
-        .filter(|(c, _)| shard.is_none_or(|s| s.holds(*c)))
-        .map(|(_, chain)| chain)
+    let all = chains(sweep, &jobs);
+    let all_parents = head_parents(sweep, &jobs, &all);
+    // a tree of chains (heads_along) goes to its root chain's shard
+    let kept: Vec<usize> = (0..all.len())
+        .filter(|&c| shard.is_none_or(|s| s.holds(root(&all_parents, c))))
         .collect();
+    let parents = kept
+        .iter()
+        .map(|&c| all_parents[c].and_then(|p| kept.iter().position(|&k| k == p)))
+        .collect();
+    let chains = kept.iter().map(|&c| all[c].clone()).collect();
     Ok(Plan {
         jobs,
         chains,
+        parents,
         problems,
     })
 }

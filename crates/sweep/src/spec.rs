@@ -6,6 +6,9 @@
 //! certify = true                   # optional: the dominance check and repairs after the
 //! certify_rounds = 5               # chains (crate::certify), its rounds cap and margin
 //! certify_margin = 1e-4
+//! heads_along = "prosthesis.mass_factor"  # optional: each chain's first job starts from
+//! heads_from = 1.0                 # the first job of its neighbour along this key, nearer
+//!                                  # to this value; the chain at the value starts cold
 //! [set]                            # optional overrides applied to every job
 //! seeds = 4
 //! [vary]                           # the grid: every combination, lists in their order
@@ -105,6 +108,24 @@ pub struct Sweep {
     /// What to do after the chains: the dominance check and repairs
     /// ([`crate::certify`]).
     pub certify: CertifySettings,
+    /// How the chains' first jobs start: cold (`None`), or from a neighbouring chain's
+    /// first job ([`Heads`]).
+    pub heads: Option<Heads>,
+}
+
+/// Chain heads that start from each other (`heads_along`, `heads_from`): a homotopy
+/// across chains. The chain whose `along` value is `from` starts as it would alone (cold,
+/// or copied from another sweep); every other chain's first job warm-starts from the first
+/// job of the chain one value nearer to `from` in `along`'s list (all other varied values
+/// equal), when that converged, and cold when it did not. With `from = 1.0` in
+/// `mass_factor = [0.5, 0.75, 1.0, 1.25, 1.5]`, 0.75 starts from 1.0 and 0.5 from 0.75; 1.25
+/// from 1.0 and 1.5 from 1.25. One cold search then serves every chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Heads {
+    /// A varied key other than the continuation key.
+    pub along: String,
+    /// Index of the root value in `along`'s list.
+    pub from: usize,
 }
 
 /// The certification settings of a sweep file (`certify`, `certify_rounds`,
@@ -148,6 +169,8 @@ struct RawSweep {
     certify: Option<bool>,
     certify_rounds: Option<i64>,
     certify_margin: Option<f64>,
+    heads_along: Option<String>,
+    heads_from: Option<toml::Value>,
     #[serde(default)]
     set: Ordered,
     #[serde(default)]
@@ -243,6 +266,16 @@ impl<'de> Visitor<'de> for NodeVisitor {
 /// A value as `--set key=VALUE` takes it (TOML syntax: strings quoted).
 pub fn set_literal(value: &toml::Value) -> String {
     value.to_string()
+}
+
+/// Equal TOML scalars, an integer equal to a float of the same value (`heads_from = 1`
+/// names `1.0`).
+fn same_value(a: &toml::Value, b: &toml::Value) -> bool {
+    match (a, b) {
+        (toml::Value::Integer(i), toml::Value::Float(f))
+        | (toml::Value::Float(f), toml::Value::Integer(i)) => *i as f64 == *f,
+        _ => a == b,
+    }
 }
 
 fn is_scalar(v: &toml::Value) -> bool {
@@ -439,6 +472,57 @@ impl Sweep {
             certify.margin = margin;
         }
 
+        let heads = match (raw.heads_along, raw.heads_from) {
+            (None, None) => None,
+            (Some(along), from) => {
+                let Some(axis) = vary.iter().find(|a| a.key == along) else {
+                    let keys: Vec<&str> = vary.iter().map(|a| a.key.as_str()).collect();
+                    return Err(invalid(
+                        "heads_along",
+                        format!("{along:?}"),
+                        &format!("a key of [vary] ({})", keys.join(", ")),
+                    ));
+                };
+                if continuation.as_deref() == Some(along.as_str()) {
+                    return Err(invalid(
+                        "heads_along",
+                        format!("{along:?}"),
+                        "a varied key other than the continuation key (the chains run along that)",
+                    ));
+                }
+                if SIZE_KEYS.contains(&along.as_str()) {
+                    return Err(invalid(
+                        "heads_along",
+                        format!("{along:?}"),
+                        &format!("a key that keeps the problem size (`{along}` changes it)"),
+                    ));
+                }
+                let listed: Vec<String> = axis.values.iter().map(|v| v.to_string()).collect();
+                let Some(from) = from else {
+                    return Err(invalid(
+                        "heads_from",
+                        "(missing)",
+                        &format!("one of vary.{along}'s values ({})", listed.join(", ")),
+                    ));
+                };
+                let Some(index) = axis.values.iter().position(|v| same_value(v, &from)) else {
+                    return Err(invalid(
+                        "heads_from",
+                        &from,
+                        &format!("one of vary.{along}'s values ({})", listed.join(", ")),
+                    ));
+                };
+                Some(Heads { along, from: index })
+            }
+            (None, Some(from)) => {
+                return Err(invalid(
+                    "heads_from",
+                    &from,
+                    "only together with heads_along (the varied key the heads start along)",
+                ))
+            }
+        };
+
         Ok(Sweep {
             file: path.to_path_buf(),
             base,
@@ -446,6 +530,7 @@ impl Sweep {
             vary,
             continuation,
             certify,
+            heads,
         })
     }
 
@@ -573,6 +658,41 @@ mod tests {
         ))
         .unwrap();
         assert_eq!(s.continuation, None);
+    }
+
+    #[test]
+    fn heads_along_must_be_another_varied_key_and_heads_from_one_of_its_values() {
+        let vary = "[vary]\nprosthesis.mass_factor = [0.5, 1.0, 1.5]\nlambda = [0.1, 0.2]\n";
+        let s = parse(&format!(
+            "{BASE}continuation = \"lambda\"\nheads_along = \"prosthesis.mass_factor\"\nheads_from = 1\n{vary}"
+        ))
+        .unwrap();
+        let heads = s.heads.unwrap();
+        assert_eq!(
+            (heads.along.as_str(), heads.from),
+            ("prosthesis.mass_factor", 1)
+        );
+        let refused = |top: &str| {
+            parse(&format!("{BASE}continuation = \"lambda\"\n{top}{vary}"))
+                .unwrap_err()
+                .to_string()
+        };
+        let msg = refused("heads_along = \"speed\"\nheads_from = 1.0\n");
+        assert!(
+            msg.contains("heads_along = \"speed\"") && msg.contains("prosthesis.mass_factor"),
+            "{msg}"
+        );
+        let msg = refused("heads_along = \"lambda\"\nheads_from = 0.1\n");
+        assert!(msg.contains("other than the continuation key"), "{msg}");
+        let msg = refused("heads_along = \"prosthesis.mass_factor\"\nheads_from = 0.75\n");
+        assert!(
+            msg.contains("heads_from = 0.75") && msg.contains("0.5, 1.0, 1.5"),
+            "{msg}"
+        );
+        let msg = refused("heads_along = \"prosthesis.mass_factor\"\n");
+        assert!(msg.contains("heads_from"), "{msg}");
+        let msg = refused("heads_from = 1.0\n");
+        assert!(msg.contains("only together with heads_along"), "{msg}");
     }
 
     #[test]

@@ -80,8 +80,13 @@ const C: &str = "speed = [1.3]\nlambda = [0.05, 0.1, 0.2]\n";
 
 impl Fixture {
     fn sweep(&self, name: &str, vary: &str) -> Sweep {
+        self.sweep_with(name, "", vary)
+    }
+
+    /// A sweep with more top-level lines (`top`) than the continuation key.
+    fn sweep_with(&self, name: &str, top: &str, vary: &str) -> Sweep {
         let base = repo().join("configs/paper/amputee.toml");
-        let text = format!("base = {base:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}");
+        let text = format!("base = {base:?}\ncontinuation = \"lambda\"\n{top}[vary]\n{vary}");
         let sweep = Sweep::parse(&text, &self.root.join(format!("{name}.toml"))).unwrap();
         // what the stand-in records as each job's config
         let p = plan(&sweep, None).unwrap();
@@ -459,6 +464,63 @@ fn a_failed_job_affects_only_its_own_chain() {
     );
     assert_eq!(outcomes[1].counts.failed, 0);
     assert_eq!(outcomes[1].counts.reused, 3);
+}
+
+/// `heads_along = "speed"` from 1.3: the chains at 1.1 and 1.5 start from 1.3's first job,
+/// 0.9's from 1.1's, each after it has ended; when a head fails, its children start cold.
+#[test]
+fn chain_heads_start_from_their_neighbour_along_heads_along() {
+    const VARY: &str = "speed = [0.9, 1.1, 1.3, 1.5]\nlambda = [0.1, 0.2]\n";
+    const TOP: &str = "heads_along = \"speed\"\nheads_from = 1.3\ncertify = false\n";
+    for fail_root in [false, true] {
+        let f = fixture();
+        if fail_root {
+            f.touch("fail-0.1-1.3");
+        }
+        let sweep = f.sweep_with("h", TOP, VARY);
+        let (outcomes, _) =
+            run_queue(&f.queue(2, vec![f.listed(&sweep, "h")]), &mut Silent).unwrap();
+        let s = &outcomes[0].summary;
+        let expected = [
+            ("speed=1.3_lambda=0.1", ""),
+            ("speed=1.1_lambda=0.1", "speed=1.3_lambda=0.1"),
+            ("speed=1.5_lambda=0.1", "speed=1.3_lambda=0.1"),
+            ("speed=0.9_lambda=0.1", "speed=1.1_lambda=0.1"),
+            ("speed=0.9_lambda=0.2", "speed=0.9_lambda=0.1"),
+        ];
+        for (job, init) in expected {
+            let init = if fail_root && init == "speed=1.3_lambda=0.1" {
+                ""
+            } else {
+                init
+            };
+            assert_eq!(
+                cell(s, job, "init"),
+                init,
+                "{job} (root failed: {fail_root})"
+            );
+        }
+        // the start shows in the decision vector: one more than the warm start's
+        let depth = |job: &str| {
+            let text =
+                std::fs::read_to_string(f.root.join("h").join(job).join("solution.json")).unwrap();
+            let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+            doc["decision_vector"][2].as_i64().unwrap()
+        };
+        let shift = if fail_root { 1 } else { 0 };
+        assert_eq!(depth("speed=0.9_lambda=0.2"), 3 - shift);
+        // a head starts only after its parent head has ended
+        let events = f.events();
+        let at = |what: &str, job: &str| {
+            events
+                .iter()
+                .position(|(w, o)| w == what && o == &format!("h/{job}"))
+                .unwrap()
+        };
+        for (job, parent) in &expected[1..4] {
+            assert!(at("end", parent) < at("start", job), "{job}: {events:?}");
+        }
+    }
 }
 
 #[test]

@@ -414,7 +414,10 @@ fn dry_run(sweep: &Sweep, shard: Option<Shard>) -> anyhow::Result<ExitCode> {
     );
     for (c, chain) in plan.chains.iter().enumerate() {
         let names: Vec<&str> = chain.iter().map(|&i| plan.jobs[i].name.as_str()).collect();
-        println!("chain {}: {}", c + 1, names.join(" -> "));
+        let from = plan.parents[c]
+            .map(|p| format!("{} => ", plan.jobs[plan.chains[p][0]].name))
+            .unwrap_or_default();
+        println!("chain {}: {from}{}", c + 1, names.join(" -> "));
     }
     if let Some(job) = plan.chains.first().and_then(|c| c.first()) {
         println!(
