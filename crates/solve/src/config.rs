@@ -48,12 +48,14 @@ pub enum ConfigError {
     Problem(#[from] gaitopt_transcription::ProblemError),
 }
 
-/// The default `clearance_margin`, m. On the fine re-integration of `gaitopt verify`, the
-/// swing toes of the front's high-torque end (Fig. 3A at lambda 0.995 and 0.999) were 0.28
-/// and 0.31 mm lower than on the problem's RK4 path at its clearance samples (the state
-/// drift between the two was 3e-3): below the 0.1 mm that verify allows. Half a millimetre
-/// covers that with room to spare (docs/solve.md, "Swing clearance between the nodes").
-pub const DEFAULT_CLEARANCE_MARGIN: f64 = 5e-4;
+/// The default `clearance_margin`, m: none, the paper's problem (clearance at every RK4
+/// sample). A margin is the price of certainty between the RK4 path and the true one: at
+/// the front's high-torque end (Fig. 3A at lambda 0.995 and 0.999) the swing toes were 0.28
+/// and 0.31 mm lower on `gaitopt verify`'s fine integration than at the samples, beyond the
+/// 0.1 mm verify allows, and 0.5 mm removes that; but on the default case it raised the
+/// best seed's cost rate from 0.17332 to 0.17724 (+2.3%): the optimum skims the floor
+/// (docs/solve.md, "Swing clearance between the nodes").
+pub const DEFAULT_CLEARANCE_MARGIN: f64 = 0.0;
 
 /// Config keys that change how a problem is solved or only weigh its costs (`lambda`), not
 /// its decision space.
@@ -676,7 +678,8 @@ impl Config {
             },
             vbar_max: self.vbar_max,
             friction: (self.friction > 0.0).then_some(self.friction),
-            clearance: (self.clearance + self.clearance_margin) / length,
+            clearance: self.clearance / length,
+            clearance_margin: self.clearance_margin / length,
             clearance_per_substep: self.clearance_per_substep,
             duration_bounds: (self.duration_min / time, self.duration_max / time),
             symmetry: self.symmetry.then_some(Symmetry {
@@ -705,18 +708,19 @@ mod tests {
     }
 
     #[test]
-    fn the_clearance_rows_ask_for_the_margin_on_top_of_the_clearance() {
+    fn the_clearance_margin_reaches_the_problem_in_leg_lengths() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../configs/paper/amputee.toml");
-        let mut config = crate::load(&path, &["clearance=0.01".to_string()]).unwrap();
-        let length = config.problem().unwrap().model.units().length;
-        let rows = config.problem().unwrap().clearance * length;
-        assert!(
-            (rows - (0.01 + DEFAULT_CLEARANCE_MARGIN)).abs() < 1e-12,
-            "{rows}"
-        );
+        let sets = [
+            "clearance=0.01".to_string(),
+            "clearance_margin=0.0005".to_string(),
+        ];
+        let mut config = crate::load(&path, &sets).unwrap();
+        let p = config.problem().unwrap();
+        let length = p.model.units().length;
+        assert!((p.clearance * length - 0.01).abs() < 1e-12);
+        assert!((p.clearance_margin * length - 0.0005).abs() < 1e-12);
         config.clearance_margin = 0.0;
-        let rows = config.problem().unwrap().clearance * length;
-        assert!((rows - 0.01).abs() < 1e-12, "{rows}");
+        assert_eq!(config.problem().unwrap().clearance_margin, 0.0);
     }
 }

@@ -254,10 +254,15 @@ pub(crate) fn hessian_threads(config: &Config) -> usize {
     (cores / workers).max(1)
 }
 
-/// The problem with a different number of sub-steps.
+/// The problem of a stage before the full one (the screening's, the cold path's): fewer
+/// sub-steps, and no clearance margin. The margin stands for the difference between the
+/// full problem's RK4 path and the true one, which a coarser stage's path does not share;
+/// asked of the one-sub-step screening too, it made the main job's screening take more
+/// than 9 minutes instead of 3 (docs/solve.md).
 pub(crate) fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     GaitProblem {
         substeps,
+        clearance_margin: 0.0,
         ..problem.clone()
     }
 }

@@ -159,7 +159,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
     let length_m = problem.model.units().length;
     let mut failures = Vec::new();
     for f in &clearance {
-        let depth = (config.clearance / length_m - f.lowest) * length_m;
+        let depth = (problem.clearance - f.lowest) * length_m;
         if depth > tol.penetration_m {
             failures.push(format!(
                 "{} foot: {} at {:.2} mm below the clearance in phase {} (allowed {:.1} mm)",

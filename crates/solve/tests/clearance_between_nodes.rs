@@ -72,3 +72,55 @@ fn a_toe_that_dips_between_the_nodes_is_seen_by_the_rows_between_them() {
     // the rows between the nodes see most of the dip the fine integration finds
     assert!(seen > 0.5 * -lowest, "{seen} vs {lowest}");
 }
+
+/// With `clearance_margin`, the clearance rows ask for the margin on top of the clearance,
+/// except in the segments where a point lifts off or touches down (where it starts or
+/// ends on the ground): both kinds of rows exist, and only those two bounds.
+#[test]
+fn the_margin_is_asked_away_from_lift_off_and_touchdown() {
+    let sets = [
+        "segments=2",
+        "substeps=2",
+        "clearance=0.002",
+        "clearance_margin=0.001",
+    ];
+    let cfg = config(&sets);
+    let problem = cfg.problem().unwrap();
+    let length = problem.model.units().length;
+    let z = gaitopt_transcription::guess::initial_guess(&problem, &problem.layout());
+    let mut nlp = GaitNlp::new(problem, z.clone()).unwrap();
+    nlp.evaluate(&z, false).unwrap();
+    let rows = nlp.rows();
+    let lower: Vec<f64> = rows
+        .kind
+        .iter()
+        .zip(&rows.lower)
+        .filter(|(k, _)| **k == RowKind::Clearance)
+        .map(|(_, lo)| lo * length)
+        .collect();
+    let plain = lower
+        .iter()
+        .filter(|lo| (*lo - 0.002).abs() < 1e-12)
+        .count();
+    let raised = lower
+        .iter()
+        .filter(|lo| (*lo - 0.003).abs() < 1e-12)
+        .count();
+    eprintln!(
+        "{} clearance rows: {plain} at the clearance, {raised} with the margin",
+        lower.len()
+    );
+    assert_eq!(plain + raised, lower.len(), "no other bound: {lower:?}");
+    assert!(plain > 0 && raised > plain, "{plain} / {raised}");
+    // without the margin every row asks for the clearance alone
+    let cfg = config(&["segments=2", "substeps=2", "clearance=0.002"]);
+    let nlp = GaitNlp::new(cfg.problem().unwrap(), z).unwrap();
+    assert!(!nlp.rows().kind.is_empty());
+    let rows = nlp.rows();
+    assert!(rows
+        .kind
+        .iter()
+        .zip(&rows.lower)
+        .filter(|(k, _)| **k == RowKind::Clearance)
+        .all(|(_, lo)| (lo * length - 0.002).abs() < 1e-12));
+}

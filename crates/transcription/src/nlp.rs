@@ -1076,6 +1076,17 @@ impl GaitNlp {
 
             // clearance of swing points at the node (not where a point just lifted off)
             let prev_phase = &p.phases[(node.phase + l.phases - 1) % l.phases];
+            let next_phase = &p.phases[(node.phase + 1) % l.phases];
+            // the margin, except in the segment a point lifts off or touches down in
+            let margin = |point| {
+                let lifts_off = node.seg == 0 && prev_phase.contacts.contains(point);
+                let touches_down = is_last && next_phase.contacts.contains(point);
+                if lifts_off || touches_down {
+                    0.0
+                } else {
+                    p.clearance_margin
+                }
+            };
             for leg in p.model.legs() {
                 for point in [leg.heel, leg.toe] {
                     if phase.contacts.contains(point) {
@@ -1096,7 +1107,7 @@ impl GaitNlp {
                             e.push((l.state(node).start + j, g));
                         }
                     }
-                    rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                    rows.push(RowKind::Clearance, p.clearance + margin(point), inf, y, &e);
                 }
             }
             // and between the nodes: at the sub-step boundaries the integrator passes
@@ -1132,7 +1143,8 @@ impl GaitNlp {
                                     dy.iter().copied().enumerate().collect();
                                 chain(&mut e, &grad, &sp.tangent, &cols, 1.0);
                             }
-                            rows.push(RowKind::Clearance, p.clearance, inf, y, &e);
+                            let lower = p.clearance + margin(point);
+                            rows.push(RowKind::Clearance, lower, inf, y, &e);
                         }
                     }
                 }

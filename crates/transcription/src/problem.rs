@@ -138,6 +138,13 @@ pub struct GaitProblem {
     pub friction: Option<f64>,
     /// Minimum height of swing points above the ground, non-dimensional.
     pub clearance: f64,
+    /// Extra height asked of swing points away from their lift-off and touchdown,
+    /// non-dimensional: a margin for the difference between the RK4 path and the true one.
+    /// It does not apply at the samples of the segment in which a point lifts off or
+    /// touches down, which start or end on the ground: there the point moves off or onto
+    /// the ground with a finite velocity, and asking it to be a margin above the ground
+    /// a fraction of a segment later would ask for a large acceleration.
+    pub clearance_margin: f64,
     /// Clearance samples per RK4 sub-step between the nodes: 0 = at the nodes only (a
     /// swing toe may dip through the floor between them), 1 = also at every sub-step
     /// boundary, `m` = the boundaries and `m - 1` points inside every sub-step (on RK4's
