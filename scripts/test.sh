@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: setup, every workspace test (release build, shared with
-# scripts/main.sh), then clippy with warnings as errors when clippy is installed.
+# The whole test suite: setup, formatting, every workspace test (release build, shared with
+# scripts/main.sh), then clippy with warnings as errors. A missing rustfmt or clippy is an
+# error, not a skipped check.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,10 +9,13 @@ scripts/setup.sh
 if ! command -v cargo >/dev/null 2>&1; then
     export PATH="${HOME:-/root}/.cargo/bin:${PATH}"
 fi
+for tool in fmt clippy; do
+    if ! cargo "$tool" --version >/dev/null 2>&1; then
+        echo "test: cargo $tool is missing (rustup component add ${tool/fmt/rustfmt})" >&2
+        exit 1
+    fi
+done
 
+cargo fmt --all --check
 cargo test --workspace --release --no-fail-fast
-if cargo clippy --version >/dev/null 2>&1; then
-    cargo clippy --workspace --all-targets -- -D warnings
-else
-    echo "test: cargo clippy is not installed; skipping lints"
-fi
+cargo clippy --workspace --all-targets -- -D warnings
