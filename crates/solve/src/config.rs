@@ -304,7 +304,8 @@ pub struct Config {
     /// Minimum height of swing points, m: what `gaitopt verify` checks on its fine
     /// integration.
     pub clearance: f64,
-    /// Extra height the clearance rows ask for, m: a margin for the difference between the
+    /// Extra height the clearance rows of the full problem ask for, m, except in the segment
+    /// where a point lifts off or touches down: a margin for the difference between the
     /// problem's RK4 path and the true one, which no sampling of the RK4 path sees.
     pub clearance_margin: f64,
     /// Clearance samples per RK4 sub-step between the nodes: 0 = at the nodes only

@@ -259,7 +259,7 @@ pub(crate) fn hessian_threads(config: &Config) -> usize {
 /// full problem's RK4 path and the true one, which a coarser stage's path does not share;
 /// asked of the one-sub-step screening too, it made the main job's screening take more
 /// than 9 minutes instead of 3 (docs/solve.md).
-pub(crate) fn with_substeps(problem: &GaitProblem, substeps: usize) -> GaitProblem {
+pub(crate) fn stage_problem(problem: &GaitProblem, substeps: usize) -> GaitProblem {
     GaitProblem {
         substeps,
         clearance_margin: 0.0,
@@ -370,7 +370,7 @@ pub fn refine(
     // when set; the one-sub-step stage is skipped where one sub-step is not a valid problem
     // (a passive prosthesis's stiff foot needs short steps), and the intermediate one with it
     let stage_nlp = |substeps: usize| -> Result<Option<GaitNlp>, RunError> {
-        let p = with_substeps(problem, substeps);
+        let p = stage_problem(problem, substeps);
         if p.validate().is_err() {
             return Ok(None);
         }

@@ -11,7 +11,7 @@
 
 use crate::config::Config;
 use crate::run::{
-    hessian_threads, run_stage, summarize, with_substeps, InitStart, Progress, RunError,
+    hessian_threads, run_stage, stage_problem, summarize, InitStart, Progress, RunError,
     RunOutcome, StageResult,
 };
 use crate::solution::{multipliers_json, multipliers_of};
@@ -203,7 +203,7 @@ pub fn screen(
     seeds: &[u32],
     progress: &mut dyn Progress,
 ) -> Result<Vec<Screened>, RunError> {
-    let coarse = with_substeps(problem, 1);
+    let coarse = stage_problem(problem, 1);
     let mut out = Vec::with_capacity(seeds.len());
     let mut nlp: Option<GaitNlp> = None;
     for &seed in seeds {

@@ -90,22 +90,14 @@ fn the_margin_is_asked_away_from_lift_off_and_touchdown() {
     let z = gaitopt_transcription::guess::initial_guess(&problem, &problem.layout());
     let mut nlp = GaitNlp::new(problem, z.clone()).unwrap();
     nlp.evaluate(&z, false).unwrap();
-    let rows = nlp.rows();
-    let lower: Vec<f64> = rows
-        .kind
-        .iter()
-        .zip(&rows.lower)
-        .filter(|(k, _)| **k == RowKind::Clearance)
-        .map(|(_, lo)| lo * length)
-        .collect();
-    let plain = lower
-        .iter()
-        .filter(|lo| (*lo - 0.002).abs() < 1e-12)
-        .count();
-    let raised = lower
-        .iter()
-        .filter(|lo| (*lo - 0.003).abs() < 1e-12)
-        .count();
+    let lower = clearance_lower_bounds(&nlp, length);
+    let count = |bound: f64| {
+        lower
+            .iter()
+            .filter(|lo| (*lo - bound).abs() < 1e-12)
+            .count()
+    };
+    let (plain, raised) = (count(0.002), count(0.003));
     eprintln!(
         "{} clearance rows: {plain} at the clearance, {raised} with the margin",
         lower.len()
@@ -115,12 +107,21 @@ fn the_margin_is_asked_away_from_lift_off_and_touchdown() {
     // without the margin every row asks for the clearance alone
     let cfg = config(&["segments=2", "substeps=2", "clearance=0.002"]);
     let nlp = GaitNlp::new(cfg.problem().unwrap(), z).unwrap();
-    assert!(!nlp.rows().kind.is_empty());
+    let lower = clearance_lower_bounds(&nlp, length);
+    assert!(!lower.is_empty());
+    assert!(
+        lower.iter().all(|lo| (lo - 0.002).abs() < 1e-12),
+        "{lower:?}"
+    );
+}
+
+/// The lower bounds of the clearance rows, m.
+fn clearance_lower_bounds(nlp: &GaitNlp, length: f64) -> Vec<f64> {
     let rows = nlp.rows();
-    assert!(rows
-        .kind
+    rows.kind
         .iter()
         .zip(&rows.lower)
         .filter(|(k, _)| **k == RowKind::Clearance)
-        .all(|(_, lo)| (lo * length - 0.002).abs() < 1e-12));
+        .map(|(_, lo)| lo * length)
+        .collect()
 }

@@ -120,6 +120,25 @@ pub fn expand(sweep: &Sweep) -> Result<Vec<Job>, SpecError> {
     Ok(jobs)
 }
 
+/// A job's varied values, leaving out those of the axes `skip` (indices into `[vary]`).
+fn values_except<'j>(job: &'j Job, skip: &[usize]) -> Vec<&'j toml::Value> {
+    job.values
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| !skip.contains(k))
+        .map(|(_, (_, v))| v)
+        .collect()
+}
+
+/// Where a job's value of axis `a` (an index into `[vary]`) stands in that axis's list.
+fn value_index(sweep: &Sweep, job: &Job, a: usize) -> usize {
+    sweep.vary[a]
+        .values
+        .iter()
+        .position(|v| *v == job.values[a].1)
+        .expect("a job's value is one of its axis's")
+}
+
 /// The continuation chains: each a list of indices into `jobs`, in the order they run.
 pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
     let Some(key) = &sweep.continuation else {
@@ -130,16 +149,9 @@ pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
         .iter()
         .position(|a| &a.key == key)
         .expect("continuation is a varied key (checked when parsing)");
-    let axis = &sweep.vary[along];
     let mut lines: Vec<(Vec<&toml::Value>, Vec<usize>)> = Vec::new();
     for (i, job) in jobs.iter().enumerate() {
-        let others: Vec<&toml::Value> = job
-            .values
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| *k != along)
-            .map(|(_, (_, v))| v)
-            .collect();
+        let others = values_except(job, &[along]);
         match lines.iter_mut().find(|(o, _)| *o == others) {
             Some((_, members)) => members.push(i),
             None => lines.push((others, vec![i])),
@@ -148,12 +160,7 @@ pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
     lines
         .into_iter()
         .map(|(_, mut members)| {
-            members.sort_by_key(|&i| {
-                axis.values
-                    .iter()
-                    .position(|v| *v == jobs[i].values[along].1)
-                    .unwrap_or(usize::MAX)
-            });
+            members.sort_by_key(|&i| value_index(sweep, &jobs[i], along));
             members
         })
         .collect()
@@ -172,26 +179,16 @@ pub fn head_parents(sweep: &Sweep, jobs: &[Job], chains: &[Vec<usize>]) -> Vec<O
         .iter()
         .position(|a| a.key == heads.along)
         .expect("heads_along is a varied key (checked when parsing)");
-    let axis = &sweep.vary[along];
-    let index_of = |job: &Job| {
-        axis.values
-            .iter()
-            .position(|v| *v == job.values[along].1)
-            .expect("a job's value is one of its axis's")
-    };
-    let continuation = sweep
-        .continuation
-        .as_ref()
-        .and_then(|key| sweep.vary.iter().position(|a| &a.key == key));
-    // a chain's values other than the continuation key's and `along`'s
-    let others = |job: &Job| -> Vec<toml::Value> {
-        job.values
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| Some(*k) != continuation && *k != along)
-            .map(|(_, (_, v))| v.clone())
-            .collect()
-    };
+    // a chain is named by its values other than the continuation key's; its parent's
+    // differ from them in `along` alone
+    let mut skip = vec![along];
+    skip.extend(
+        sweep
+            .continuation
+            .as_ref()
+            .and_then(|key| sweep.vary.iter().position(|a| &a.key == key)),
+    );
+    let index_of = |job: &Job| value_index(sweep, job, along);
     chains
         .iter()
         .map(|chain| {
@@ -202,10 +199,10 @@ pub fn head_parents(sweep: &Sweep, jobs: &[Job], chains: &[Vec<usize>]) -> Vec<O
                 std::cmp::Ordering::Less => i + 1,
                 std::cmp::Ordering::Greater => i - 1,
             };
-            let key = others(head);
+            let key = values_except(head, &skip);
             chains.iter().position(|c| {
                 let job = &jobs[c[0]];
-                index_of(job) == nearer && others(job) == key
+                index_of(job) == nearer && values_except(job, &skip) == key
             })
         })
         .collect()

@@ -6,14 +6,15 @@
 //! **Ready jobs.** A job is ready when the job before it in its continuation chain (in its
 //! own sweep) has ended, or at once for a chain's first job, unless the sweep's chains
 //! start from each other (`heads_along`): then a chain's first job waits for its parent
-//! chain's first job. It warm-starts from the job it waited for when that converged. Jobs resumed from an earlier run (`--resume`) count as
-//! ended. At most `workers` children run at once; whenever one ends, the ready task with
-//! the highest rank starts: the estimated work left on its path, so that long chains and
-//! long jobs start early and none is left alone at the end. For a chain job, the rank is
+//! chain's first job. It warm-starts from the job it waited for when that converged. Jobs
+//! resumed from an earlier run (`--resume`) count as ended. At most `workers` children run
+//! at once; whenever one ends, the ready task with the highest rank starts: the estimated
+//! work left on its path, so that long chains and long jobs start early and none is left
+//! alone at the end. For a chain job, the rank is
 //! the sum of the weights of the jobs of its chain from it to the chain's end that are
 //! still to run, a job weighing its `seeds` times [`COLD_WEIGHT`] when it starts cold (a
-//! chain's first job without a parent chain) and its `seeds` when it is warm-started, and
-//! a chain's first job also carrying the rank of its child chains' first jobs; for a certification
+//! chain's first job without a parent chain) and its `seeds` when it is warm-started, a
+//! chain's first job also carrying the work of every chain below it; for a certification
 //! re-solve (warm-started), its job's `seeds` times the rounds its certification may still
 //! take (`certify_rounds` minus the rounds started, plus one). Ties go to the sweep listed
 //! first, then to the earlier chain (grid order), then to the earlier re-solve.
@@ -317,27 +318,18 @@ impl<'a> Unit<'a> {
             chain_left.push(left);
             chains.push(ids);
         }
-        // a chain's first job also gates its child chains: their work counts on it, the
-        // deepest chains first so that a grandchild's work reaches the root
+        // a chain's first job also gates the chains below it: each chain's own work counts
+        // on the first job of every chain above it
         let mut children = vec![Vec::new(); chains.len()];
-        for (c, p) in plan.parents.iter().enumerate() {
-            if let Some(p) = p {
-                children[*p].push(c);
-            }
-        }
-        let depth = |mut c: usize| {
-            let mut d = 0;
-            while let Some(p) = plan.parents[c] {
-                (c, d) = (p, d + 1);
-            }
-            d
-        };
-        let mut order: Vec<usize> = (0..chains.len()).collect();
-        order.sort_by_key(|&c| Reverse(depth(c)));
-        for c in order {
+        let own: Vec<usize> = chains.iter().map(|ids| nodes[ids[0]].rank).collect();
+        for (c, &work) in own.iter().enumerate() {
             if let Some(p) = plan.parents[c] {
-                let below = nodes[chains[c][0]].rank;
-                nodes[chains[p][0]].rank += below;
+                children[p].push(c);
+            }
+            let mut above = plan.parents[c];
+            while let Some(p) = above {
+                nodes[chains[p][0]].rank += work;
+                above = plan.parents[p];
             }
         }
         summary.write(out)?;

@@ -475,42 +475,29 @@ impl Sweep {
         let heads = match (raw.heads_along, raw.heads_from) {
             (None, None) => None,
             (Some(along), from) => {
+                let bad_along =
+                    |allowed: &str| invalid("heads_along", format!("{along:?}"), allowed);
                 let Some(axis) = vary.iter().find(|a| a.key == along) else {
                     let keys: Vec<&str> = vary.iter().map(|a| a.key.as_str()).collect();
-                    return Err(invalid(
-                        "heads_along",
-                        format!("{along:?}"),
-                        &format!("a key of [vary] ({})", keys.join(", ")),
-                    ));
+                    return Err(bad_along(&format!("a key of [vary] ({})", keys.join(", "))));
                 };
                 if continuation.as_deref() == Some(along.as_str()) {
-                    return Err(invalid(
-                        "heads_along",
-                        format!("{along:?}"),
+                    return Err(bad_along(
                         "a varied key other than the continuation key (the chains run along that)",
                     ));
                 }
                 if SIZE_KEYS.contains(&along.as_str()) {
-                    return Err(invalid(
-                        "heads_along",
-                        format!("{along:?}"),
-                        &format!("a key that keeps the problem size (`{along}` changes it)"),
-                    ));
+                    return Err(bad_along(&format!(
+                        "a key that keeps the problem size (`{along}` changes it)"
+                    )));
                 }
                 let listed: Vec<String> = axis.values.iter().map(|v| v.to_string()).collect();
+                let one_of = format!("one of vary.{along}'s values ({})", listed.join(", "));
                 let Some(from) = from else {
-                    return Err(invalid(
-                        "heads_from",
-                        "(missing)",
-                        &format!("one of vary.{along}'s values ({})", listed.join(", ")),
-                    ));
+                    return Err(invalid("heads_from", "(missing)", &one_of));
                 };
                 let Some(index) = axis.values.iter().position(|v| same_value(v, &from)) else {
-                    return Err(invalid(
-                        "heads_from",
-                        &from,
-                        &format!("one of vary.{along}'s values ({})", listed.join(", ")),
-                    ));
+                    return Err(invalid("heads_from", &from, &one_of));
                 };
                 Some(Heads { along, from: index })
             }
