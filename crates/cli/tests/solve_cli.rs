@@ -93,6 +93,20 @@ fn a_clearance_margin_beyond_a_centimetre_is_refused_with_the_range() {
     );
 }
 
+#[test]
+fn a_warm_barrier_outside_its_range_or_strategy_is_refused_with_what_is_allowed() {
+    let err = refused("[strategy]\nwarm_mu_init = 0.0\n", &[]);
+    assert!(
+        err.contains("strategy.warm_mu_init") && err.contains("0 < warm_mu_init <= 1"),
+        "{err}"
+    );
+    let err = refused("[strategy]\nwarm_mu_strategy = \"fast\"\n", &[]);
+    assert!(
+        err.contains("fast") && err.contains("monotone") && err.contains("adaptive"),
+        "{err}"
+    );
+}
+
 /// The cold path's stages, in the order the progress lines name them.
 fn stages_of(middle: &str, substeps: &str) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();

@@ -184,6 +184,14 @@ pub struct StrategyConfig {
     /// carries multipliers (a solved neighbour); when it does not converge, the seed falls
     /// back to the cold path (one-sub-step stage, then the full problem). 0 = never try.
     pub warm_max_iter: u32,
+    /// Barrier parameter at which the warm re-solve starts (Ipopt `mu_init`), > 0. The
+    /// neighbour's point sits at a barrier of about 1e-9 (its `tol`); a larger start lets
+    /// the iterates leave the neighbour's active set instead of creeping along it.
+    pub warm_mu_init: f64,
+    /// Barrier update of the warm re-solve: `monotone` starts from `warm_mu_init`;
+    /// Ipopt's `adaptive` update chooses its own first barrier. Absent: the solver's
+    /// `mu_strategy`.
+    pub warm_mu_strategy: Option<gaitopt_ipopt::MuStrategy>,
     /// A seed "reaches" the best when its cost is within this relative margin.
     pub reach_tolerance: f64,
     /// Iteration limit of the warm re-solve after an acceptable-level stop (0 = none).
@@ -252,6 +260,8 @@ impl Default for StrategyConfig {
             continuation: true,
             coarse_max_iter: 1000,
             warm_max_iter: 300,
+            warm_mu_init: 1e-6,
+            warm_mu_strategy: None,
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
             hessian: HessianChoice::Shared,
@@ -511,6 +521,13 @@ impl Config {
                 "strategy.screen_max_iter",
                 st.screen_max_iter,
                 ">= 1",
+            ));
+        }
+        if !(st.warm_mu_init > 0.0 && st.warm_mu_init <= 1.0) {
+            return Err(invalid(
+                "strategy.warm_mu_init",
+                st.warm_mu_init,
+                "0 < warm_mu_init <= 1",
             ));
         }
         if !(st.screen_violation > 0.0) {

@@ -557,7 +557,7 @@ fn solve_seed(
 }
 
 /// A re-solve of the full problem from `point` and its multipliers `m`, with the warm
-/// options and at most `max_iter` iterations.
+/// options, the warm barrier settings of `strategy` and at most `max_iter` iterations.
 #[allow(clippy::too_many_arguments)]
 fn warm_stage(
     config: &Config,
@@ -570,9 +570,13 @@ fn warm_stage(
     stage: &str,
 ) -> StageResult {
     full.set_start(point.to_vec());
+    let st = &config.strategy;
+    let warm = warm_options(&config.solver, true);
     let opts = gaitopt_ipopt::Options {
         max_iter,
-        ..warm_options(&config.solver, true)
+        mu_init: st.warm_mu_init,
+        mu_strategy: st.warm_mu_strategy.unwrap_or(warm.mu_strategy),
+        ..warm
     };
     run_stage(full, &opts, Some(m), progress, seed, stage)
 }
