@@ -17,7 +17,7 @@
 //! work-based cost smooths `vbar` in this product rather than `P` itself, so that a muscle
 //! without force costs exactly zero and one width serves every muscle.
 
-use crate::model::CostModel;
+use crate::cost_model::CostModel;
 use crate::muscle::{MuscleParams, MuscleState};
 use crate::smooth::{self, Smoothing};
 use gaitopt_ad::Scalar;

@@ -55,14 +55,14 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod cost_model;
 pub mod human;
-pub mod model;
 pub mod muscle;
 pub mod prosthesis;
 pub mod smooth;
 
+pub use cost_model::{CostModel, ParseCostModelError};
 pub use human::{human_cost_rate, human_cost_rates, LengthMismatch};
-pub use model::{CostModel, ParseCostModelError};
 pub use muscle::{
     activation, fibre_velocity, ActivationConstraints, MuscleParams, MuscleParamsError,
     MuscleState, Tendon, DEFAULT_VBAR_MAX,

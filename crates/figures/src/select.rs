@@ -13,8 +13,10 @@ use crate::torque::TorqueFigure;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
-/// The paper's figures and tables.
+/// The paper's figures and tables. With the `clap` feature, a command-line value written
+/// in kebab case (`fig3a`, `s3`, `table-s5`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum FigureKind {
     /// Stick figures and joint angles of one or more solutions.
     Fig2,

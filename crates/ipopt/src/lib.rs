@@ -32,9 +32,12 @@
 //! ```
 
 #![warn(missing_docs)]
+// `unsafe` only in `ffi`, the one module that talks to Ipopt's C interface
+#![deny(unsafe_code)]
 
 pub mod check;
 mod error;
+#[allow(unsafe_code)]
 mod ffi;
 mod observer;
 mod options;

@@ -255,4 +255,82 @@ mod tests {
         let mut c = vec![1.0, 1.0, 1.0, 1.0];
         assert!(ltdl_in_place(&mut c, 2, &[NO_PARENT, 0], 1e-10).is_err());
     }
+
+    /// A random tree (`parent[k] < k`) and a symmetric positive-definite matrix with its
+    /// sparsity: `A = L D L^T` with `L` unit lower-triangular on the ancestor pairs.
+    fn tree_system() -> impl proptest::strategy::Strategy<Value = (Vec<usize>, Vec<f64>, Vec<f64>)>
+    {
+        use proptest::prelude::*;
+        (1usize..=15).prop_flat_map(|n| {
+            (
+                proptest::collection::vec(any::<prop::sample::Index>(), n),
+                proptest::collection::vec(-2.0f64..2.0, n * n),
+                proptest::collection::vec(0.05f64..5.0, n),
+            )
+                .prop_map(move |(picks, l_raw, d)| {
+                    let parent: Vec<usize> = (0..n)
+                        .map(|k| if k == 0 { NO_PARENT } else { picks[k].index(k) })
+                        .collect();
+                    let ancestor = |k: usize, j: usize| {
+                        let mut i = parent[k];
+                        while i != NO_PARENT {
+                            if i == j {
+                                return true;
+                            }
+                            i = parent[i];
+                        }
+                        false
+                    };
+                    let mut l = vec![0.0; n * n];
+                    for k in 0..n {
+                        l[k * n + k] = 1.0;
+                        for j in 0..k {
+                            if ancestor(k, j) {
+                                l[k * n + j] = l_raw[k * n + j];
+                            }
+                        }
+                    }
+                    // A = L^T D L (Featherstone's ordering: leaves eliminated first)
+                    let mut a = vec![0.0; n * n];
+                    for i in 0..n {
+                        for j in 0..n {
+                            a[i * n + j] = (0..n).map(|k| l[k * n + i] * d[k] * l[k * n + j]).sum();
+                        }
+                    }
+                    (parent, a, d)
+                })
+        })
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn both_factorisations_solve_any_tree_shaped_positive_definite_system(
+            (parent, a, d) in tree_system(),
+            seed in 0u64..1000,
+        ) {
+            let n = parent.len();
+            let x: Vec<f64> = (0..n).map(|i| ((i as u64 * 7 + seed) % 11) as f64 * 0.3 - 1.5).collect();
+            let b = mul(&a, n, &x);
+            let scale = b.iter().chain(&x).fold(1.0f64, |m, v| m.max(v.abs()));
+            let mut f = a.clone();
+            ltdl_in_place(&mut f, n, &parent, 1e-12).unwrap();
+            for k in 0..n {
+                proptest::prop_assert!((f[k * n + k] - d[k]).abs() <= 1e-8 * d[k].max(1.0), "D[{k}]");
+            }
+            let mut y = b.clone();
+            ltdl_solve(&f, n, &parent, &mut y);
+            let mut g = a.clone();
+            let mut perm = vec![0; n];
+            ldl_pivoted_in_place(&mut g, n, &mut perm, 1e-14).unwrap();
+            let mut w = b.clone();
+            let mut tmp = vec![0.0; n];
+            ldl_pivoted_solve(&g, n, &perm, &mut w, &mut tmp);
+            for (name, sol) in [("ltdl", &y), ("pivoted ldl", &w)] {
+                let r = mul(&a, n, sol);
+                for i in 0..n {
+                    proptest::prop_assert!((r[i] - b[i]).abs() <= 1e-7 * scale, "{name}: residual {} at {i}", r[i] - b[i]);
+                }
+            }
+        }
+    }
 }

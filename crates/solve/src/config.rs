@@ -473,16 +473,9 @@ impl Config {
     // `!(x > a)` also rejects NaN, which `x <= a` would let through
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     pub fn validate(&self) -> Result<(), ConfigError> {
-        if !(0.0..=1.0).contains(&self.lambda) {
-            return Err(invalid("lambda", self.lambda, "0 <= lambda <= 1"));
-        }
-        if self.lambda >= 1.0 && self.prosthesis.kind == ProsthesisKind::Robotic {
-            return Err(invalid(
-                "lambda",
-                self.lambda,
-                "lambda < 1 with a robotic prosthesis: at lambda = 1 the motor is cost-free, the \
-                 problem is ill-posed (the paper reports erratic torques); use e.g. 0.95",
-            ));
+        let robotic = self.prosthesis.kind == ProsthesisKind::Robotic;
+        if let Err(allowed) = gaitopt_transcription::lambda_allowed(self.lambda, robotic) {
+            return Err(invalid("lambda", self.lambda, allowed));
         }
         if !(self.speed > 0.0 && self.speed <= 3.0) {
             return Err(invalid(

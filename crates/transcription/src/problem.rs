@@ -79,6 +79,21 @@ pub fn phase_sequence(model: &Model, names: &[&str]) -> Result<Vec<Phase>, Probl
     Ok(phases)
 }
 
+/// The rule for the cost weight `lambda` (eq. 1), written once for every validator: in
+/// `0 ..= 1`, and below 1 with a robotic prosthesis. `Err` holds what is allowed.
+pub fn lambda_allowed(lambda: f64, robotic: bool) -> Result<(), &'static str> {
+    if !(0.0..=1.0).contains(&lambda) {
+        return Err("0 <= lambda <= 1");
+    }
+    if lambda >= 1.0 && robotic {
+        return Err(
+            "lambda < 1 with a robotic prosthesis: lambda = 1 makes the motor cost-free and \
+             the problem ill-posed (erratic torques, as the paper reports); use e.g. 0.95",
+        );
+    }
+    Ok(())
+}
+
 /// How the prosthetic ankle is actuated.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Prosthesis {
@@ -168,16 +183,8 @@ impl GaitProblem {
                 allowed: allowed.into(),
             })
         };
-        if !(0.0..=1.0).contains(&self.lambda) {
-            return bad("lambda", self.lambda, "0 <= lambda <= 1");
-        }
-        if self.lambda >= 1.0 && self.prosthesis == Prosthesis::Robotic {
-            return bad(
-                "lambda",
-                self.lambda,
-                "lambda < 1 with a robotic prosthesis: lambda = 1 makes the motor cost-free and \
-                 the problem ill-posed (erratic torques, as the paper reports); use e.g. 0.95",
-            );
+        if let Err(allowed) = lambda_allowed(self.lambda, self.prosthesis == Prosthesis::Robotic) {
+            return bad("lambda", self.lambda, allowed);
         }
         if !(self.speed > 0.0 && self.speed.is_finite()) {
             return bad("speed", self.speed, "a positive speed");

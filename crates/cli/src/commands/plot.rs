@@ -18,7 +18,7 @@ pub struct Args {
     pub solutions: Vec<PathBuf>,
     /// The paper figure to draw; without it, solution files give the gait figure.
     #[arg(long, value_enum)]
-    pub figure: Option<FigureName>,
+    pub figure: Option<FigureKind>,
     /// A sweep folder (holding summary.csv); repeat to draw rows of several sweeps
     /// together (e.g. separate asymmetric and symmetric sweeps).
     #[arg(long = "sweep", value_name = "DIR")]
@@ -68,45 +68,6 @@ const EXAMPLES: &str = "One command per paper figure (sweep folders from `gaitop
   gaitopt plot --figure table-s5 --sweep results/figS3 --non-amputee results/figS3-non-amputee
 Each writes <figure>.svg and <figure>.png (table-s5: .md and .csv) into --out; only converged jobs are drawn, the others are listed under the figure.";
 
-/// The figures `--figure` accepts.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum FigureName {
-    /// Stick figures and joint angles of the given solutions (Fig. 2).
-    Fig2,
-    /// Pareto fronts without and with symmetry, passive prostheses, non-amputee levels.
-    Fig3a,
-    /// Prosthesis torque over a stride per lambda, a panel per symmetry setting.
-    Fig3b,
-    /// Pareto fronts per prosthesis mass factor.
-    Fig4a,
-    /// Pareto fronts per walking speed.
-    Fig4b,
-    /// Pareto fronts per cost model, with non-amputee and replacement levels.
-    S3,
-    /// Human and prosthesis cost rate against prosthesis mass, linear fit per lambda.
-    S4,
-    /// Duty factor of each leg against lambda.
-    S5,
-    /// Table S5 (Markdown and CSV): non-amputee, replacement and amputee costs.
-    TableS5,
-}
-
-impl FigureName {
-    fn kind(self) -> FigureKind {
-        match self {
-            FigureName::Fig2 => FigureKind::Fig2,
-            FigureName::Fig3a => FigureKind::Fig3a,
-            FigureName::Fig3b => FigureKind::Fig3b,
-            FigureName::Fig4a => FigureKind::Fig4a,
-            FigureName::Fig4b => FigureKind::Fig4b,
-            FigureName::S3 => FigureKind::S3,
-            FigureName::S4 => FigureKind::S4,
-            FigureName::S5 => FigureKind::S5,
-            FigureName::TableS5 => FigureKind::TableS5,
-        }
-    }
-}
-
 /// Image formats of `--format`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ImageFormat {
@@ -120,10 +81,7 @@ pub enum ImageFormat {
 
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
-    let kind = args
-        .figure
-        .map(FigureName::kind)
-        .unwrap_or(FigureKind::Fig2);
+    let kind = args.figure.unwrap_or(FigureKind::Fig2);
     if kind != FigureKind::Fig2 && !args.solutions.is_empty() {
         anyhow::bail!(
             "--figure {} is drawn from sweeps (--sweep DIR), not from solution files ({})",
