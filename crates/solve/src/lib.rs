@@ -17,6 +17,7 @@ pub mod run;
 pub mod search;
 pub mod solution;
 pub mod verify;
+pub mod worker;
 
 pub use config::{load, Config, ConfigError};
 pub use run::{solve, Progress, Quiet, RunError, RunOutcome, WarmStart, WORKERS_ENV};

@@ -13,9 +13,9 @@
 use crate::grid::{chains, expand, head_parents, root, Job, Shard};
 use crate::spec::{SpecError, Sweep};
 use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
+use gaitopt_solve::worker::failure_message;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::Instant;
 use thiserror::Error;
 
@@ -345,7 +345,10 @@ pub(crate) fn solve_into(
             let _ = std::fs::write(dir.join(JOB_FILE), format!("{record:#}\n"));
             match read_json(&dir.join(SOLUTION_FILE)) {
                 Some(doc) => row_from_solution(&facts, &doc),
-                None => error_row(&facts, &failure_message(&status, &dir.join(LOG_FILE))),
+                None => error_row(
+                    &facts,
+                    &failure_message(&status, &dir.join(LOG_FILE), SOLUTION_FILE),
+                ),
             }
         }
     }
@@ -454,87 +457,22 @@ fn launch(
     }
     args.push("-q".into());
 
-    let line = std::iter::once(program.display().to_string())
-        .chain(args.iter().cloned())
-        .map(|a| shell_quote(&a))
-        .collect::<Vec<_>>()
-        .join(" ");
-    let command_file = dir.join(COMMAND_FILE);
-    std::fs::write(&command_file, format!("{line}\n"))
-        .map_err(|e| format!("cannot write {}: {e}", command_file.display()))?;
-    let log_path = dir.join(LOG_FILE);
-    let log = std::fs::File::create(&log_path)
-        .map_err(|e| format!("cannot create {}: {e}", log_path.display()))?;
-    let log_err = log
-        .try_clone()
-        .map_err(|e| format!("cannot share {}: {e}", log_path.display()))?;
-    Command::new(program)
-        .args(&args)
+    let worker = gaitopt_solve::worker::Worker {
+        program: program.to_path_buf(),
+        args,
+        log: dir.join(LOG_FILE),
         // the solve shares the cores among this many processes (Hessian threads)
-        .env(gaitopt_solve::WORKERS_ENV, sharing.to_string())
-        .stdin(Stdio::null())
-        .stdout(log)
-        .stderr(log_err)
-        .status()
-        .map_err(|e| format!("cannot start {}: {e}", program.display()))
-}
-
-/// Why a child left no solution: a signal, or the last line it printed.
-fn failure_message(status: &std::process::ExitStatus, log: &Path) -> String {
-    #[cfg(unix)]
-    {
-        use std::os::unix::process::ExitStatusExt;
-        if let Some(sig) = status.signal() {
-            return format!("killed by signal {sig}");
-        }
-    }
-    let last = std::fs::read_to_string(log).ok().and_then(|t| {
-        t.lines()
-            .rev()
-            .map(str::trim)
-            .find(|l| !l.is_empty())
-            .map(|l| l.strip_prefix("error: ").unwrap_or(l).to_string())
-    });
-    let mut message = match (last, status.code()) {
-        (Some(line), _) => line,
-        (None, Some(code)) => format!("exit code {code} without a {SOLUTION_FILE}"),
-        (None, None) => format!("ended without a {SOLUTION_FILE}"),
+        sharing,
     };
-    if message.len() > 300 {
-        let mut cut = 300;
-        while !message.is_char_boundary(cut) {
-            cut -= 1;
-        }
-        message.truncate(cut);
-        message.push_str("...");
-    }
-    message
-}
-
-/// Quotes a word for a POSIX shell when it needs it.
-fn shell_quote(word: &str) -> String {
-    let plain = !word.is_empty()
-        && word
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || "_-./=:,+@%".contains(c));
-    if plain {
-        word.to_string()
-    } else {
-        format!("'{}'", word.replace('\'', "'\\''"))
-    }
+    let command_file = dir.join(COMMAND_FILE);
+    std::fs::write(&command_file, format!("{}\n", worker.command_line()))
+        .map_err(|e| format!("cannot write {}: {e}", command_file.display()))?;
+    worker.run().map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn shell_quoting() {
-        assert_eq!(shell_quote("lambda=0.1"), "lambda=0.1");
-        assert_eq!(shell_quote("cost_model=\"work\""), "'cost_model=\"work\"'");
-        assert_eq!(shell_quote("it's"), "'it'\\''s'");
-        assert_eq!(shell_quote(""), "''");
-    }
 
     #[test]
     fn a_missing_program_is_a_row_not_a_crash() {

@@ -334,60 +334,60 @@ struct Job {
     extra: Vec<String>,
 }
 
-/// Runs `jobs` as `gaitopt solve` worker processes, at most `at_once` at a time, each
-/// with the parent's config, `--set`s and `--init`s and its own extra arguments, logging
-/// to `DIR/solve.log`.
+/// Runs `jobs` as `gaitopt solve` worker processes (`gaitopt_solve::worker`), at most
+/// `at_once` at a time, each with the parent's config, `--set`s and `--init`s and its own
+/// extra arguments, logging to `DIR/solve.log`.
 fn run_jobs(
     args: &Args,
     jobs: &[Job],
     at_once: usize,
     on_done: &mut dyn FnMut(&Job),
 ) -> anyhow::Result<()> {
-    use std::process::{Command, Stdio};
+    use gaitopt_solve::worker::{failure_message, run_all, Worker};
     let exe = std::env::current_exe().context("locating the gaitopt executable")?;
-    let mut pending: Vec<&Job> = jobs.iter().rev().collect();
-    let mut running: Vec<(&Job, std::process::Child)> = Vec::new();
-    while !pending.is_empty() || !running.is_empty() {
-        while running.len() < at_once {
-            let Some(job) = pending.pop() else { break };
-            std::fs::create_dir_all(&job.dir)?;
-            let log = std::fs::File::create(job.dir.join("solve.log"))?;
-            let mut cmd = Command::new(&exe);
-            cmd.arg("solve")
-                .arg(&args.config)
-                .arg("--out")
-                .arg(&job.dir)
-                .arg("-q")
-                .args(&job.extra);
-            cmd.env(gaitopt_solve::WORKERS_ENV, at_once.to_string());
-            for set in &args.sets {
-                cmd.arg("--set").arg(set);
-            }
-            if !args.init.is_empty() {
-                cmd.arg("--init").args(&args.init);
-            }
-            cmd.stdout(Stdio::from(log.try_clone()?))
-                .stderr(Stdio::from(log));
-            running.push((job, cmd.spawn().context("starting a worker")?));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(200));
-        let mut i = 0;
-        while i < running.len() {
-            if let Some(status) = running[i].1.try_wait()? {
-                let (job, _) = running.swap_remove(i);
-                if !status.success() && !args.quiet {
-                    eprintln!(
-                        "{} ended with {status}; see {}",
-                        job.label,
-                        job.dir.join("solve.log").display()
-                    );
-                }
-                on_done(job);
-            } else {
-                i += 1;
-            }
-        }
+    for job in jobs {
+        std::fs::create_dir_all(&job.dir)
+            .with_context(|| format!("creating {}", job.dir.display()))?;
     }
+    let worker = |job: &Job| {
+        let mut a: Vec<String> = vec![
+            "solve".into(),
+            args.config.display().to_string(),
+            "--out".into(),
+            job.dir.display().to_string(),
+            "-q".into(),
+        ];
+        a.extend(job.extra.iter().cloned());
+        for set in &args.sets {
+            a.push("--set".into());
+            a.push(set.clone());
+        }
+        if !args.init.is_empty() {
+            a.push("--init".into());
+            a.extend(args.init.iter().map(|p| p.display().to_string()));
+        }
+        Worker {
+            program: exe.clone(),
+            args: a,
+            log: job.dir.join("solve.log"),
+            sharing: at_once,
+        }
+    };
+    run_all(jobs, at_once, worker, |job, outcome| {
+        let log = job.dir.join("solve.log");
+        match outcome {
+            Ok(status) if status.success() => {}
+            Ok(status) if !args.quiet => eprintln!(
+                "{} ended with {status} ({}); see {}",
+                job.label,
+                failure_message(&status, &log, "result"),
+                log.display()
+            ),
+            Ok(_) => {}
+            Err(e) => eprintln!("{}: {e}", job.label),
+        }
+        on_done(job);
+    });
     Ok(())
 }
 
