@@ -5,7 +5,9 @@
 
 use gaitopt_costs::{CostModel, Smoothing, Tendon};
 use gaitopt_model::{Model, Stabilization};
-use gaitopt_transcription::{phase_sequence, GaitProblem, Prosthesis, Symmetry, PAPER_PHASES};
+use gaitopt_transcription::{
+    phase_sequence, GaitProblem, HessianModel, Prosthesis, Symmetry, PAPER_PHASES,
+};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -141,37 +143,6 @@ pub enum TendonKind {
     Rigid,
 }
 
-/// Where the Hessian of the Lagrangian comes from when `solver.hessian = "exact"` (the
-/// problem's own Hessian; `"limited-memory"` selects Ipopt's L-BFGS instead).
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum HessianChoice {
-    /// Second-order adjoints through every integrator stage.
-    Exact,
-    /// As `exact`, the dynamics' second derivatives shared between RK4 stages at the same
-    /// time (the default: a third faster, as many iterations).
-    #[default]
-    Shared,
-    /// Forward differences of the exact gradient: a slow reference.
-    FiniteDifference,
-    /// Exact cost-term curvature plus damped-BFGS segment blocks.
-    BlockBfgs,
-    /// Exact cost-term curvature plus SR1 segment blocks.
-    BlockSr1,
-}
-
-impl From<HessianChoice> for gaitopt_transcription::HessianModel {
-    fn from(k: HessianChoice) -> Self {
-        match k {
-            HessianChoice::Exact => Self::Exact,
-            HessianChoice::Shared => Self::Shared,
-            HessianChoice::FiniteDifference => Self::FiniteDifference,
-            HessianChoice::BlockBfgs => Self::BlockBfgs,
-            HessianChoice::BlockSr1 => Self::BlockSr1,
-        }
-    }
-}
-
 /// Solve strategy settings.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -196,8 +167,10 @@ pub struct StrategyConfig {
     pub reach_tolerance: f64,
     /// Iteration limit of the warm re-solve after an acceptable-level stop (0 = none).
     pub polish_max_iter: u32,
-    /// Where the Hessian comes from (with `solver.hessian = "exact"`).
-    pub hessian: HessianChoice,
+    /// Where the Hessian comes from when `solver.hessian = "exact"` (the problem's own
+    /// Hessian; `"limited-memory"` selects Ipopt's L-BFGS instead): `exact`, `shared`
+    /// (the default), `finite-difference`, `block-bfgs` or `block-sr1`.
+    pub hessian: HessianModel,
     /// Threads computing the segment Hessians; 0 = the cores shared among the worker
     /// processes running at once (`GAITOPT_WORKERS`, set by `solve --jobs` and `sweep`).
     pub hessian_threads: usize,
@@ -264,7 +237,7 @@ impl Default for StrategyConfig {
             warm_mu_strategy: None,
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
-            hessian: HessianChoice::Shared,
+            hessian: HessianModel::Shared,
             hessian_threads: 0,
             hessian_substeps: 0,
             middle_substeps: 2,

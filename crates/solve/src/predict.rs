@@ -44,7 +44,7 @@ pub fn predict(
         return Err("the objective does not depend on lambda here".into());
     }
     // the tangent needs the exact Hessian: a block quasi-Newton choice gives way to it
-    let model = match HessianModel::from(config.strategy.hessian) {
+    let model = match config.strategy.hessian {
         HessianModel::BlockBfgs | HessianModel::BlockSr1 => HessianModel::Shared,
         exact => exact,
     };

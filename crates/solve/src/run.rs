@@ -362,7 +362,7 @@ pub fn refine(
     let own_hessian = config.solver.hessian == gaitopt_ipopt::Hessian::Exact;
     let threads = hessian_threads(config);
     if own_hessian {
-        full.set_hessian(config.strategy.hessian.into());
+        full.set_hessian(config.strategy.hessian);
         full.set_hessian_threads(threads);
         full.set_hessian_substeps(Some(config.strategy.hessian_substeps));
     }
@@ -376,7 +376,7 @@ pub fn refine(
         }
         let mut c = GaitNlp::new(p, first.0.x.clone())?;
         if own_hessian {
-            c.set_hessian(config.strategy.hessian.into());
+            c.set_hessian(config.strategy.hessian);
             c.set_hessian_threads(threads);
         }
         Ok(Some(c))

@@ -216,7 +216,7 @@ pub fn screen(
             None => {
                 let mut n = GaitNlp::new(coarse.clone(), c.x.clone())?;
                 if config.solver.hessian == gaitopt_ipopt::Hessian::Exact {
-                    n.set_hessian(config.strategy.hessian.into());
+                    n.set_hessian(config.strategy.hessian);
                     n.set_hessian_threads(hessian_threads(config));
                 }
                 nlp.insert(n)

@@ -337,21 +337,7 @@ impl Integrator {
                 let a = STAGE_OFFSET[st];
                 let theta = (step as f64 + a) / substeps as f64;
                 self.controls_at(seg, theta, h_seg);
-                // stage state and its sensitivity ds = S + a h dk_prev + a k_prev dh
-                if st == 0 {
-                    self.xs.copy_from_slice(&self.x);
-                    self.ds[..nx * np].copy_from_slice(&self.s[..nx * np]);
-                } else {
-                    let (kp, dkp) = (&self.k[st - 1], &self.dk[st - 1]);
-                    for i in 0..nx {
-                        self.xs[i] = self.x[i] + a * h * kp[i];
-                        let row = i * np;
-                        for j in 0..np {
-                            self.ds[row + j] = self.s[row + j] + a * h * dkp[row + j];
-                        }
-                        self.ds[row + col_t] += a * kp[i] * dh_dt;
-                    }
-                }
+                self.stage_input(st, h, dh_dt);
                 // du/dp: (1 - theta) scale on s0, theta scale on s1
                 for i in 0..nu {
                     self.c0[i] = (1.0 - theta) * self.scales[i];
@@ -409,111 +395,12 @@ impl Integrator {
                     &mut self.cost,
                 );
                 if self.curvature {
-                    stage_cost::hessians(
-                        problem,
-                        &self.params,
-                        &self.xs,
-                        self.dyn_.applied_controls(),
-                        &self.udot,
-                        &mut self.cost,
-                    );
-                    let w = h / 6.0 * STAGE_WEIGHT[st];
-                    let geom = TermGeometry {
-                        np,
-                        col_s0,
-                        col_s1,
-                        col_t,
-                        theta,
-                        h_seg,
-                        t_phase,
-                    };
-                    let (met, pros) = out.cost_curvature.split_at_mut(np * np);
-                    let muscles = problem.model.muscles();
-                    for (i, m) in muscles.iter().enumerate() {
-                        self.g.fill(0.0);
-                        for (j, &d) in m.moment_arms.iter().enumerate() {
-                            if d != 0.0 {
-                                let src = &self.ds[(nq + j) * np..(nq + j + 1) * np];
-                                for (a, b) in self.g.iter_mut().zip(src) {
-                                    *a += d * b;
-                                }
-                            }
-                        }
-                        let sc = self.scales[i];
-                        geom.add(met, w, &self.cost.met_hess[i], i, sc, self.udot[i], &self.g);
-                    }
-                    for (a, act) in problem.model.actuators().iter().enumerate() {
-                        let hm = &self.cost.pros_hess[a];
-                        if hm.iter().flatten().all(|v| *v == 0.0) {
-                            continue;
-                        }
-                        let kk = muscles.len() + a;
-                        let c = nq + act.coordinate;
-                        self.g.copy_from_slice(&self.ds[c * np..(c + 1) * np]);
-                        let sc = self.scales[kk];
-                        geom.add(pros, w, hm, kk, sc, self.udot[kk], &self.g);
-                    }
+                    let times = (theta, h, h_seg, t_phase);
+                    self.add_stage_cost_curvature(problem, st, times, &mut out.cost_curvature);
                 }
-                let c = &self.cost;
-                k[nx] = c.met;
-                k[nx + 1] = c.pros;
-                // cost sensitivities
-                for (row, lx, lu, ludot) in [
-                    (nx, &c.met_x, &c.met_u, &c.met_udot),
-                    (nx + 1, &c.pros_x, &c.pros_u, &c.pros_udot),
-                ] {
-                    let d = &mut dk[row * np..(row + 1) * np];
-                    d.fill(0.0);
-                    for (i, &g) in lx.iter().enumerate() {
-                        if g != 0.0 {
-                            let src = &self.ds[i * np..(i + 1) * np];
-                            for j in 0..np {
-                                d[j] += g * src[j];
-                            }
-                        }
-                    }
-                    for i in 0..nu {
-                        let sc = self.scales[i];
-                        d[col_s0 + i] += lu[i] * (1.0 - theta) * sc;
-                        d[col_s1 + i] += lu[i] * theta * sc;
-                        // udot = sc (s1 - s0) N / T
-                        let gd = ludot[i];
-                        if gd != 0.0 {
-                            d[col_s0 + i] -= gd * sc / h_seg;
-                            d[col_s1 + i] += gd * sc / h_seg;
-                            d[col_t] -= gd * self.udot[i] / t_phase;
-                        }
-                    }
-                }
-                for i in 0..nz {
-                    self.acc[i] += STAGE_WEIGHT[st] * k[i];
-                }
-                for (a_, d_) in self.dacc.iter_mut().zip(dk.iter()) {
-                    *a_ += STAGE_WEIGHT[st] * d_;
-                }
+                self.stage_cost_rows(st, theta, h_seg, t_phase);
                 if self.record {
-                    let n = step * 4 + st;
-                    if self.stages.len() <= n {
-                        self.stages.push(second_order::Stage::default());
-                    }
-                    let rec = &mut self.stages[n];
-                    rec.theta = theta;
-                    for (dst, src) in [
-                        (&mut rec.xs, &self.xs),
-                        (&mut rec.u, &self.u),
-                        (&mut rec.udot, &self.udot),
-                        (&mut rec.ds, &self.ds),
-                        (&mut rec.dk, &self.dk[st]),
-                        (&mut rec.d_qdd, &self.dyn_.jac.d_qdd),
-                        (&mut rec.met_x, &self.cost.met_x),
-                        (&mut rec.pros_x, &self.cost.pros_x),
-                        (&mut rec.met_udot, &self.cost.met_udot),
-                        (&mut rec.pros_udot, &self.cost.pros_udot),
-                    ] {
-                        dst.clear();
-                        dst.extend_from_slice(src);
-                    }
-                    rec.ds.truncate(nx * np);
+                    self.record_stage(step * 4 + st, theta);
                 }
             }
             // z += h/6 acc; S += h/6 dacc + acc/6 dh
@@ -545,6 +432,161 @@ impl Integrator {
             }
         }
         Ok(())
+    }
+
+    /// The input of RK4 stage `st` of the current sub-step (of length `h`) and its
+    /// sensitivity: `Y = x + a h k_prev`, `dY = S + a h dk_prev + a k_prev dh`.
+    fn stage_input(&mut self, st: usize, h: f64, dh_dt: f64) {
+        let (nx, np) = (self.nx, self.np());
+        let col_t = nx + 2 * self.nu;
+        let a = STAGE_OFFSET[st];
+        if st == 0 {
+            self.xs.copy_from_slice(&self.x);
+            self.ds[..nx * np].copy_from_slice(&self.s[..nx * np]);
+        } else {
+            let (kp, dkp) = (&self.k[st - 1], &self.dk[st - 1]);
+            for i in 0..nx {
+                self.xs[i] = self.x[i] + a * h * kp[i];
+                let row = i * np;
+                for j in 0..np {
+                    self.ds[row + j] = self.s[row + j] + a * h * dkp[row + j];
+                }
+                self.ds[row + col_t] += a * kp[i] * dh_dt;
+            }
+        }
+    }
+
+    /// The curvature of stage `st`'s cost terms in their own inputs, chained through the
+    /// stage's sensitivities, into `cost_curvature` (`C_met` then `C_pros`, lower
+    /// triangles); `times` = `(theta, h, h_seg, t_phase)`.
+    fn add_stage_cost_curvature(
+        &mut self,
+        problem: &GaitProblem,
+        st: usize,
+        (theta, h, h_seg, t_phase): (f64, f64, f64, f64),
+        cost_curvature: &mut [f64],
+    ) {
+        let (nq, nx, nu) = (self.nq, self.nx, self.nu);
+        let np = self.np();
+        let (col_s0, col_s1, col_t) = (nx, nx + nu, nx + 2 * nu);
+        stage_cost::hessians(
+            problem,
+            &self.params,
+            &self.xs,
+            self.dyn_.applied_controls(),
+            &self.udot,
+            &mut self.cost,
+        );
+        let w = h / 6.0 * STAGE_WEIGHT[st];
+        let geom = TermGeometry {
+            np,
+            col_s0,
+            col_s1,
+            col_t,
+            theta,
+            h_seg,
+            t_phase,
+        };
+        let (met, pros) = cost_curvature.split_at_mut(np * np);
+        let muscles = problem.model.muscles();
+        for (i, m) in muscles.iter().enumerate() {
+            self.g.fill(0.0);
+            for (j, &d) in m.moment_arms.iter().enumerate() {
+                if d != 0.0 {
+                    let src = &self.ds[(nq + j) * np..(nq + j + 1) * np];
+                    for (a, b) in self.g.iter_mut().zip(src) {
+                        *a += d * b;
+                    }
+                }
+            }
+            let sc = self.scales[i];
+            geom.add(met, w, &self.cost.met_hess[i], i, sc, self.udot[i], &self.g);
+        }
+        for (a, act) in problem.model.actuators().iter().enumerate() {
+            let hm = &self.cost.pros_hess[a];
+            if hm.iter().flatten().all(|v| *v == 0.0) {
+                continue;
+            }
+            let kk = muscles.len() + a;
+            let c = nq + act.coordinate;
+            self.g.copy_from_slice(&self.ds[c * np..(c + 1) * np]);
+            let sc = self.scales[kk];
+            geom.add(pros, w, hm, kk, sc, self.udot[kk], &self.g);
+        }
+    }
+
+    /// Stage `st`'s cost rates `k[nx..]` and their sensitivities, and the stage's
+    /// weighted share of the sub-step's increments `acc`, `dacc`.
+    fn stage_cost_rows(&mut self, st: usize, theta: f64, h_seg: f64, t_phase: f64) {
+        let (nx, nu) = (self.nx, self.nu);
+        let np = self.np();
+        let nz = nx + 2;
+        let (col_s0, col_s1, col_t) = (nx, nx + nu, nx + 2 * nu);
+        let k = &mut self.k[st];
+        let dk = &mut self.dk[st];
+        let c = &self.cost;
+        k[nx] = c.met;
+        k[nx + 1] = c.pros;
+        // cost sensitivities
+        for (row, lx, lu, ludot) in [
+            (nx, &c.met_x, &c.met_u, &c.met_udot),
+            (nx + 1, &c.pros_x, &c.pros_u, &c.pros_udot),
+        ] {
+            let d = &mut dk[row * np..(row + 1) * np];
+            d.fill(0.0);
+            for (i, &g) in lx.iter().enumerate() {
+                if g != 0.0 {
+                    let src = &self.ds[i * np..(i + 1) * np];
+                    for j in 0..np {
+                        d[j] += g * src[j];
+                    }
+                }
+            }
+            for i in 0..nu {
+                let sc = self.scales[i];
+                d[col_s0 + i] += lu[i] * (1.0 - theta) * sc;
+                d[col_s1 + i] += lu[i] * theta * sc;
+                // udot = sc (s1 - s0) N / T
+                let gd = ludot[i];
+                if gd != 0.0 {
+                    d[col_s0 + i] -= gd * sc / h_seg;
+                    d[col_s1 + i] += gd * sc / h_seg;
+                    d[col_t] -= gd * self.udot[i] / t_phase;
+                }
+            }
+        }
+        for i in 0..nz {
+            self.acc[i] += STAGE_WEIGHT[st] * k[i];
+        }
+        for (a_, d_) in self.dacc.iter_mut().zip(dk.iter()) {
+            *a_ += STAGE_WEIGHT[st] * d_;
+        }
+    }
+
+    /// Records stage `n` (of the whole segment) for the second-order pass.
+    fn record_stage(&mut self, n: usize, theta: f64) {
+        let (nx, np) = (self.nx, self.np());
+        if self.stages.len() <= n {
+            self.stages.push(second_order::Stage::default());
+        }
+        let rec = &mut self.stages[n];
+        rec.theta = theta;
+        for (dst, src) in [
+            (&mut rec.xs, &self.xs),
+            (&mut rec.u, &self.u),
+            (&mut rec.udot, &self.udot),
+            (&mut rec.ds, &self.ds),
+            (&mut rec.dk, &self.dk[n % 4]),
+            (&mut rec.d_qdd, &self.dyn_.jac.d_qdd),
+            (&mut rec.met_x, &self.cost.met_x),
+            (&mut rec.pros_x, &self.cost.pros_x),
+            (&mut rec.met_udot, &self.cost.met_udot),
+            (&mut rec.pros_udot, &self.cost.pros_udot),
+        ] {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
+        rec.ds.truncate(nx * np);
     }
 }
 

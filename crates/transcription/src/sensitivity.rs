@@ -108,7 +108,7 @@ impl GaitNlp {
         let mut jac = vec![0.0; self.pattern().len()];
         self.jacobian_values(&mut jac);
         let mut hess = vec![0.0; hess_pattern.len()];
-        Problem::hessian_values(self, x, true, 1.0, &m.g, &mut hess)
+        Problem::hessian_values(self, x, false, 1.0, &m.g, &mut hess)
             .map_err(|e| SensitivityError::Hessian(e.to_string()))?;
         let [grad_h, grad_p] = self.cost_rate_gradients();
 

@@ -285,6 +285,25 @@ pub(crate) fn chain_state_curvature(
     }
 }
 
+/// Sizes, steps and parameter columns of one segment's integration.
+#[derive(Clone, Copy)]
+struct Steps {
+    nq: usize,
+    nx: usize,
+    nu: usize,
+    np: usize,
+    nz: usize,
+    ncol: usize,
+    substeps: usize,
+    h: f64,
+    h_seg: f64,
+    t_phase: f64,
+    dh_dt: f64,
+    col_s0: usize,
+    col_s1: usize,
+    col_t: usize,
+}
+
 impl Integrator {
     /// Adds the Hessian of the segment element weighted by `w` to `out` (`np x np`, full
     /// symmetric). Runs its own forward pass (the cached first-order results are not
@@ -299,15 +318,25 @@ impl Integrator {
     ) -> Result<(), ModelError> {
         let (nq, nx, nu) = (self.nq, self.nx, self.nu);
         let np = self.np();
-        let nz = nx + 2;
-        let ncol = nx + nu;
         let n_seg = problem.segments as f64;
         let t_phase = seg.phase_duration;
         let h_seg = t_phase / n_seg;
-        let h = h_seg / substeps as f64;
-        let dh_dt = 1.0 / (n_seg * substeps as f64);
-        let (col_s0, col_s1, col_t) = (nx, nx + nu, nx + 2 * nu);
-        let contacts = &seg.phase.contacts;
+        let s = Steps {
+            nq,
+            nx,
+            nu,
+            np,
+            nz: nx + 2,
+            ncol: nx + nu,
+            substeps,
+            h: h_seg / substeps as f64,
+            h_seg,
+            t_phase,
+            dh_dt: 1.0 / (n_seg * substeps as f64),
+            col_s0: nx,
+            col_s1: nx + nu,
+            col_t: nx + 2 * nu,
+        };
 
         let mut scratch = super::SegmentResult::default();
         self.record = true;
@@ -324,262 +353,10 @@ impl Integrator {
         ws.ybar[..nx].copy_from_slice(w.mu_x);
         ws.ybar[nx] = w.kappa[0];
         ws.ybar[nx + 1] = w.kappa[1];
-        let result = (|| {
-            let nst = substeps * 4;
-            // pass 1: the first-order adjoint of every stage (it does not depend on the
-            // curvature), so that a stage's dynamics curvature can be taken together with
-            // the other stages that share it
-            ws.kbars.resize(nst * nz, 0.0);
-            ws.ybars.resize(nst * nz, 0.0);
-            ws.ystages.resize(nst * nz, 0.0);
-            for step in (0..substeps).rev() {
-                ws.ysum.fill(0.0);
-                ws.ynext.fill(0.0);
-                for st in (0..4).rev() {
-                    let n = step * 4 + st;
-                    // kbar = h/6 w_st ybar+ + a_(st+1) h Ybar_(st+1)
-                    let a_next = if st < 3 { STAGE_OFFSET[st + 1] } else { 0.0 };
-                    for i in 0..nz {
-                        ws.kbar[i] =
-                            h / 6.0 * STAGE_WEIGHT[st] * ws.ybar[i] + a_next * h * ws.ynext[i];
-                    }
-                    let rec = &self.stages[n];
-                    // Ybar_st = J' kbar (x components)
-                    ws.ybar_stage.fill(0.0);
-                    for j in 0..nq {
-                        ws.ybar_stage[nq + j] += ws.kbar[j];
-                    }
-                    for r in 0..nq {
-                        let kb = ws.kbar[nq + r];
-                        if kb != 0.0 {
-                            for j in 0..nx {
-                                ws.ybar_stage[j] += kb * rec.d_qdd[r * ncol + j];
-                            }
-                        }
-                    }
-                    for j in 0..nx {
-                        ws.ybar_stage[j] +=
-                            ws.kbar[nx] * rec.met_x[j] + ws.kbar[nx + 1] * rec.pros_x[j];
-                    }
-                    ws.kbars[n * nz..(n + 1) * nz].copy_from_slice(&ws.kbar);
-                    ws.ybars[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar);
-                    ws.ystages[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar_stage);
-                    ws.ynext.copy_from_slice(&ws.ybar_stage);
-                    for i in 0..nz {
-                        ws.ysum[i] += ws.ybar_stage[i];
-                    }
-                }
-                for i in 0..nz {
-                    ws.ybar[i] += ws.ysum[i];
-                }
-                // ybar is now the adjoint of the state at the start of `step`: functions
-                // of that state outside the integration join it
-                for sw in w.samples.iter().filter(|sw| sw.sample == step) {
-                    for (a, v) in sw.mu_x.iter().enumerate() {
-                        ws.ybar[a] += v;
-                    }
-                }
-            }
-
-            // pass 2: the dynamics curvature, `dY' [d2 (kbar' F) / dY du] dY` per stage,
-            // by forward differences of the weighted dynamics Jacobian at the stage whose
-            // derivatives it takes (the curvature of stages 3 and 4 is taken at stage 2
-            // and at the next step's stage 1, the same times, states O(h^2) apart), every
-            // stage sharing a source in one pass
-            let nr = contacts.n_rows();
-            let nw = nq + nr;
-            let has_start = !w.start_forces.is_empty();
-            let source = |n: usize| -> usize {
-                let (step, st) = (n / 4, n % 4);
-                if !self.share_curvature {
-                    return n;
-                }
-                match st {
-                    0 => n,
-                    1 | 2 => step * 4 + 1,
-                    _ if step + 1 < substeps => (step + 1) * 4,
-                    _ => n,
-                }
-            };
-            let mut users: Vec<usize> = Vec::with_capacity(3);
-            for src in 0..nst {
-                users.clear();
-                users.extend((0..nst).filter(|&n| {
-                    source(n) == src
-                        && ((n == 0 && has_start)
-                            || ws.kbars[n * nz + nq..n * nz + nx].iter().any(|v| *v != 0.0))
-                }));
-                if users.is_empty() {
-                    continue;
-                }
-                ws.weights.clear();
-                for &n in &users {
-                    ws.weights
-                        .extend_from_slice(&ws.kbars[n * nz + nq..n * nz + nx]);
-                    if n == 0 && has_start {
-                        ws.weights.extend_from_slice(w.start_forces);
-                    } else {
-                        ws.weights.extend(std::iter::repeat_n(0.0, nr));
-                    }
-                }
-                debug_assert_eq!(ws.weights.len(), users.len() * nw);
-                let rec_src = &self.stages[src];
-                weighted_curvature(
-                    &mut self.dyn_,
-                    problem,
-                    contacts,
-                    &rec_src.xs,
-                    &rec_src.u,
-                    &ws.weights,
-                    &mut ws.fd,
-                    &mut ws.curv,
-                )?;
-                for (i, &n) in users.iter().enumerate() {
-                    ws.w_xx.fill(0.0);
-                    ws.w_xu.fill(0.0);
-                    add_curvature(
-                        &ws.curv[i * nx * ncol..(i + 1) * nx * ncol],
-                        nx,
-                        nu,
-                        &mut ws.w_xx,
-                        &mut ws.w_xu,
-                    );
-                    let rec = &self.stages[n];
-                    let theta = rec.theta;
-                    for k in 0..nu {
-                        ws.c0[k] = (1.0 - theta) * self.scales[k];
-                        ws.c1[k] = theta * self.scales[k];
-                    }
-                    let controls = ControlChain {
-                        col_s0,
-                        col_s1,
-                        c0: &ws.c0,
-                        c1: &ws.c1,
-                    };
-                    chain_state_curvature(
-                        &mut ws.h,
-                        np,
-                        &rec.ds,
-                        &ws.w_xx,
-                        Some(&ws.w_xu),
-                        controls,
-                        &mut ws.m,
-                        &mut ws.p,
-                    );
-                }
-            }
-
-            // pass 3, per stage: the cost terms, exactly in their own inputs, and the
-            // products of h(T) with the stage derivatives
-            for n in (0..nst).rev() {
-                let st = n % 4;
-                let kbar = &ws.kbars[n * nz..(n + 1) * nz];
-                let (km, kp) = (kbar[nx], kbar[nx + 1]);
-                if km != 0.0 || kp != 0.0 {
-                    let rec = &self.stages[n];
-                    stage_cost::hessians(
-                        problem,
-                        &self.params,
-                        &rec.xs,
-                        &rec.u_applied(problem, nq),
-                        &rec.udot,
-                        &mut self.cost,
-                    );
-                    let geom = TermGeometry {
-                        np,
-                        col_s0,
-                        col_s1,
-                        col_t,
-                        theta: rec.theta,
-                        h_seg,
-                        t_phase,
-                    };
-                    let muscles = problem.model.muscles();
-                    for (i, m) in muscles.iter().enumerate() {
-                        if km == 0.0 {
-                            break;
-                        }
-                        ws.g.fill(0.0);
-                        for (j, &d) in m.moment_arms.iter().enumerate() {
-                            if d != 0.0 {
-                                let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
-                                for (a, b) in ws.g.iter_mut().zip(src) {
-                                    *a += d * b;
-                                }
-                            }
-                        }
-                        let sc = self.scales[i];
-                        geom.add(
-                            &mut ws.h,
-                            km,
-                            &self.cost.met_hess[i],
-                            i,
-                            sc,
-                            rec.udot[i],
-                            &ws.g,
-                        );
-                    }
-                    for (a, act) in problem.model.actuators().iter().enumerate() {
-                        let hm = &self.cost.pros_hess[a];
-                        if kp == 0.0 || hm.iter().flatten().all(|v| *v == 0.0) {
-                            continue;
-                        }
-                        let kk = muscles.len() + a;
-                        let c = nq + act.coordinate;
-                        ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
-                        let sc = self.scales[kk];
-                        geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
-                    }
-                    // udot = sc (s1 - s0) N / T is curved in T
-                    for k in 0..nu {
-                        let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
-                        if gk == 0.0 {
-                            continue;
-                        }
-                        let sc = self.scales[k];
-                        let udot = rec.udot[k];
-                        sym_add(&mut ws.h, np, col_t, col_t, gk * udot / (t_phase * t_phase));
-                        sym_add(
-                            &mut ws.h,
-                            np,
-                            col_t,
-                            col_s1 + k,
-                            -gk * sc / (h_seg * t_phase),
-                        );
-                        sym_add(
-                            &mut ws.h,
-                            np,
-                            col_t,
-                            col_s0 + k,
-                            gk * sc / (h_seg * t_phase),
-                        );
-                    }
-                }
-
-                // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
-                let rec = &self.stages[n];
-                let ybar = &ws.ybars[n * nz..(n + 1) * nz];
-                let ystage = &ws.ystages[n * nz..(n + 1) * nz];
-                for j in 0..np {
-                    let mut v = 0.0;
-                    for i in 0..nz {
-                        v += ybar[i] * rec.dk[i * np + j];
-                    }
-                    v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
-                    if st > 0 {
-                        let prev = &self.stages[n - 1];
-                        let mut u = 0.0;
-                        for i in 0..nx {
-                            u += ystage[i] * prev.dk[i * np + j];
-                        }
-                        v += STAGE_OFFSET[st] * dh_dt * u;
-                    }
-                    sym_add(&mut ws.h, np, col_t, j, v);
-                }
-            }
-            Ok(())
-        })();
+        self.adjoint_pass(&mut ws, &s, w);
+        let result = self.dynamics_curvature_pass(&mut ws, &s, problem, seg, w);
         if result.is_ok() {
+            self.stage_pass(&mut ws, &s, problem);
             for r in 0..np {
                 for c in 0..=r {
                     let v = ws.h[r * np + c];
@@ -592,6 +369,295 @@ impl Integrator {
         }
         self.so = ws;
         result
+    }
+
+    /// Pass 1: the first-order adjoint of every stage (it does not depend on the
+    /// curvature), so that a stage's dynamics curvature can be taken together with the
+    /// other stages that share it.
+    fn adjoint_pass(&self, ws: &mut Workspace, s: &Steps, w: &SegmentWeights) {
+        let (nq, nx, nz, ncol, h) = (s.nq, s.nx, s.nz, s.ncol, s.h);
+        let nst = s.substeps * 4;
+        ws.kbars.resize(nst * nz, 0.0);
+        ws.ybars.resize(nst * nz, 0.0);
+        ws.ystages.resize(nst * nz, 0.0);
+        for step in (0..s.substeps).rev() {
+            ws.ysum.fill(0.0);
+            ws.ynext.fill(0.0);
+            for st in (0..4).rev() {
+                let n = step * 4 + st;
+                // kbar = h/6 w_st ybar+ + a_(st+1) h Ybar_(st+1)
+                let a_next = if st < 3 { STAGE_OFFSET[st + 1] } else { 0.0 };
+                for i in 0..nz {
+                    ws.kbar[i] = h / 6.0 * STAGE_WEIGHT[st] * ws.ybar[i] + a_next * h * ws.ynext[i];
+                }
+                let rec = &self.stages[n];
+                // Ybar_st = J' kbar (x components)
+                ws.ybar_stage.fill(0.0);
+                for j in 0..nq {
+                    ws.ybar_stage[nq + j] += ws.kbar[j];
+                }
+                for r in 0..nq {
+                    let kb = ws.kbar[nq + r];
+                    if kb != 0.0 {
+                        for j in 0..nx {
+                            ws.ybar_stage[j] += kb * rec.d_qdd[r * ncol + j];
+                        }
+                    }
+                }
+                for j in 0..nx {
+                    ws.ybar_stage[j] +=
+                        ws.kbar[nx] * rec.met_x[j] + ws.kbar[nx + 1] * rec.pros_x[j];
+                }
+                ws.kbars[n * nz..(n + 1) * nz].copy_from_slice(&ws.kbar);
+                ws.ybars[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar);
+                ws.ystages[n * nz..(n + 1) * nz].copy_from_slice(&ws.ybar_stage);
+                ws.ynext.copy_from_slice(&ws.ybar_stage);
+                for i in 0..nz {
+                    ws.ysum[i] += ws.ybar_stage[i];
+                }
+            }
+            for i in 0..nz {
+                ws.ybar[i] += ws.ysum[i];
+            }
+            // ybar is now the adjoint of the state at the start of `step`: functions
+            // of that state outside the integration join it
+            for sw in w.samples.iter().filter(|sw| sw.sample == step) {
+                for (a, v) in sw.mu_x.iter().enumerate() {
+                    ws.ybar[a] += v;
+                }
+            }
+        }
+    }
+
+    /// Pass 2: the dynamics curvature, `dY' [d2 (kbar' F) / dY du] dY` per stage, by
+    /// forward differences of the weighted dynamics Jacobian at the stage whose
+    /// derivatives it takes (the curvature of stages 3 and 4 is taken at stage 2 and at
+    /// the next step's stage 1, the same times, states O(h^2) apart), every stage sharing
+    /// a source in one pass.
+    fn dynamics_curvature_pass(
+        &mut self,
+        ws: &mut Workspace,
+        s: &Steps,
+        problem: &GaitProblem,
+        seg: &SegmentInput,
+        w: &SegmentWeights,
+    ) -> Result<(), ModelError> {
+        let (nq, nx, nu, np, nz, ncol) = (s.nq, s.nx, s.nu, s.np, s.nz, s.ncol);
+        let (substeps, nst) = (s.substeps, s.substeps * 4);
+        let contacts = &seg.phase.contacts;
+        let nr = contacts.n_rows();
+        let nw = nq + nr;
+        let has_start = !w.start_forces.is_empty();
+        let share = self.share_curvature;
+        let source = |n: usize| -> usize {
+            let (step, st) = (n / 4, n % 4);
+            if !share {
+                return n;
+            }
+            match st {
+                0 => n,
+                1 | 2 => step * 4 + 1,
+                _ if step + 1 < substeps => (step + 1) * 4,
+                _ => n,
+            }
+        };
+        let mut users: Vec<usize> = Vec::with_capacity(3);
+        for src in 0..nst {
+            users.clear();
+            users.extend((0..nst).filter(|&n| {
+                source(n) == src
+                    && ((n == 0 && has_start)
+                        || ws.kbars[n * nz + nq..n * nz + nx].iter().any(|v| *v != 0.0))
+            }));
+            if users.is_empty() {
+                continue;
+            }
+            ws.weights.clear();
+            for &n in &users {
+                ws.weights
+                    .extend_from_slice(&ws.kbars[n * nz + nq..n * nz + nx]);
+                if n == 0 && has_start {
+                    ws.weights.extend_from_slice(w.start_forces);
+                } else {
+                    ws.weights.extend(std::iter::repeat_n(0.0, nr));
+                }
+            }
+            debug_assert_eq!(ws.weights.len(), users.len() * nw);
+            let rec_src = &self.stages[src];
+            weighted_curvature(
+                &mut self.dyn_,
+                problem,
+                contacts,
+                &rec_src.xs,
+                &rec_src.u,
+                &ws.weights,
+                &mut ws.fd,
+                &mut ws.curv,
+            )?;
+            for (i, &n) in users.iter().enumerate() {
+                ws.w_xx.fill(0.0);
+                ws.w_xu.fill(0.0);
+                add_curvature(
+                    &ws.curv[i * nx * ncol..(i + 1) * nx * ncol],
+                    nx,
+                    nu,
+                    &mut ws.w_xx,
+                    &mut ws.w_xu,
+                );
+                let rec = &self.stages[n];
+                let theta = rec.theta;
+                for k in 0..nu {
+                    ws.c0[k] = (1.0 - theta) * self.scales[k];
+                    ws.c1[k] = theta * self.scales[k];
+                }
+                let controls = ControlChain {
+                    col_s0: s.col_s0,
+                    col_s1: s.col_s1,
+                    c0: &ws.c0,
+                    c1: &ws.c1,
+                };
+                chain_state_curvature(
+                    &mut ws.h,
+                    np,
+                    &rec.ds,
+                    &ws.w_xx,
+                    Some(&ws.w_xu),
+                    controls,
+                    &mut ws.m,
+                    &mut ws.p,
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Pass 3, per stage: the cost terms, exactly in their own inputs, and the products
+    /// of `h(T)` with the stage derivatives.
+    fn stage_pass(&mut self, ws: &mut Workspace, s: &Steps, problem: &GaitProblem) {
+        let (nx, np, nz, dh_dt, col_t) = (s.nx, s.np, s.nz, s.dh_dt, s.col_t);
+        for n in (0..s.substeps * 4).rev() {
+            let st = n % 4;
+            let kbar = &ws.kbars[n * nz..(n + 1) * nz];
+            let (km, kp) = (kbar[nx], kbar[nx + 1]);
+            if km != 0.0 || kp != 0.0 {
+                self.stage_cost_curvature(ws, s, problem, n, km, kp);
+            }
+
+            // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
+            let rec = &self.stages[n];
+            let ybar = &ws.ybars[n * nz..(n + 1) * nz];
+            let ystage = &ws.ystages[n * nz..(n + 1) * nz];
+            for j in 0..np {
+                let mut v = 0.0;
+                for i in 0..nz {
+                    v += ybar[i] * rec.dk[i * np + j];
+                }
+                v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
+                if st > 0 {
+                    let prev = &self.stages[n - 1];
+                    let mut u = 0.0;
+                    for i in 0..nx {
+                        u += ystage[i] * prev.dk[i * np + j];
+                    }
+                    v += STAGE_OFFSET[st] * dh_dt * u;
+                }
+                sym_add(&mut ws.h, np, col_t, j, v);
+            }
+        }
+    }
+
+    /// The cost terms of stage `n` weighted by `km` (human) and `kp` (prosthesis),
+    /// exactly in their own inputs, and the curvature of `udot = sc (s1 - s0) N / T`
+    /// in `T`.
+    fn stage_cost_curvature(
+        &mut self,
+        ws: &mut Workspace,
+        s: &Steps,
+        problem: &GaitProblem,
+        n: usize,
+        km: f64,
+        kp: f64,
+    ) {
+        let (nq, np, h_seg, t_phase) = (s.nq, s.np, s.h_seg, s.t_phase);
+        let (col_s0, col_s1, col_t) = (s.col_s0, s.col_s1, s.col_t);
+        let rec = &self.stages[n];
+        stage_cost::hessians(
+            problem,
+            &self.params,
+            &rec.xs,
+            &rec.u_applied(problem, nq),
+            &rec.udot,
+            &mut self.cost,
+        );
+        let geom = TermGeometry {
+            np,
+            col_s0,
+            col_s1,
+            col_t,
+            theta: rec.theta,
+            h_seg,
+            t_phase,
+        };
+        let muscles = problem.model.muscles();
+        for (i, m) in muscles.iter().enumerate() {
+            if km == 0.0 {
+                break;
+            }
+            ws.g.fill(0.0);
+            for (j, &d) in m.moment_arms.iter().enumerate() {
+                if d != 0.0 {
+                    let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
+                    for (a, b) in ws.g.iter_mut().zip(src) {
+                        *a += d * b;
+                    }
+                }
+            }
+            let sc = self.scales[i];
+            geom.add(
+                &mut ws.h,
+                km,
+                &self.cost.met_hess[i],
+                i,
+                sc,
+                rec.udot[i],
+                &ws.g,
+            );
+        }
+        for (a, act) in problem.model.actuators().iter().enumerate() {
+            let hm = &self.cost.pros_hess[a];
+            if kp == 0.0 || hm.iter().flatten().all(|v| *v == 0.0) {
+                continue;
+            }
+            let kk = muscles.len() + a;
+            let c = nq + act.coordinate;
+            ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
+            let sc = self.scales[kk];
+            geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
+        }
+        // udot = sc (s1 - s0) N / T is curved in T
+        for k in 0..s.nu {
+            let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
+            if gk == 0.0 {
+                continue;
+            }
+            let sc = self.scales[k];
+            let udot = rec.udot[k];
+            sym_add(&mut ws.h, np, col_t, col_t, gk * udot / (t_phase * t_phase));
+            sym_add(
+                &mut ws.h,
+                np,
+                col_t,
+                col_s1 + k,
+                -gk * sc / (h_seg * t_phase),
+            );
+            sym_add(
+                &mut ws.h,
+                np,
+                col_t,
+                col_s0 + k,
+                gk * sc / (h_seg * t_phase),
+            );
+        }
     }
 }
 
