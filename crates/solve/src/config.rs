@@ -133,16 +133,6 @@ pub enum ProsthesisKind {
     Passive,
 }
 
-/// Tendon model name.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum TendonKind {
-    /// Series-elastic tendon.
-    Elastic,
-    /// Rigid tendon.
-    Rigid,
-}
-
 /// Solve strategy settings.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
@@ -269,7 +259,7 @@ pub struct Config {
     /// Symmetry rate tolerance, rad/s.
     pub symmetry_rate: f64,
     /// `elastic` or `rigid`.
-    pub tendon: TendonKind,
+    pub tendon: Tendon,
     /// Number of seeds refined to full tolerance: the best `seeds` of `strategy.starts`
     /// screened members of the guess family (member 0 = the original built-in guess), or
     /// the `--init` files and perturbations of them.
@@ -341,7 +331,7 @@ impl Default for Config {
             symmetry: false,
             symmetry_angle: 0.05,
             symmetry_rate: 0.05,
-            tendon: TendonKind::Elastic,
+            tendon: Tendon::Elastic,
             seeds: 4,
             segments: 6,
             substeps: 4,
@@ -649,10 +639,7 @@ impl Config {
             lambda: self.lambda,
             speed: self.speed / units.speed(),
             cost: self.cost_model,
-            tendon: match self.tendon {
-                TendonKind::Elastic => Tendon::Elastic,
-                TendonKind::Rigid => Tendon::Rigid,
-            },
+            tendon: self.tendon,
             smoothing: self.smoothing,
             r: self.prosthesis.r / length,
             eps: self.prosthesis.eps,
