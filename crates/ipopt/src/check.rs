@@ -104,10 +104,10 @@ impl Problem for Hs071 {
         x: &[f64],
         _new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        let (s, l0, l1) = (obj_factor, lambda[0], lambda[1]);
+        let (s, l0, l1) = (obj_factor, mult_g[0], mult_g[1]);
         // Row by row, lower triangle: (0,0) (1,0) (1,1) (2,0) (2,1) (2,2) (3,0) ...
         values.copy_from_slice(&[
             s * 2.0 * x[3] + l1 * 2.0,

@@ -363,7 +363,7 @@ unsafe extern "C" fn eval_h<P: Problem + ?Sized>(
     new_x: Bool,
     obj_factor: Number,
     m: Index,
-    lambda: *mut Number,
+    mult_g: *mut Number,
     _new_lambda: Bool,
     nele_hess: Index,
     i_row: *mut Index,
@@ -396,12 +396,12 @@ unsafe extern "C" fn eval_h<P: Problem + ?Sized>(
         }
         // SAFETY: x has n (checked) entries, read-only.
         let x = unsafe { input(x, s.n, "x") }?;
-        // SAFETY: lambda has m (checked) entries, read-only.
-        let lambda = unsafe { input(lambda, s.m, "lambda") }?;
+        // SAFETY: mult_g has m (checked) entries, read-only.
+        let mult_g = unsafe { input(mult_g, s.m, "lambda") }?;
         // SAFETY: values is a separate, non-null array of nele_hess (checked) entries.
         let values = unsafe { output(values, nnz, "values") }?;
         s.problem
-            .hessian_values(x, new_x != 0, obj_factor, lambda, values)?;
+            .hessian_values(x, new_x != 0, obj_factor, mult_g, values)?;
         Ok(())
     })
 }

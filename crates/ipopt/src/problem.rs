@@ -67,16 +67,17 @@ pub trait Problem {
     }
 
     /// Values, in the order of [`Problem::hessian_structure`], of
-    /// `obj_factor * ∇²f(x) + Σ_i lambda[i] * ∇²g_i(x)`.
+    /// `obj_factor * ∇²f(x) + Σ_i mult_g[i] * ∇²g_i(x)`, with `mult_g` the constraint
+    /// multipliers (Ipopt's `lambda`; gaitopt keeps that name for the cost weight).
     fn hessian_values(
         &mut self,
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        let _ = (x, new_x, obj_factor, lambda, values);
+        let _ = (x, new_x, obj_factor, mult_g, values);
         Err(EvalError::new(
             "hessian_values is not implemented for this problem",
         ))

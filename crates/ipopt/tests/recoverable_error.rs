@@ -56,10 +56,10 @@ impl Problem for Flaky {
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        Hs071.hessian_values(x, new_x, obj_factor, lambda, values)
+        Hs071.hessian_values(x, new_x, obj_factor, mult_g, values)
     }
 }
 

@@ -45,10 +45,10 @@ impl Problem for Scaled {
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        self.0.hessian_values(x, new_x, obj_factor, lambda, values)
+        self.0.hessian_values(x, new_x, obj_factor, mult_g, values)
     }
     fn scaling(&self) -> Option<Scaling> {
         Some(Scaling {

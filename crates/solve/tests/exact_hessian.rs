@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::Path;
 
-fn lagrangian_gradient(nlp: &mut GaitNlp, z: &[f64], sigma: f64, lambda: &[f64]) -> Vec<f64> {
+fn lagrangian_gradient(nlp: &mut GaitNlp, z: &[f64], sigma: f64, mult_g: &[f64]) -> Vec<f64> {
     let mut g = vec![0.0; z.len()];
     nlp.gradient(z, true, &mut g).unwrap();
     for v in &mut g {
@@ -19,7 +19,7 @@ fn lagrangian_gradient(nlp: &mut GaitNlp, z: &[f64], sigma: f64, lambda: &[f64])
     let mut jac = vec![0.0; nlp.pattern().len()];
     Problem::jacobian_values(nlp, z, false, &mut jac).unwrap();
     for (&(r, c), v) in nlp.pattern().iter().zip(&jac) {
-        g[c] += lambda[r] * v;
+        g[c] += mult_g[r] * v;
     }
     g
 }
@@ -57,7 +57,7 @@ fn worst_error(nlp: &mut GaitNlp, z: &[f64], kind: Option<&str>, sigma: f64) -> 
     let pattern = nlp.hessian_structure().unwrap();
     let kinds: Vec<&str> = nlp.rows().kind.iter().map(|k| k.as_str()).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let lambda: Vec<f64> = kinds
+    let mult_g: Vec<f64> = kinds
         .iter()
         .map(|k| {
             let v = rng.gen_range(-1.0..1.0);
@@ -69,7 +69,7 @@ fn worst_error(nlp: &mut GaitNlp, z: &[f64], kind: Option<&str>, sigma: f64) -> 
         })
         .collect();
     let mut values = vec![0.0; pattern.len()];
-    nlp.hessian_values(z, true, sigma, &lambda, &mut values)
+    nlp.hessian_values(z, true, sigma, &mult_g, &mut values)
         .unwrap();
     let mut worst = 0.0_f64;
     for _ in 0..2 {
@@ -77,8 +77,8 @@ fn worst_error(nlp: &mut GaitNlp, z: &[f64], kind: Option<&str>, sigma: f64) -> 
         let h = 1e-7;
         let zp: Vec<f64> = z.iter().zip(&v).map(|(a, b)| a + h * b).collect();
         let zm: Vec<f64> = z.iter().zip(&v).map(|(a, b)| a - h * b).collect();
-        let gp = lagrangian_gradient(nlp, &zp, sigma, &lambda);
-        let gm = lagrangian_gradient(nlp, &zm, sigma, &lambda);
+        let gp = lagrangian_gradient(nlp, &zp, sigma, &mult_g);
+        let gm = lagrangian_gradient(nlp, &zm, sigma, &mult_g);
         let fd: Vec<f64> = gp
             .iter()
             .zip(&gm)
@@ -175,15 +175,15 @@ fn exact_hessian_matches_on_every_variant() {
 fn hessian_threads_do_not_change_the_values() {
     let (mut nlp, z) = problem_nlp(&["substeps=1"], HessianModel::Shared);
     let m = nlp.num_rows();
-    let lambda: Vec<f64> = (0..m).map(|i| ((i % 11) as f64 - 5.0) * 0.1).collect();
+    let mult_g: Vec<f64> = (0..m).map(|i| ((i % 11) as f64 - 5.0) * 0.1).collect();
     let nnz = nlp.hessian_structure().unwrap().len();
     let mut serial = vec![0.0; nnz];
-    nlp.hessian_values(&z, true, 1.0, &lambda, &mut serial)
+    nlp.hessian_values(&z, true, 1.0, &mult_g, &mut serial)
         .unwrap();
     for threads in [2, 3] {
         nlp.set_hessian_threads(threads);
         let mut parallel = vec![0.0; nnz];
-        nlp.hessian_values(&z, true, 1.0, &lambda, &mut parallel)
+        nlp.hessian_values(&z, true, 1.0, &mult_g, &mut parallel)
             .unwrap();
         assert!(serial == parallel, "{threads} threads differ");
     }

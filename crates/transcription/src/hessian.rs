@@ -195,7 +195,7 @@ impl PartitionedQuasiNewton {
     /// Takes the point `z` with Jacobian values `jac` (pattern order) and extra element
     /// gradients `extra` (`[block][k][local]`, `n_blocks * n_extra * nb`), and updates every
     /// block with the step from the previous point. The gradients of both points are
-    /// weighted by the current multipliers `lambda` and extra weights `weights`.
+    /// weighted by the current multipliers `mult_g` and extra weights `weights`.
     ///
     /// `exact` (`[block][a][c]`, dense symmetric, or empty) is a known part `E_b` of each
     /// block at `z`: the blocks then approximate only the rest, from the structured secant
@@ -206,7 +206,7 @@ impl PartitionedQuasiNewton {
         z: &[f64],
         jac: &[f64],
         extra: &[f64],
-        lambda: &[f64],
+        mult_g: &[f64],
         weights: &[f64],
         exact: &[f64],
     ) {
@@ -232,7 +232,7 @@ impl PartitionedQuasiNewton {
         for e in &self.entries {
             let nz = e.nz as usize;
             self.y[e.block as usize * nb + e.local as usize] +=
-                lambda[e.row as usize] * (jac[nz] - prev.jac[nz]);
+                mult_g[e.row as usize] * (jac[nz] - prev.jac[nz]);
         }
         for b in 0..self.blocks.len() {
             for k in 0..ne {
@@ -548,7 +548,7 @@ mod tests {
             [],
             0,
         );
-        let lambda = [2.0, 5.0];
+        let mult_g = [2.0, 5.0];
         let jac_at = |z: &[f64]| vec![2.0 * z[0] * z[1], z[0] * z[0], 1.0, 1.0];
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         // near a point the quadratic model is nearly exact: SR1 recovers the Hessian of
@@ -559,7 +559,7 @@ mod tests {
                 .iter()
                 .map(|b| b + 1e-4 * rng.gen_range(-1.0..1.0))
                 .collect();
-            q.update(&z, &jac_at(&z), &[], &lambda, &[], &[]);
+            q.update(&z, &jac_at(&z), &[], &mult_g, &[], &[]);
         }
         let mut values = vec![0.0; q.pattern().len()];
         q.add_to(1.0, &mut values);

@@ -400,11 +400,11 @@ impl gaitopt_ipopt::Problem for GaitNlp {
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), gaitopt_ipopt::EvalError> {
         let t0 = Instant::now();
-        let r = self.lagrangian_hessian(x, new_x, obj_factor, lambda, values);
+        let r = self.lagrangian_hessian(x, new_x, obj_factor, mult_g, values);
         self.stats.hessian_evals += 1;
         self.stats.hessian_time += t0.elapsed();
         r.map_err(recoverable)

@@ -262,7 +262,7 @@ fn each_hessian_model_declares_its_pattern_and_kind() {
     assert!(Problem::hessian_structure(&nlp).is_none());
     assert!(!nlp.has_exact_hessian());
     let m = nlp.num_rows();
-    let lambda: Vec<f64> = (0..m).map(|r| ((r % 7) as f64 - 3.0) * 0.1).collect();
+    let mult_g: Vec<f64> = (0..m).map(|r| ((r % 7) as f64 - 3.0) * 0.1).collect();
     for model in [
         HessianModel::Exact,
         HessianModel::Shared,
@@ -289,7 +289,7 @@ fn each_hessian_model_declares_its_pattern_and_kind() {
             "{model:?}: repeated Hessian entries"
         );
         let mut values = vec![0.0; pattern.len()];
-        Problem::hessian_values(&mut nlp, &z, true, 1.0, &lambda, &mut values).unwrap();
+        Problem::hessian_values(&mut nlp, &z, true, 1.0, &mult_g, &mut values).unwrap();
         assert!(values.iter().all(|v| v.is_finite()), "{model:?}");
         assert!(values.iter().any(|&v| v != 0.0), "{model:?}");
     }
@@ -298,7 +298,7 @@ fn each_hessian_model_declares_its_pattern_and_kind() {
         nlp.set_hessian(model);
         let n = Problem::hessian_structure(nlp).unwrap().len();
         let mut values = vec![0.0; n];
-        Problem::hessian_values(nlp, &z, true, 1.0, &lambda, &mut values).unwrap();
+        Problem::hessian_values(nlp, &z, true, 1.0, &mult_g, &mut values).unwrap();
         values
     };
     let exact = hess(&mut nlp, HessianModel::Exact);

@@ -148,11 +148,11 @@ impl Problem for Faulty {
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
         self.inner
-            .hessian_values(x, new_x, obj_factor, lambda, values)
+            .hessian_values(x, new_x, obj_factor, mult_g, values)
     }
 }
 
@@ -182,11 +182,11 @@ impl Problem for StartedAt {
         x: &[f64],
         new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
         self.inner
-            .hessian_values(x, new_x, obj_factor, lambda, values)
+            .hessian_values(x, new_x, obj_factor, mult_g, values)
     }
 }
 
@@ -251,10 +251,10 @@ impl Problem for Infeasible {
         _x: &[f64],
         _new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        values.fill(2.0 * obj_factor + 2.0 * lambda[0]);
+        values.fill(2.0 * obj_factor + 2.0 * mult_g[0]);
         Ok(())
     }
 }
@@ -318,10 +318,10 @@ impl Problem for Rosenbrock {
         x: &[f64],
         _new_x: bool,
         obj_factor: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalError> {
-        assert!(lambda.is_empty());
+        assert!(mult_g.is_empty());
         values[0] = obj_factor * (1200.0 * x[0] * x[0] - 400.0 * x[1] + 2.0);
         values[1] = obj_factor * (-400.0 * x[0]);
         values[2] = obj_factor * 200.0;

@@ -102,13 +102,13 @@ impl GaitNlp {
         s: usize,
         coarse_substeps: Option<usize>,
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         out: &mut [f64],
     ) -> Result<(), EvalFailure> {
         let at = ElementAt::new(self, s, worker.integrator.np());
         let (nx, np) = (at.nx, at.np);
         out.fill(0.0);
-        let mut w = self.term_weights(&at, lambda);
+        let mut w = self.term_weights(&at, mult_g);
 
         // end-state functions: first order into mu, own curvature chained with S_end
         let x_end = self.cache.segs[s].x_end.clone();
@@ -170,7 +170,7 @@ impl GaitNlp {
     }
 
     /// The weights of every nonlinear term of the segment's rows, `lambda_row * coef`.
-    fn term_weights(&self, at: &ElementAt, lambda: &[f64]) -> TermWeights {
+    fn term_weights(&self, at: &ElementAt, mult_g: &[f64]) -> TermWeights {
         let n_rows_here = self.problem.phases[at.node.phase].contacts.n_rows();
         let n_rows_next = self.problem.phases[at.next.phase].contacts.n_rows();
         let mut w = TermWeights {
@@ -184,7 +184,7 @@ impl GaitNlp {
             rate_w: vec![0.0; at.nu],
         };
         for &(row, term) in &self.seg_terms[at.s] {
-            let lam = lambda[row];
+            let lam = mult_g[row];
             if lam == 0.0 {
                 continue;
             }

@@ -302,13 +302,13 @@ impl GaitNlp {
     }
 
     /// The Hessian of the Lagrangian at `z` (`new_x` as Ipopt passes it) with
-    /// multipliers `lambda` and objective factor `sigma`, in pattern order.
+    /// multipliers `mult_g` and objective factor `sigma`, in pattern order.
     pub(super) fn lagrangian_hessian(
         &mut self,
         z: &[f64],
         new_x: bool,
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalFailure> {
         self.ensure(z, new_x, true)?;
@@ -316,13 +316,13 @@ impl GaitNlp {
         let r = match &mut strategy {
             HessianStrategy::None => Ok(()),
             HessianStrategy::Exact(s) | HessianStrategy::Shared(s) => {
-                self.exact_hessian_values(s, sigma, lambda, values)
+                self.exact_hessian_values(s, sigma, mult_g, values)
             }
             HessianStrategy::FiniteDifference(f) => {
-                self.fd_hessian_values(f, z, sigma, lambda, values)
+                self.fd_hessian_values(f, z, sigma, mult_g, values)
             }
             HessianStrategy::BlockBfgs(b) | HessianStrategy::BlockSr1(b) => {
-                self.block_hessian(b, z, sigma, lambda, values);
+                self.block_hessian(b, z, sigma, mult_g, values);
                 Ok(())
             }
         };
@@ -337,7 +337,7 @@ impl GaitNlp {
         b: &mut BlockPattern,
         z: &[f64],
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) {
         let mut jac = std::mem::take(&mut b.jac);
@@ -360,7 +360,7 @@ impl GaitNlp {
                 .extend(met.iter().zip(pros).map(|(a, b)| km * a + kp * b));
         }
         b.blocks
-            .update(z, &jac, &b.extra, lambda, &[km, kp], &b.exact);
+            .update(z, &jac, &b.extra, mult_g, &[km, kp], &b.exact);
         values.fill(0.0);
         b.blocks.add_to(1.0, values);
         self.add_duration_terms(b, sigma, values);
@@ -408,7 +408,7 @@ impl GaitNlp {
         &mut self,
         s: &mut SecondOrder,
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalFailure> {
         values.fill(0.0);
@@ -436,7 +436,7 @@ impl GaitNlp {
                         let mut blocks = Vec::new();
                         for k in (t..n).step_by(threads) {
                             let mut dense = vec![0.0; np * np];
-                            this.element_hessian(worker, k, coarse, sigma, lambda, &mut dense)?;
+                            this.element_hessian(worker, k, coarse, sigma, mult_g, &mut dense)?;
                             blocks.push((k, dense));
                         }
                         Ok(blocks)
@@ -461,14 +461,14 @@ impl GaitNlp {
         Ok(())
     }
 
-    /// `sigma grad f + J' lambda` at `z` (`new_x`: evaluated there afresh).
+    /// `sigma grad f + J' mult_g` at `z` (`new_x`: evaluated there afresh).
     fn lagrangian_gradient(
         &mut self,
         b: &mut BlockPattern,
         z: &[f64],
         new_x: bool,
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         out: &mut Vec<f64>,
     ) -> Result<(), EvalFailure> {
         self.ensure(z, new_x, true)?;
@@ -481,7 +481,7 @@ impl GaitNlp {
         jac.resize(self.pattern.len(), 0.0);
         self.jacobian_values(&mut jac);
         for (&(r, c), v) in self.pattern.iter().zip(&jac) {
-            out[c] += lambda[r] * v;
+            out[c] += mult_g[r] * v;
         }
         b.jac = jac;
         Ok(())
@@ -494,11 +494,11 @@ impl GaitNlp {
         fd: &mut FdHessian,
         z: &[f64],
         sigma: f64,
-        lambda: &[f64],
+        mult_g: &[f64],
         values: &mut [f64],
     ) -> Result<(), EvalFailure> {
         let mut g0 = Vec::new();
-        self.lagrangian_gradient(&mut fd.pattern, z, false, sigma, lambda, &mut g0)?;
+        self.lagrangian_gradient(&mut fd.pattern, z, false, sigma, mult_g, &mut g0)?;
         let n = z.len();
         let nd = self.layout.phases;
         let mut cols = vec![vec![0.0; 0]; n]; // H[:, j] at rows_of[j] (or all rows: durations)
@@ -509,7 +509,7 @@ impl GaitNlp {
             for (&j, &h) in group.iter().zip(&steps) {
                 zp[j] = z[j] + h;
             }
-            self.lagrangian_gradient(&mut fd.pattern, &zp, true, sigma, lambda, &mut g1)?;
+            self.lagrangian_gradient(&mut fd.pattern, &zp, true, sigma, mult_g, &mut g1)?;
             for (&j, &h) in group.iter().zip(&steps) {
                 zp[j] = z[j];
                 cols[j] = if j < nd {
