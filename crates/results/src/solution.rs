@@ -1,0 +1,483 @@
+//! `solution.json`, format `gaitopt-solution/1`: the solver's outcome, the resolved
+//! problem, the model's numbers, the summary, the dense samples, the decision vector and
+//! its multipliers.
+//!
+//! Every field is written. On reading, a field that an older file lacks takes its
+//! default: an empty list or map, `None`, or NaN for a number (written back as `null`,
+//! which is also how a non-finite number is written).
+
+use crate::io::{check_format, to_pretty_json, write_atomic};
+use crate::ResultsError;
+use serde::{Deserialize, Deserializer, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The `format` word of `solution.json`.
+pub const FORMAT: &str = "gaitopt-solution/1";
+
+/// A number that reads `null` (a non-finite number) or absence as NaN.
+fn nan() -> f64 {
+    f64::NAN
+}
+
+fn nullable<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// The whole `solution.json`.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SolutionFile {
+    /// Always [`FORMAT`] when written.
+    pub format: Option<String>,
+    /// The solver's outcome.
+    pub status: Status,
+    /// The resolved configuration (the solver's `Config`, free-form here).
+    pub problem: serde_json::Value,
+    /// Base units.
+    pub units: Units,
+    /// Leg names, e.g. `["bio", "pros"]`.
+    pub legs: Vec<String>,
+    /// Coordinate names in `q` order.
+    pub coordinates: Vec<String>,
+    /// The model's segments.
+    pub segments: Vec<Segment>,
+    /// The model's muscles.
+    pub muscles: Vec<Muscle>,
+    /// Contact phases in order.
+    pub phases: Vec<Phase>,
+    /// Summary quantities (non-dimensional).
+    pub summary: Summary,
+    /// The dense trajectory.
+    pub samples: Samples,
+    /// Sizes of the decision vector's blocks (`None` in older files).
+    pub layout: Option<Layout>,
+    /// The solution point.
+    pub decision_vector: Vec<f64>,
+    /// The best seed's multipliers (`None`: the solver returned none, or older file).
+    pub multipliers: Option<MultiplierRecord>,
+}
+
+impl SolutionFile {
+    /// Reads a solution file, checking its format.
+    pub fn read(path: &Path) -> Result<Self, ResultsError> {
+        let doc: Self = crate::read(path)?;
+        check_format(&doc.format, FORMAT, path)?;
+        Ok(doc)
+    }
+
+    /// The text of the file (pretty JSON, keys sorted, no final newline).
+    pub fn to_text(&self) -> String {
+        to_pretty_json(self)
+    }
+
+    /// Writes the file atomically.
+    pub fn write(&self, path: &Path) -> Result<(), ResultsError> {
+        write_atomic(path, self.to_text().as_bytes())
+    }
+}
+
+/// `status`: how the solve went.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Status {
+    /// The NLP solver's status word of the best seed.
+    pub solver_status: String,
+    /// Solver success and constraint violation within tolerance.
+    pub converged: bool,
+    /// Iterations of the best seed.
+    pub iterations: Option<u64>,
+    /// Largest absolute constraint violation of the stored point.
+    pub constraint_violation: Option<f64>,
+    /// The kind of the worst constraint (`variable_bound` when a bound is worst).
+    pub worst_constraint: String,
+    /// Seeds tried (with and without a result).
+    pub seeds_tried: Option<u64>,
+    /// Seeds whose worker left no result.
+    pub seeds_without_result: Vec<u32>,
+    /// Seeds that reached the best objective.
+    pub seeds_reaching_best: Option<u64>,
+    /// Starts of the guess family screened before refining.
+    pub starts_screened: u64,
+    /// Number of distinct optima among the seeds.
+    pub distinct_optima: u64,
+    /// The distinct optima, best first.
+    pub optima: Vec<OptimumRecord>,
+    /// Wall time of the whole solve, s.
+    pub wall_seconds: Option<f64>,
+    /// Every seed with a result.
+    pub seeds: Vec<SeedRecord>,
+}
+
+/// One distinct optimum: its best seed's numbers and every seed that reached it.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct OptimumRecord {
+    /// Objective of its best seed.
+    pub objective: Option<f64>,
+    /// Human cost rate.
+    pub human_cost_rate: Option<f64>,
+    /// Prosthesis cost rate.
+    pub prosthesis_cost_rate: Option<f64>,
+    /// Gait signature.
+    pub signature: Option<Signature>,
+    /// The seeds that reached it.
+    pub seeds: Vec<u32>,
+}
+
+/// A gait's signature: what tells two optima apart.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Signature {
+    /// Stride period.
+    pub stride_time: f64,
+    /// Stance fraction per leg.
+    pub duty_factor: Vec<f64>,
+    /// Largest absolute prosthesis torque.
+    pub peak_torque: f64,
+}
+
+/// One seed's result (`status.seeds[]`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SeedRecord {
+    /// Seed number.
+    pub seed: u32,
+    /// Where it started.
+    pub origin: Option<SeedOrigin>,
+    /// The solver's status word.
+    pub status: String,
+    /// Converged.
+    pub converged: bool,
+    /// Objective (`None`: not finite).
+    pub objective: Option<f64>,
+    /// Constraint violation (`None`: not finite).
+    pub constraint_violation: Option<f64>,
+    /// Human cost rate (`None`: not finite).
+    pub human_cost_rate: Option<f64>,
+    /// Prosthesis cost rate (`None`: not finite).
+    pub prosthesis_cost_rate: Option<f64>,
+    /// Gait signature (`None` without a point).
+    pub signature: Option<Signature>,
+    /// The screening solve it was refined from (`None`: not screened).
+    pub screened: Option<ScreenRecord>,
+    /// Iterations.
+    pub iterations: u64,
+    /// Wall time, s.
+    pub wall_seconds: f64,
+}
+
+/// Where a seed started.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum SeedOrigin {
+    /// A member of the guess family with these parameters.
+    Guess {
+        /// Member number (0 = the original built-in guess).
+        member: u32,
+        /// Stride period of the guess.
+        stride_time: f64,
+        /// Stance height of the guess.
+        stance_height: f64,
+        /// Duty factors of the guess.
+        duty: [f64; 2],
+        /// Trunk lean of the guess.
+        lean: f64,
+    },
+    /// An `--init` file, perturbed by perturbation number `perturbation` (0 = as read).
+    Init {
+        /// The file.
+        file: String,
+        /// Random perturbation number (0 = none).
+        perturbation: u32,
+    },
+}
+
+/// A seed's screening solve.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ScreenRecord {
+    /// The solver's status word.
+    pub status: String,
+    /// Objective (`None`: not finite).
+    pub objective: Option<f64>,
+    /// Constraint violation (`None`: not finite).
+    pub constraint_violation: Option<f64>,
+    /// Iterations.
+    pub iterations: u64,
+}
+
+/// `units`: the base units of the non-dimensional numbers.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Units {
+    /// Body mass, kg.
+    pub mass_kg: f64,
+    /// Leg length, m.
+    pub length_m: f64,
+    /// Gravity, m/s².
+    pub gravity_m_s2: f64,
+}
+
+impl Default for Units {
+    fn default() -> Self {
+        Self {
+            mass_kg: f64::NAN,
+            length_m: f64::NAN,
+            gravity_m_s2: f64::NAN,
+        }
+    }
+}
+
+/// One segment of the model.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Segment {
+    /// Name.
+    pub name: String,
+    /// Mass.
+    pub mass: f64,
+    /// Moment of inertia about its centre of mass.
+    pub inertia: f64,
+    /// Centre of mass in the segment frame.
+    pub com: [f64; 2],
+    /// Length.
+    pub length: f64,
+}
+
+/// One muscle of the model.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Muscle {
+    /// Name.
+    pub name: String,
+    /// Its leg's name.
+    pub leg: String,
+    /// Isometric force.
+    pub f_iso: f64,
+    /// Largest shortening velocity.
+    pub v_max: f64,
+    /// Tendon stiffness.
+    pub k_tendon: f64,
+    /// Moment arms about its leg's joints.
+    pub moment_arm: MomentArms,
+}
+
+/// A muscle's moment arms.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MomentArms {
+    /// About the hip.
+    pub hip: f64,
+    /// About the knee.
+    pub knee: f64,
+    /// About the ankle.
+    pub ankle: f64,
+}
+
+/// One contact phase.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Phase {
+    /// Four-letter contact code, e.g. `H00T`.
+    pub name: String,
+    /// Start time.
+    pub start: f64,
+    /// Duration.
+    pub duration: f64,
+}
+
+/// `summary`: the solution's numbers (non-dimensional). A number an older file lacks
+/// reads as NaN and is written as `null`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Summary {
+    /// Stride period.
+    #[serde(deserialize_with = "nullable")]
+    pub stride_time: f64,
+    /// Distance covered in one stride.
+    #[serde(deserialize_with = "nullable")]
+    pub stride_length: f64,
+    /// Average speed.
+    #[serde(deserialize_with = "nullable")]
+    pub speed: f64,
+    /// Human (metabolic) cost per time.
+    #[serde(deserialize_with = "nullable")]
+    pub human_cost_rate: f64,
+    /// Prosthesis cost per time.
+    #[serde(deserialize_with = "nullable")]
+    pub prosthesis_cost_rate: f64,
+    /// Weighted total cost per time (the objective over the stride time).
+    #[serde(deserialize_with = "nullable")]
+    pub total_cost_rate: f64,
+    /// The objective's weights.
+    pub objective_weights: ObjectiveWeights,
+    /// Stance fraction per leg.
+    pub duty_factor: BTreeMap<String, f64>,
+    /// Share of the human cost per muscle (sums to 1).
+    pub muscle_cost_share: BTreeMap<String, f64>,
+    /// Share of the human cost of the muscles crossing each leg's ankle.
+    pub ankle_muscle_cost_share: BTreeMap<String, f64>,
+    /// Prosthesis torque, power and work.
+    pub prosthesis: ProsthesisSummary,
+    /// Swing clearance per leg (empty in files written before it existed).
+    pub swing_clearance: BTreeMap<String, FootClearance>,
+}
+
+impl Default for Summary {
+    fn default() -> Self {
+        Self {
+            stride_time: nan(),
+            stride_length: nan(),
+            speed: nan(),
+            human_cost_rate: nan(),
+            prosthesis_cost_rate: nan(),
+            total_cost_rate: nan(),
+            objective_weights: ObjectiveWeights::default(),
+            duty_factor: BTreeMap::new(),
+            muscle_cost_share: BTreeMap::new(),
+            ankle_muscle_cost_share: BTreeMap::new(),
+            prosthesis: ProsthesisSummary::default(),
+            swing_clearance: BTreeMap::new(),
+        }
+    }
+}
+
+/// `summary.objective_weights`.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ObjectiveWeights {
+    /// Weight of the human cost.
+    #[serde(deserialize_with = "nullable")]
+    pub human: f64,
+    /// Weight of the prosthesis cost.
+    #[serde(deserialize_with = "nullable")]
+    pub prosthesis: f64,
+}
+
+impl Default for ObjectiveWeights {
+    fn default() -> Self {
+        Self {
+            human: nan(),
+            prosthesis: nan(),
+        }
+    }
+}
+
+/// `summary.prosthesis` (zeros without a prosthesis).
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ProsthesisSummary {
+    /// Largest absolute torque, `M g l`.
+    #[serde(deserialize_with = "nullable")]
+    pub peak_torque: f64,
+    /// Largest absolute power, `M g^1.5 l^0.5`.
+    #[serde(deserialize_with = "nullable")]
+    pub peak_power: f64,
+    /// Positive work over a stride, `M g l`.
+    #[serde(deserialize_with = "nullable")]
+    pub positive_work: f64,
+    /// Negative work over a stride (a positive number), `M g l`.
+    #[serde(deserialize_with = "nullable")]
+    pub negative_work: f64,
+    /// Net work over a stride, `M g l`.
+    #[serde(deserialize_with = "nullable")]
+    pub net_work: f64,
+}
+
+impl Default for ProsthesisSummary {
+    fn default() -> Self {
+        Self {
+            peak_torque: nan(),
+            peak_power: nan(),
+            positive_work: nan(),
+            negative_work: nan(),
+            net_work: nan(),
+        }
+    }
+}
+
+/// One foot's swing clearance, from a fine re-integration of the solution.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FootClearance {
+    /// Lowest height of the foot's heel or toe while out of contact (negative: below the
+    /// floor).
+    #[serde(deserialize_with = "nullable")]
+    pub lowest: f64,
+    /// The same in mm.
+    #[serde(deserialize_with = "nullable")]
+    pub lowest_mm: f64,
+    /// The point where it occurs.
+    pub lowest_point: String,
+    /// The phase where it occurs.
+    pub lowest_phase: String,
+    /// Minimum toe clearance of mid-swing (`None`: no mid-swing).
+    pub mid_swing_toe: Option<f64>,
+    /// The same in mm.
+    pub mid_swing_toe_mm: Option<f64>,
+}
+
+impl Default for FootClearance {
+    fn default() -> Self {
+        Self {
+            lowest: nan(),
+            lowest_mm: nan(),
+            lowest_point: String::new(),
+            lowest_phase: String::new(),
+            mid_swing_toe: None,
+            mid_swing_toe_mm: None,
+        }
+    }
+}
+
+/// `samples`: the dense trajectory, one entry per sample.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Samples {
+    /// Times, non-decreasing (a time repeats at impacts and interior nodes).
+    pub t: Vec<f64>,
+    /// Phase index.
+    pub phase: Vec<usize>,
+    /// Generalised coordinates, in `coordinates` order.
+    pub q: Vec<Vec<f64>>,
+    /// Generalised velocities.
+    pub qdot: Vec<Vec<f64>>,
+    /// Muscle forces, in `muscles` order.
+    pub muscle_force: Vec<Vec<f64>>,
+    /// Activations.
+    pub activation: Vec<Vec<f64>>,
+    /// Fibre velocities (shortening positive).
+    pub fibre_velocity: Vec<Vec<f64>>,
+    /// Prosthesis torque (CCW on the prosthetic foot; 0 without a prosthesis).
+    pub prosthesis_torque: Vec<f64>,
+    /// Ground-frame `[x, y, vx, vy]` of named points.
+    pub points: BTreeMap<String, Vec<[f64; 4]>>,
+    /// Ground reaction `[fx, fy]` per contact point (`heel_bio`, ...).
+    pub contact_force: BTreeMap<String, Vec<[f64; 2]>>,
+}
+
+/// `layout`: sizes of the decision vector's blocks.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Layout {
+    /// Phases.
+    pub phases: usize,
+    /// Segments per phase.
+    pub segments: usize,
+    /// States per node.
+    pub nx: usize,
+    /// Controls per node.
+    pub nu: usize,
+}
+
+/// `multipliers`: the best seed's multipliers, for warm starts.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct MultiplierRecord {
+    /// Of the constraints.
+    pub constraints: Vec<f64>,
+    /// Of the lower bounds.
+    pub lower_bounds: Vec<f64>,
+    /// Of the upper bounds.
+    pub upper_bounds: Vec<f64>,
+}
