@@ -1,5 +1,5 @@
 //! Figures, tables, animations and exports made from finished results: one
-//! `solution.json` (format `gaitopt-solution/1`, see `gaitopt_solve::solution`) or the `summary.csv` and per-job solution
+//! `solution.json` (format `gaitopt-solution/1`, see `gaitopt_results::solution`) or the `summary.csv` and per-job solution
 //! files of one or more sweeps. This crate reads those files and draws the paper's
 //! figures (Fig. 2, 3A, 3B, 4A, 4B, S3, S4, S5) as SVG and PNG with `plotters`, writes
 //! Table S5 (Markdown and CSV), an animated SVG of a walk (Video V1), OpenSim `.sto`

@@ -1,9 +1,9 @@
 //! A typed, read-only view of `solution.json`: only the fields the figures, exports and
-//! reports use; any other field is ignored.
+//! reports use (their types are `gaitopt_results::solution`'s), checked to fit together;
+//! any other field is ignored.
 
 use crate::units::Units;
 use serde::Deserialize;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -28,9 +28,9 @@ pub enum SolutionError {
     Parse {
         /// Path.
         path: PathBuf,
-        /// The parser's message (names the field and line).
+        /// What is wrong (names the field).
         #[source]
-        source: serde_json::Error,
+        source: gaitopt_results::ResultsError,
     },
     /// The fields are there but do not fit together.
     #[error("{path}: {message}")]
@@ -42,116 +42,7 @@ pub enum SolutionError {
     },
 }
 
-/// `status` of a solution.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(default)]
-pub struct Status {
-    /// The NLP solver's own status word.
-    pub solver_status: String,
-    /// Solver success and constraint violation within tolerance.
-    pub converged: bool,
-    /// Iterations of the best seed.
-    pub iterations: Option<u64>,
-    /// Largest absolute constraint violation.
-    pub constraint_violation: Option<f64>,
-}
-
-/// One contact phase.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Phase {
-    /// Four-letter contact code, e.g. `H00T`.
-    pub name: String,
-    /// Start time (non-dimensional).
-    pub start: f64,
-    /// Duration (non-dimensional).
-    pub duration: f64,
-}
-
-/// `summary.prosthesis`.
-#[derive(Clone, Debug, Default, Deserialize)]
-#[serde(default)]
-pub struct ProsthesisSummary {
-    /// Largest absolute torque, `M g l`.
-    pub peak_torque: f64,
-    /// Largest absolute power, `M g^1.5 l^0.5`.
-    pub peak_power: f64,
-    /// Positive work over a stride, `M g l`.
-    pub positive_work: f64,
-    /// Negative work over a stride (a positive number), `M g l`.
-    pub negative_work: f64,
-    /// Net work over a stride, `M g l`.
-    pub net_work: f64,
-}
-
-/// `summary` of a solution.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Summary {
-    /// Stride period.
-    pub stride_time: f64,
-    /// Distance covered in one stride.
-    pub stride_length: f64,
-    /// Average speed.
-    pub speed: f64,
-    /// Human (metabolic) cost per time.
-    pub human_cost_rate: f64,
-    /// Prosthesis cost per time.
-    pub prosthesis_cost_rate: f64,
-    /// Weighted total cost per time (the objective).
-    pub total_cost_rate: f64,
-    /// Stance fraction per leg.
-    #[serde(default)]
-    pub duty_factor: BTreeMap<String, f64>,
-    /// Share of the human cost per muscle (sums to 1).
-    #[serde(default)]
-    pub muscle_cost_share: BTreeMap<String, f64>,
-    /// Share of the human cost of the muscles crossing each leg's ankle.
-    #[serde(default)]
-    pub ankle_muscle_cost_share: BTreeMap<String, f64>,
-    /// Prosthesis torque, power and work.
-    #[serde(default)]
-    pub prosthesis: ProsthesisSummary,
-    /// Swing clearance per leg (absent in files written before it existed).
-    #[serde(default)]
-    pub swing_clearance: BTreeMap<String, SwingClearance>,
-}
-
-/// One foot's swing clearance, from a fine re-integration of the solution.
-#[derive(Clone, Debug, Default, Deserialize)]
-pub struct SwingClearance {
-    /// Lowest height of the foot's heel or toe while out of contact, mm (negative: below
-    /// the floor).
-    pub lowest_mm: f64,
-    /// The point and the phase where it occurs.
-    #[serde(default)]
-    pub lowest_point: String,
-    /// Phase of the lowest point.
-    #[serde(default)]
-    pub lowest_phase: String,
-    /// Minimum toe clearance of mid-swing, mm.
-    #[serde(default)]
-    pub mid_swing_toe_mm: Option<f64>,
-}
-
-/// `samples`: the dense trajectory.
-#[derive(Clone, Debug, Deserialize)]
-pub struct Samples {
-    /// Times, non-decreasing (a time repeats at impacts and interior nodes).
-    pub t: Vec<f64>,
-    /// Phase index per sample.
-    #[serde(default)]
-    pub phase: Vec<usize>,
-    /// Generalised coordinates per sample, in `coordinates` order.
-    pub q: Vec<Vec<f64>>,
-    /// Prosthesis torque per sample (CCW on the prosthetic foot).
-    #[serde(default)]
-    pub prosthesis_torque: Vec<f64>,
-    /// Ground-frame `[x, y, vx, vy]` of named points.
-    #[serde(default)]
-    pub points: BTreeMap<String, Vec<[f64; 4]>>,
-    /// Ground reaction `[fx, fy]` per contact point.
-    #[serde(default)]
-    pub contact_force: BTreeMap<String, Vec<[f64; 2]>>,
-}
+use gaitopt_results::solution::{Phase, Samples, Status, Summary};
 
 /// A solution file, read and checked.
 #[derive(Clone, Debug, Deserialize)]
@@ -185,7 +76,7 @@ impl Solution {
     /// Reads and checks a solution file (or the `solution.json` in a folder, such as the
     /// output folder of `gaitopt solve` or a sweep job's folder).
     pub fn load(path: &Path) -> Result<Self, SolutionError> {
-        let inner = path.join("solution.json");
+        let inner = path.join(gaitopt_results::SOLUTION_FILE);
         let path = if path.is_dir() && inner.is_file() {
             inner.as_path()
         } else {
@@ -201,7 +92,7 @@ impl Solution {
     /// Parses and checks the text of a solution file; `path` is used in messages.
     pub fn parse(text: &str, path: &Path) -> Result<Self, SolutionError> {
         let mut s: Solution =
-            serde_json::from_str(text).map_err(|source| SolutionError::Parse {
+            gaitopt_results::parse(text, path).map_err(|source| SolutionError::Parse {
                 path: path.to_path_buf(),
                 source,
             })?;
@@ -235,7 +126,20 @@ impl Solution {
                 self.samples.t[i]
             )));
         }
-        if self.summary.stride_time.is_nan() || self.summary.stride_time <= 0.0 {
+        let sm = &self.summary;
+        for (name, v) in [
+            ("stride_time", sm.stride_time),
+            ("stride_length", sm.stride_length),
+            ("speed", sm.speed),
+            ("human_cost_rate", sm.human_cost_rate),
+            ("prosthesis_cost_rate", sm.prosthesis_cost_rate),
+            ("total_cost_rate", sm.total_cost_rate),
+        ] {
+            if v.is_nan() {
+                return Err(bad(format!("summary.{name} is missing or null")));
+            }
+        }
+        if self.summary.stride_time <= 0.0 {
             return Err(bad(format!(
                 "summary.stride_time = {} is not positive",
                 self.summary.stride_time

@@ -18,6 +18,7 @@
 
 use crate::solution::{Solution, SolutionError};
 use crate::units::Units;
+use gaitopt_results::{SummaryFile, SOLUTION_FILE};
 use serde_json::Value;
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -185,7 +186,7 @@ impl Sweeps {
         let path = if dir.is_file() {
             dir.to_path_buf()
         } else {
-            dir.join("summary.csv")
+            dir.join(gaitopt_results::SUMMARY_CSV_FILE)
         };
         if !path.is_file() {
             return Err(SweepError::NotFound { path });
@@ -296,8 +297,8 @@ impl Sweeps {
     pub fn solution_path(&self, row: &Row) -> PathBuf {
         let dir = self.dir(row);
         match self.dirs.get(row.source).and_then(|d| d.get(&row.job)) {
-            Some(d) => dir.join(d).join("solution.json"),
-            None => dir.join(&row.job).join("solution.json"),
+            Some(d) => dir.join(d).join(SOLUTION_FILE),
+            None => dir.join(&row.job).join(SOLUTION_FILE),
         }
     }
 
@@ -370,9 +371,13 @@ impl Sweeps {
     /// Units from the first job whose solution.json can be read.
     pub fn units(&self) -> Option<Units> {
         self.rows.iter().find_map(|r| {
-            let text = std::fs::read_to_string(self.solution_path(r)).ok()?;
-            let v: Value = serde_json::from_str(&text).ok()?;
-            serde_json::from_value(v.get("units")?.clone()).ok()
+            /// The `units` of a solution file, required.
+            #[derive(serde::Deserialize)]
+            struct WithUnits {
+                units: Units,
+            }
+            let doc: WithUnits = gaitopt_results::read(&self.solution_path(r)).ok()?;
+            Some(doc.units)
         })
     }
 
@@ -457,37 +462,19 @@ struct Meta {
 }
 
 fn read_meta(csv_path: &Path) -> Meta {
-    let path = csv_path.with_file_name("summary.json");
-    let Some(doc) = std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-    else {
+    let path = csv_path.with_file_name(gaitopt_results::SUMMARY_JSON_FILE);
+    if !path.is_file() {
         return Meta::default();
-    };
-    let varied = doc.get("varied").and_then(Value::as_array).map(|a| {
-        a.iter()
-            .filter_map(|v| v.as_str().map(String::from))
-            .collect()
-    });
-    let dirs = doc
-        .get("dirs")
-        .and_then(Value::as_object)
-        .map(|m| {
-            m.iter()
-                .filter_map(|(k, v)| v.as_str().map(|d| (k.clone(), d.to_string())))
-                .collect()
-        })
-        .unwrap_or_default();
-    let jobs = doc
-        .get("jobs")
-        .and_then(Value::as_array)
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_str().map(String::from))
-                .collect()
-        })
-        .unwrap_or_default();
-    Meta { varied, dirs, jobs }
+    }
+    // read as it is (its `format` unchecked): the table is the CSV's
+    match gaitopt_results::read::<SummaryFile>(&path) {
+        Ok(doc) => Meta {
+            varied: Some(doc.varied),
+            dirs: doc.dirs,
+            jobs: doc.jobs,
+        },
+        Err(_) => Meta::default(),
+    }
 }
 
 /// A key's value in a solution document: `problem.<key>`, else `summary` flattened.

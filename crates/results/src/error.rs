@@ -33,7 +33,8 @@ pub enum ResultsError {
         /// The field's path in the document, e.g. `summary.total_cost_rate` (`.` for the
         /// document itself).
         field: String,
-        /// What is wrong with it (`missing`, or serde's message).
+        /// What is wrong with it (serde's message without its line and column, e.g.
+        /// ``missing field `total_cost_rate` ``).
         message: String,
     },
     /// The `format` word is not the expected one.

@@ -41,15 +41,17 @@ fn field_error(path: &Path, e: serde_path_to_error::Error<serde_json::Error>) ->
         Some(k) => text[..k].to_string(),
         None => text,
     };
-    // serde names a missing field from its parent: name the field itself
+    // serde names a missing field from its parent: name the field itself (the message
+    // keeps serde's words, `missing field `x``)
     let missing = text
         .strip_prefix("missing field `")
         .and_then(|s| s.strip_suffix('`'));
-    let (field, message) = match missing {
-        Some(name) if at == "." => (name.to_string(), "missing".to_string()),
-        Some(name) => (format!("{at}.{name}"), "missing".to_string()),
-        None => (at, text),
+    let field = match missing {
+        Some(name) if at == "." => name.to_string(),
+        Some(name) => format!("{at}.{name}"),
+        None => at,
     };
+    let message = text;
     ResultsError::Field {
         path: path.to_path_buf(),
         field,
@@ -135,7 +137,7 @@ mod tests {
         let e = parse::<Outer>(r#"{"summary": {}}"#, p).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "results/x/solution.json: field `summary.total_cost_rate`: missing"
+            "results/x/solution.json: field `summary.total_cost_rate`: missing field `total_cost_rate`"
         );
         let e = parse::<Outer>(r#"{"summary": {"total_cost_rate": "a"}}"#, p).unwrap_err();
         assert!(

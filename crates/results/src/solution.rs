@@ -431,29 +431,37 @@ impl Default for FootClearance {
     }
 }
 
-/// `samples`: the dense trajectory, one entry per sample.
+/// `samples`: the dense trajectory, one entry per sample. `t` and `q` are required
+/// (every solution file has them); a missing `samples` section reads as empty.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
-#[serde(default)]
 pub struct Samples {
     /// Times, non-decreasing (a time repeats at impacts and interior nodes).
     pub t: Vec<f64>,
     /// Phase index.
+    #[serde(default)]
     pub phase: Vec<usize>,
     /// Generalised coordinates, in `coordinates` order.
     pub q: Vec<Vec<f64>>,
     /// Generalised velocities.
+    #[serde(default)]
     pub qdot: Vec<Vec<f64>>,
     /// Muscle forces, in `muscles` order.
+    #[serde(default)]
     pub muscle_force: Vec<Vec<f64>>,
     /// Activations.
+    #[serde(default)]
     pub activation: Vec<Vec<f64>>,
     /// Fibre velocities (shortening positive).
+    #[serde(default)]
     pub fibre_velocity: Vec<Vec<f64>>,
     /// Prosthesis torque (CCW on the prosthetic foot; 0 without a prosthesis).
+    #[serde(default)]
     pub prosthesis_torque: Vec<f64>,
     /// Ground-frame `[x, y, vx, vy]` of named points.
+    #[serde(default)]
     pub points: BTreeMap<String, Vec<[f64; 4]>>,
     /// Ground reaction `[fx, fy]` per contact point (`heel_bio`, ...).
+    #[serde(default)]
     pub contact_force: BTreeMap<String, Vec<[f64; 2]>>,
 }
 

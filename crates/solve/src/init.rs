@@ -12,8 +12,9 @@
 
 use crate::config::Config;
 use crate::run::WarmStart;
+use gaitopt_results::solution::Layout;
+use gaitopt_results::SolutionFile;
 use gaitopt_transcription::GaitProblem;
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 /// Muscle force of a target muscle with no source counterpart, fraction of `F_iso`.
@@ -52,10 +53,10 @@ pub fn expand(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
 /// Reads `path` as a start of `problem`: as it is when its decision vector fits, else
 /// mapped from its model (see the module documentation).
 pub fn read_init(path: &Path, config: &Config, problem: &GaitProblem) -> Result<WarmStart, String> {
-    let doc = crate::solution::read_document(path)?;
-    let mut start = crate::solution::warm_start_of(&doc, path)?;
+    let doc = SolutionFile::read(path).map_err(|e| e.to_string())?;
+    let mut start = crate::solution::warm_start_of(&doc);
     if start.x.len() == problem.layout().len() {
-        start.source_lambda = crate::predict::same_but_lambda(&doc["problem"], config);
+        start.source_lambda = crate::predict::same_but_lambda(&doc.problem, config);
         return Ok(start);
     }
     map_model(&doc, &start.x, problem).map_err(|e| format!("{}: {e}", path.display()))
@@ -70,13 +71,16 @@ struct SourceMuscle {
 }
 
 /// Maps the decision vector `x` of the solution `doc` onto `problem`.
-fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart, String> {
+fn map_model(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Result<WarmStart, String> {
     let layout = problem.layout();
     let model = &problem.model;
-    let lay = &doc["layout"];
-    let get = |k: &str| lay[k].as_u64().map(|v| v as usize);
-    let (phases, segments, nx, nu) = (get("phases"), get("segments"), get("nx"), get("nu"));
-    let (Some(phases), Some(segments), Some(nx), Some(nu)) = (phases, segments, nx, nu) else {
+    let Some(Layout {
+        phases,
+        segments,
+        nx,
+        nu,
+    }) = doc.layout
+    else {
         return Err("no layout to map from".into());
     };
     if phases != layout.phases || segments != layout.segments || nx != layout.nx {
@@ -85,14 +89,8 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
             layout.phases, layout.segments, layout.nx
         ));
     }
-    let coords: Vec<&str> = doc["coordinates"]
-        .as_array()
-        .map(|a| a.iter().filter_map(Value::as_str).collect())
-        .unwrap_or_default();
-    let legs: Vec<&str> = doc["legs"]
-        .as_array()
-        .map(|a| a.iter().filter_map(Value::as_str).collect())
-        .unwrap_or_default();
+    let coords: Vec<&str> = doc.coordinates.iter().map(String::as_str).collect();
+    let legs: Vec<&str> = doc.legs.iter().map(String::as_str).collect();
     // coordinates compare by name with the legs renamed by position (hip_right = hip_bio)
     let renamed: Vec<String> = coords
         .iter()
@@ -113,13 +111,12 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
             model.coordinate_names()
         ));
     }
-    let src: Vec<SourceMuscle> = doc["muscles"]
-        .as_array()
-        .ok_or("no muscles")?
+    let src: Vec<SourceMuscle> = doc
+        .muscles
         .iter()
         .map(|m| {
-            let name = m["name"].as_str().unwrap_or("");
-            let leg_name = m["leg"].as_str().unwrap_or("");
+            let name = m.name.as_str();
+            let leg_name = m.leg.as_str();
             let leg = legs
                 .iter()
                 .position(|l| *l == leg_name)
@@ -127,8 +124,8 @@ fn map_model(doc: &Value, x: &[f64], problem: &GaitProblem) -> Result<WarmStart,
             SourceMuscle {
                 base: base_name(name, leg_name).to_string(),
                 leg,
-                f_iso: m["f_iso"].as_f64().unwrap_or(0.0),
-                ankle_arm: m["moment_arm"]["ankle"].as_f64().unwrap_or(0.0),
+                f_iso: m.f_iso,
+                ankle_arm: m.moment_arm.ankle,
             }
         })
         .collect();

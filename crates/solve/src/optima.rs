@@ -11,8 +11,8 @@
 
 use crate::config::{Config, OptimumTolerance};
 use crate::run::RunOutcome;
+use gaitopt_results::solution::OptimumRecord;
 use gaitopt_transcription::{GaitNlp, GaitProblem};
-use serde_json::{json, Value};
 
 /// The gait of one solution, in a few numbers (non-dimensional).
 #[derive(Clone, Debug, PartialEq)]
@@ -76,9 +76,13 @@ impl Signature {
             && (self.peak_torque - other.peak_torque).abs() <= tol.peak_torque * torque_limit
     }
 
-    /// As JSON.
-    pub fn to_json(&self) -> Value {
-        json!({"stride_time": self.stride_time, "duty_factor": self.duty, "peak_torque": self.peak_torque})
+    /// As the solution file records it.
+    pub fn to_record(&self) -> gaitopt_results::solution::Signature {
+        gaitopt_results::solution::Signature {
+            stride_time: self.stride_time,
+            duty_factor: self.duty.clone(),
+            peak_torque: self.peak_torque,
+        }
     }
 }
 
@@ -190,22 +194,20 @@ pub fn torque_limit(problem: &GaitProblem) -> f64 {
 }
 
 /// `status.optima` as JSON, best first.
-pub fn optima_json(reports: &[SeedReport], optima: &[Optimum]) -> Value {
-    Value::Array(
-        optima
-            .iter()
-            .map(|o| {
-                let b = &reports[o.best];
-                json!({
-                    "objective": b.objective,
-                    "human_cost_rate": b.human_cost_rate,
-                    "prosthesis_cost_rate": b.prosthesis_cost_rate,
-                    "signature": b.signature.as_ref().map(Signature::to_json),
-                    "seeds": o.members.iter().map(|&i| reports[i].seed).collect::<Vec<_>>(),
-                })
-            })
-            .collect(),
-    )
+pub fn optima_records(reports: &[SeedReport], optima: &[Optimum]) -> Vec<OptimumRecord> {
+    optima
+        .iter()
+        .map(|o| {
+            let b = &reports[o.best];
+            OptimumRecord {
+                objective: Some(b.objective),
+                human_cost_rate: Some(b.human_cost_rate),
+                prosthesis_cost_rate: Some(b.prosthesis_cost_rate),
+                signature: b.signature.as_ref().map(Signature::to_record),
+                seeds: o.members.iter().map(|&i| reports[i].seed).collect(),
+            }
+        })
+        .collect()
 }
 
 /// Reports and optima of a run.

@@ -16,6 +16,7 @@ use crate::run::{
 };
 use crate::solution::{multipliers_json, multipliers_of};
 use gaitopt_ipopt::Multipliers;
+use gaitopt_results::solution::SeedOrigin;
 use gaitopt_transcription::guess::{guess_from, GuessParams};
 use gaitopt_transcription::{GaitNlp, GaitProblem};
 use serde_json::{json, Value};
@@ -41,44 +42,58 @@ pub enum Origin {
 }
 
 impl Origin {
-    /// The JSON record of `status.seeds[].origin`.
-    pub fn to_json(&self) -> Value {
+    /// The record of `status.seeds[].origin`.
+    pub fn to_record(&self) -> SeedOrigin {
         match self {
-            Origin::Guess { member, params } => json!({
-                "kind": "guess",
-                "member": member,
-                "stride_time": params.stride_time,
-                "stance_height": params.stance_height,
-                "duty": params.duty,
-                "lean": params.lean,
-            }),
-            Origin::Init { file, perturbation } => {
-                json!({"kind": "init", "file": file, "perturbation": perturbation})
-            }
+            Origin::Guess { member, params } => SeedOrigin::Guess {
+                member: *member,
+                stride_time: params.stride_time,
+                stance_height: params.stance_height,
+                duty: params.duty,
+                lean: params.lean,
+            },
+            Origin::Init { file, perturbation } => SeedOrigin::Init {
+                file: file.clone(),
+                perturbation: *perturbation,
+            },
         }
+    }
+
+    /// Reads [`Origin::to_record`] back.
+    pub fn from_record(r: &SeedOrigin) -> Self {
+        match r {
+            SeedOrigin::Guess {
+                member,
+                stride_time,
+                stance_height,
+                duty,
+                lean,
+            } => Origin::Guess {
+                member: *member,
+                params: GuessParams {
+                    stride_time: *stride_time,
+                    stance_height: *stance_height,
+                    duty: *duty,
+                    lean: *lean,
+                },
+            },
+            SeedOrigin::Init { file, perturbation } => Origin::Init {
+                file: file.clone(),
+                perturbation: *perturbation,
+            },
+        }
+    }
+
+    /// [`Origin::to_record`] as JSON.
+    pub fn to_json(&self) -> Value {
+        serde_json::to_value(self.to_record()).unwrap_or(Value::Null)
     }
 
     /// Reads [`Origin::to_json`] back.
     pub fn from_json(v: &Value) -> Option<Self> {
-        match v["kind"].as_str()? {
-            "guess" => {
-                let duty = v["duty"].as_array()?;
-                Some(Origin::Guess {
-                    member: v["member"].as_u64()? as u32,
-                    params: GuessParams {
-                        stride_time: v["stride_time"].as_f64()?,
-                        stance_height: v["stance_height"].as_f64()?,
-                        duty: [duty.first()?.as_f64()?, duty.get(1)?.as_f64()?],
-                        lean: v["lean"].as_f64()?,
-                    },
-                })
-            }
-            "init" => Some(Origin::Init {
-                file: v["file"].as_str()?.to_string(),
-                perturbation: v["perturbation"].as_u64()? as u32,
-            }),
-            _ => None,
-        }
+        serde_json::from_value(v.clone())
+            .ok()
+            .map(|r| Self::from_record(&r))
     }
 }
 
@@ -329,7 +344,7 @@ pub fn screened_from_json(v: &Value) -> Option<Screened> {
             .collect::<Option<Vec<f64>>>()
     };
     let f = |key: &str| v[key].as_f64().unwrap_or(f64::INFINITY);
-    let multipliers = multipliers_of(v, std::path::Path::new("screen.json")).ok()?;
+    let multipliers = multipliers_of(v).ok()?;
     Some(Screened {
         seed: v["seed"].as_u64()? as u32,
         result: StageResult {

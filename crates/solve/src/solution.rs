@@ -1,21 +1,41 @@
-//! `solution.json` (format `gaitopt-solution/1`): dense samples, summary and the decision vector,
-//! written atomically.
+//! `solution.json` (format `gaitopt-solution/1`, laid out by `gaitopt_results::solution`):
+//! the dense samples, the summary and the decision vector of a solve, and reading them back.
 
 use crate::clearance::{swing_clearance, FINE_REFINE};
 use crate::config::Config;
+use crate::optima::SeedReport;
 use crate::run::{RunOutcome, WarmStart};
 use gaitopt_costs::MuscleState;
 use gaitopt_ipopt::Multipliers;
 use gaitopt_model::{point_state, Axis};
+pub use gaitopt_results::solution::FORMAT;
+use gaitopt_results::solution::{
+    FootClearance, Layout, MomentArms, MultiplierRecord, Muscle, ObjectiveWeights, Phase,
+    ProsthesisSummary, Samples, ScreenRecord, SeedRecord, Segment, Status, Summary, Units,
+};
+use gaitopt_results::{ResultsError, SolutionFile};
 use gaitopt_transcription::dynamics::StageDynamics;
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
 use gaitopt_transcription::stage_cost::{self, StageCost};
 use gaitopt_transcription::{GaitNlp, GaitProblem};
-use serde_json::{json, Map, Value};
-use std::path::Path;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
 
-/// Format tag.
-pub const FORMAT: &str = "gaitopt-solution/1";
+/// Errors reading a solution file back.
+#[derive(Debug, Error)]
+pub enum SolutionError {
+    /// The file cannot be read, or a field is missing or mistyped.
+    #[error(transparent)]
+    Results(#[from] ResultsError),
+    /// A one-seed worker's file without the seed's origin.
+    #[error("{}: status.seeds[0] has no readable origin", path.display())]
+    NoOrigin {
+        /// The file.
+        path: PathBuf,
+    },
+}
 
 /// One dense sample with everything the file reports.
 #[derive(Clone, Debug)]
@@ -168,7 +188,7 @@ fn integrate(samples: &[DenseSample], f: impl Fn(&DenseSample) -> f64) -> f64 {
 }
 
 /// Summary quantities (non-dimensional).
-pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
+pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Summary {
     let problem = &nlp.problem;
     let model = &problem.model;
     let (cm, cp, t) = nlp.costs();
@@ -176,7 +196,7 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
     let nq = model.nq();
     let layout = nlp.layout;
     let durations: Vec<f64> = (0..layout.phases).map(|p| z[layout.duration(p)]).collect();
-    let mut duty = Map::new();
+    let mut duty = BTreeMap::new();
     for leg in model.legs() {
         let stance: f64 = problem
             .phases
@@ -185,17 +205,17 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
             .filter(|(ph, _)| ph.contacts.contains(leg.heel) || ph.contacts.contains(leg.toe))
             .map(|(_, d)| d)
             .sum();
-        duty.insert(leg.name.clone(), json!(stance / t));
+        duty.insert(leg.name.clone(), stance / t);
     }
     let per_muscle: Vec<f64> = (0..model.muscles().len())
         .map(|i| integrate(samples, |s| s.muscle_rate[i]))
         .collect();
     let total_m: f64 = per_muscle.iter().sum::<f64>().max(f64::MIN_POSITIVE);
-    let mut share = Map::new();
+    let mut share = BTreeMap::new();
     for (m, c) in model.muscles().iter().zip(&per_muscle) {
-        share.insert(m.name.clone(), json!(c / total_m));
+        share.insert(m.name.clone(), c / total_m);
     }
-    let mut ankle_share = Map::new();
+    let mut ankle_share = BTreeMap::new();
     for leg in model.legs() {
         let s: f64 = model
             .muscles()
@@ -204,74 +224,182 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Value {
             .filter(|(m, _)| m.crosses(leg.ankle))
             .map(|(_, c)| c)
             .sum();
-        ankle_share.insert(leg.name.clone(), json!(s / total_m));
+        ankle_share.insert(leg.name.clone(), s / total_m);
     }
-    let pros = match model.actuators().first() {
+    let prosthesis = match model.actuators().first() {
         Some(a) => {
             let c = a.coordinate;
             let power = |s: &DenseSample| s.torque * s.x[nq + c];
-            json!({
-                "peak_torque": samples.iter().map(|s| s.torque.abs()).fold(0.0, f64::max),
-                "peak_power": samples.iter().map(|s| power(s).abs()).fold(0.0, f64::max),
-                "positive_work": integrate(samples, |s| power(s).max(0.0)),
-                "negative_work": integrate(samples, |s| (-power(s)).max(0.0)),
-                "net_work": integrate(samples, power),
-            })
+            ProsthesisSummary {
+                peak_torque: samples.iter().map(|s| s.torque.abs()).fold(0.0, f64::max),
+                peak_power: samples.iter().map(|s| power(s).abs()).fold(0.0, f64::max),
+                positive_work: integrate(samples, |s| power(s).max(0.0)),
+                negative_work: integrate(samples, |s| (-power(s)).max(0.0)),
+                net_work: integrate(samples, power),
+            }
         }
-        None => {
-            json!({"peak_torque": 0.0, "peak_power": 0.0, "positive_work": 0.0, "negative_work": 0.0, "net_work": 0.0})
-        }
+        None => ProsthesisSummary {
+            peak_torque: 0.0,
+            peak_power: 0.0,
+            positive_work: 0.0,
+            negative_work: 0.0,
+            net_work: 0.0,
+        },
     };
     let length_mm = 1000.0 * model.units().length;
-    let mut clearance = Map::new();
+    let mut clearance = BTreeMap::new();
     if let Ok(feet) = swing_clearance(problem, z, problem.substeps * FINE_REFINE) {
         for f in feet {
             clearance.insert(
                 f.leg.clone(),
-                json!({
-                    "lowest": f.lowest,
-                    "lowest_mm": f.lowest * length_mm,
-                    "lowest_point": f.lowest_at.0,
-                    "lowest_phase": f.lowest_at.1,
-                    "mid_swing_toe": f.mid_swing_toe,
-                    "mid_swing_toe_mm": f.mid_swing_toe.map(|v| v * length_mm),
-                }),
+                FootClearance {
+                    lowest: f.lowest,
+                    lowest_mm: f.lowest * length_mm,
+                    lowest_point: f.lowest_at.0,
+                    lowest_phase: f.lowest_at.1,
+                    mid_swing_toe: f.mid_swing_toe,
+                    mid_swing_toe_mm: f.mid_swing_toe.map(|v| v * length_mm),
+                },
             );
         }
     }
-    json!({
-        "stride_time": t,
-        "stride_length": problem.speed * t,
-        "speed": problem.speed,
-        "human_cost_rate": cm / t,
-        "prosthesis_cost_rate": cp / t,
-        "total_cost_rate": (wm * cm + wp * cp) / t,
-        "objective_weights": {"human": wm, "prosthesis": wp},
-        "duty_factor": duty,
-        "muscle_cost_share": share,
-        "ankle_muscle_cost_share": ankle_share,
-        "prosthesis": pros,
-        "swing_clearance": clearance,
-    })
+    Summary {
+        stride_time: t,
+        stride_length: problem.speed * t,
+        speed: problem.speed,
+        human_cost_rate: cm / t,
+        prosthesis_cost_rate: cp / t,
+        total_cost_rate: (wm * cm + wp * cp) / t,
+        objective_weights: ObjectiveWeights {
+            human: wm,
+            prosthesis: wp,
+        },
+        duty_factor: duty,
+        muscle_cost_share: share,
+        ankle_muscle_cost_share: ankle_share,
+        prosthesis,
+        swing_clearance: clearance,
+    }
 }
 
-/// Writes `value` to `path` atomically (temporary file, then rename).
-pub fn write_atomic(path: &Path, value: &Value) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("solution.json")
-    ));
-    let text = serde_json::to_string_pretty(value).map_err(std::io::Error::other)?;
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path)
+/// The model's numbers as the file records them: segments and muscles.
+fn model_records(model: &gaitopt_model::Model) -> (Vec<Segment>, Vec<Muscle>) {
+    let segments = model
+        .segments()
+        .iter()
+        .map(|s| Segment {
+            name: s.name.clone(),
+            mass: s.mass,
+            inertia: s.inertia,
+            com: s.com,
+            length: s.length,
+        })
+        .collect();
+    let muscles = model
+        .muscles()
+        .iter()
+        .map(|m| {
+            let leg = &model.legs()[m.leg];
+            Muscle {
+                name: m.name.clone(),
+                leg: leg.name.clone(),
+                f_iso: m.f_iso,
+                v_max: m.v_max,
+                k_tendon: m.k_tendon,
+                moment_arm: MomentArms {
+                    hip: m.moment_arms[leg.hip],
+                    knee: m.moment_arms[leg.knee],
+                    ankle: m.moment_arms[leg.ankle],
+                },
+            }
+        })
+        .collect();
+    (segments, muscles)
 }
 
-/// Builds the whole solution document for point `z`.
-pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutcome) -> Value {
+/// The `samples` section of the dense samples of `problem`.
+fn samples_record(problem: &GaitProblem, samples: &[DenseSample]) -> Samples {
+    let model = &problem.model;
+    let nq = model.nq();
+    let point_names: Vec<String> = ["hip", "head"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(
+            model
+                .legs()
+                .iter()
+                .flat_map(|l| ["knee", "ankle", "heel", "toe"].map(|p| format!("{p}_{}", l.name))),
+        )
+        .collect();
+    let mut points = BTreeMap::new();
+    for name in &point_names {
+        if let Some(pi) = model.point_index(name) {
+            let track: Vec<[f64; 4]> = samples
+                .iter()
+                .map(|s| point_state(model, &s.x[..nq], &s.x[nq..], pi))
+                .collect();
+            points.insert(name.clone(), track);
+        }
+    }
+    let mut contact_force = BTreeMap::new();
+    for (k, leg) in model.legs().iter().enumerate() {
+        for (j, p) in ["heel", "toe"].iter().enumerate() {
+            let track: Vec<[f64; 2]> = samples.iter().map(|s| s.contact[2 * k + j]).collect();
+            contact_force.insert(format!("{p}_{}", leg.name), track);
+        }
+    }
+    Samples {
+        t: samples.iter().map(|s| s.t).collect(),
+        phase: samples.iter().map(|s| s.phase).collect(),
+        q: samples.iter().map(|s| s.x[..nq].to_vec()).collect(),
+        qdot: samples.iter().map(|s| s.x[nq..].to_vec()).collect(),
+        muscle_force: samples.iter().map(|s| s.force.clone()).collect(),
+        activation: samples.iter().map(|s| s.activation.clone()).collect(),
+        fibre_velocity: samples.iter().map(|s| s.fibre_velocity.clone()).collect(),
+        prosthesis_torque: samples.iter().map(|s| s.torque).collect(),
+        points,
+        contact_force,
+    }
+}
+
+/// The `status.seeds[]` records of `outcome`.
+fn seed_records(outcome: &RunOutcome, reports: &[SeedReport]) -> Vec<SeedRecord> {
+    outcome
+        .seeds
+        .iter()
+        .zip(reports)
+        .map(|(s, r)| SeedRecord {
+            seed: s.seed,
+            origin: Some(s.origin.to_record()),
+            status: s.result.status.clone(),
+            converged: s.converged,
+            objective: finite(s.result.objective),
+            constraint_violation: finite(s.result.violation),
+            human_cost_rate: finite(r.human_cost_rate),
+            prosthesis_cost_rate: finite(r.prosthesis_cost_rate),
+            signature: r
+                .signature
+                .as_ref()
+                .map(crate::optima::Signature::to_record),
+            screened: s.screened.as_ref().map(|c| ScreenRecord {
+                status: c.status.clone(),
+                objective: finite(c.objective),
+                constraint_violation: finite(c.violation),
+                iterations: c.iterations as u64,
+            }),
+            iterations: s.iterations as u64,
+            wall_seconds: s.wall.as_secs_f64(),
+        })
+        .collect()
+}
+
+/// Builds the whole solution file for point `z`.
+pub fn document(
+    config: &Config,
+    nlp: &mut GaitNlp,
+    z: &[f64],
+    outcome: &RunOutcome,
+) -> SolutionFile {
     nlp.set_start(z.to_vec());
     let _ = nlp.evaluate(z, false);
     let (violation, worst) = nlp.violation();
@@ -279,124 +407,71 @@ pub fn document(config: &Config, nlp: &mut GaitNlp, z: &[f64], outcome: &RunOutc
     let model = &problem.model;
     let samples = dense_samples(&problem, z, problem.substeps);
     let best = outcome.best();
-    let converged = best.converged;
-    let nq = model.nq();
-    let legs: Vec<&str> = model.legs().iter().map(|l| l.name.as_str()).collect();
-    let segments: Vec<Value> = model
-        .segments()
-        .iter()
-        .map(|s| json!({"name": s.name, "mass": s.mass, "inertia": s.inertia, "com": s.com, "length": s.length}))
-        .collect();
-    let muscles: Vec<Value> = model
-        .muscles()
-        .iter()
-        .map(|m| {
-            let leg = &model.legs()[m.leg];
-            json!({"name": m.name, "leg": leg.name, "f_iso": m.f_iso, "v_max": m.v_max, "k_tendon": m.k_tendon,
-                   "moment_arm": {"hip": m.moment_arms[leg.hip], "knee": m.moment_arms[leg.knee], "ankle": m.moment_arms[leg.ankle]}})
-        })
-        .collect();
     let layout = nlp.layout;
     let mut start = 0.0;
-    let phases: Vec<Value> = problem
+    let phases: Vec<Phase> = problem
         .phases
         .iter()
         .enumerate()
         .map(|(k, ph)| {
             let d = z[layout.duration(k)];
-            let v = json!({"name": ph.name, "start": start, "duration": d});
+            let v = Phase {
+                name: ph.name.clone(),
+                start,
+                duration: d,
+            };
             start += d;
             v
         })
         .collect();
-    let point_names: Vec<String> = ["hip", "head"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain(
-            legs.iter()
-                .flat_map(|l| ["knee", "ankle", "heel", "toe"].map(|p| format!("{p}_{l}"))),
-        )
-        .collect();
-    let mut points = Map::new();
-    for name in &point_names {
-        if let Some(pi) = model.point_index(name) {
-            let track: Vec<[f64; 4]> = samples
-                .iter()
-                .map(|s| point_state(model, &s.x[..nq], &s.x[nq..], pi))
-                .collect();
-            points.insert(name.clone(), json!(track));
-        }
-    }
-    let mut contact = Map::new();
-    for (k, leg) in model.legs().iter().enumerate() {
-        for (j, p) in ["heel", "toe"].iter().enumerate() {
-            let track: Vec<[f64; 2]> = samples.iter().map(|s| s.contact[2 * k + j]).collect();
-            contact.insert(format!("{p}_{}", leg.name), json!(track));
-        }
-    }
     let summary = summary(nlp, z, &samples);
     let (reports, optima) = crate::optima::analyse(config, &problem, outcome);
-    let seeds: Vec<Value> = outcome
-        .seeds
-        .iter()
-        .zip(&reports)
-        .map(|(s, r)| {
-            json!({"seed": s.seed, "origin": s.origin.to_json(), "status": s.result.status, "converged": s.converged,
-                   "objective": finite(s.result.objective), "constraint_violation": finite(s.result.violation),
-                   "human_cost_rate": finite(r.human_cost_rate), "prosthesis_cost_rate": finite(r.prosthesis_cost_rate),
-                   "signature": r.signature.as_ref().map(crate::optima::Signature::to_json),
-                   "screened": s.screened.as_ref().map(|c| json!({"status": c.status, "objective": finite(c.objective),
-                        "constraint_violation": finite(c.violation), "iterations": c.iterations})),
-                   "iterations": s.iterations, "wall_seconds": s.wall.as_secs_f64()})
-        })
-        .collect();
+    let (segments, muscles) = model_records(model);
     let units = model.units();
-    json!({
-        "format": FORMAT,
-        "status": {
-            "solver_status": best.result.status,
-            "converged": converged,
-            "iterations": best.iterations,
-            "constraint_violation": violation,
-            "worst_constraint": worst.map_or("variable_bound", |k| k.as_str()),
-            "seeds_tried": outcome.seeds.len() + outcome.seeds_lost.len(),
-            "seeds_without_result": outcome.seeds_lost,
-            "seeds_reaching_best": outcome.seeds_reaching_best,
-            "starts_screened": outcome.starts_screened,
-            "distinct_optima": optima.len(),
-            "optima": crate::optima::optima_json(&reports, &optima),
-            "wall_seconds": outcome.wall.as_secs_f64(),
-            "seeds": seeds,
+    SolutionFile {
+        format: Some(FORMAT.to_string()),
+        status: Status {
+            solver_status: best.result.status.clone(),
+            converged: best.converged,
+            iterations: Some(best.iterations as u64),
+            constraint_violation: Some(violation),
+            worst_constraint: worst.map_or("variable_bound", |k| k.as_str()).to_string(),
+            seeds_tried: Some((outcome.seeds.len() + outcome.seeds_lost.len()) as u64),
+            seeds_without_result: outcome.seeds_lost.clone(),
+            seeds_reaching_best: Some(outcome.seeds_reaching_best as u64),
+            starts_screened: outcome.starts_screened as u64,
+            distinct_optima: optima.len() as u64,
+            optima: crate::optima::optima_records(&reports, &optima),
+            wall_seconds: Some(outcome.wall.as_secs_f64()),
+            seeds: seed_records(outcome, &reports),
         },
-        "problem": serde_json::to_value(config).unwrap_or(Value::Null),
-        "units": {"mass_kg": units.mass, "length_m": units.length, "gravity_m_s2": units.gravity},
-        "legs": legs,
-        "coordinates": model.coordinate_names(),
-        "segments": segments,
-        "muscles": muscles,
-        "phases": phases,
-        "summary": summary,
-        "samples": {
-            "t": samples.iter().map(|s| s.t).collect::<Vec<_>>(),
-            "phase": samples.iter().map(|s| s.phase).collect::<Vec<_>>(),
-            "q": samples.iter().map(|s| s.x[..nq].to_vec()).collect::<Vec<_>>(),
-            "qdot": samples.iter().map(|s| s.x[nq..].to_vec()).collect::<Vec<_>>(),
-            "muscle_force": samples.iter().map(|s| s.force.clone()).collect::<Vec<_>>(),
-            "activation": samples.iter().map(|s| s.activation.clone()).collect::<Vec<_>>(),
-            "fibre_velocity": samples.iter().map(|s| s.fibre_velocity.clone()).collect::<Vec<_>>(),
-            "prosthesis_torque": samples.iter().map(|s| s.torque).collect::<Vec<_>>(),
-            "points": points,
-            "contact_force": contact,
+        problem: serde_json::to_value(config).unwrap_or(serde_json::Value::Null),
+        units: Units {
+            mass_kg: units.mass,
+            length_m: units.length,
+            gravity_m_s2: units.gravity,
         },
-        "layout": {"phases": layout.phases, "segments": layout.segments, "nx": layout.nx, "nu": layout.nu},
-        "decision_vector": z,
-        "multipliers": multipliers_json(best.result.multipliers.as_ref(), z.len()),
-    })
+        legs: model.legs().iter().map(|l| l.name.clone()).collect(),
+        coordinates: model.coordinate_names().to_vec(),
+        segments,
+        muscles,
+        phases,
+        summary,
+        samples: samples_record(&problem, &samples),
+        layout: Some(Layout {
+            phases: layout.phases,
+            segments: layout.segments,
+            nx: layout.nx,
+            nu: layout.nu,
+        }),
+        decision_vector: z.to_vec(),
+        multipliers: multiplier_record(best.result.multipliers.as_ref(), z.len()),
+    }
 }
 
-/// The best seed's multipliers (for warm starts of a neighbour's solve), or null when the
-/// solver returned none or they do not belong to `z`.
-pub(crate) fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
+/// The best seed's multipliers (for warm starts of a neighbour's solve), or `None` when
+/// the solver returned none or they do not belong to a point of `n` entries.
+pub(crate) fn multiplier_record(m: Option<&Multipliers>, n: usize) -> Option<MultiplierRecord> {
     match m {
         Some(m)
             if m.x_l.len() == n
@@ -407,107 +482,86 @@ pub(crate) fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
                     .chain(&m.x_u)
                     .all(|v| v.is_finite()) =>
         {
-            json!({"constraints": m.g, "lower_bounds": m.x_l, "upper_bounds": m.x_u})
+            Some(MultiplierRecord {
+                constraints: m.g.clone(),
+                lower_bounds: m.x_l.clone(),
+                upper_bounds: m.x_u.clone(),
+            })
         }
-        _ => Value::Null,
+        _ => None,
     }
 }
 
-/// JSON has no infinities: failed values become null.
-fn finite(v: f64) -> Value {
-    if v.is_finite() {
-        json!(v)
-    } else {
-        Value::Null
-    }
+/// [`multiplier_record`] as JSON (`null` for none), for `screen.json`.
+pub(crate) fn multipliers_json(m: Option<&Multipliers>, n: usize) -> Value {
+    serde_json::to_value(multiplier_record(m, n)).unwrap_or(Value::Null)
 }
 
-/// Reads a solution file as JSON, checking its format.
-pub(crate) fn read_document(path: &Path) -> Result<Value, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let v: Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
-    if v.get("format").and_then(Value::as_str) != Some(FORMAT) {
-        return Err(format!("{}: not a {FORMAT} file", path.display()));
-    }
-    Ok(v)
+/// JSON has no infinities: failed values become `None` (written as null).
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
 }
 
-/// The numbers of the array `doc[key]...` (every key in turn), named in errors by `what`.
-fn numbers(doc: &Value, keys: &[&str], path: &Path) -> Result<Vec<f64>, String> {
-    let what = keys.join(".");
-    let mut v = doc;
-    for k in keys {
-        v = v
-            .get(k)
-            .ok_or_else(|| format!("{}: no {what}", path.display()))?;
-    }
-    let arr = v
-        .as_array()
-        .ok_or_else(|| format!("{}: {what} is not an array", path.display()))?;
-    arr.iter()
-        .map(|x| {
-            x.as_f64()
-                .ok_or_else(|| format!("{}: non-numeric {what} entry", path.display()))
-        })
-        .collect()
+/// The multipliers of a record written by [`multiplier_record`].
+fn multipliers_of_record(m: &Option<MultiplierRecord>) -> Option<Multipliers> {
+    m.as_ref().map(|m| Multipliers {
+        g: m.constraints.clone(),
+        x_l: m.lower_bounds.clone(),
+        x_u: m.upper_bounds.clone(),
+    })
+}
+
+/// The `multipliers` of a JSON document written with [`multipliers_json`] (`None` when
+/// null or absent), for `screen.json`.
+pub(crate) fn multipliers_of(doc: &Value) -> Result<Option<Multipliers>, serde_json::Error> {
+    let m: Option<MultiplierRecord> = match doc.get("multipliers") {
+        None => None,
+        Some(v) => serde_json::from_value(v.clone())?,
+    };
+    Ok(multipliers_of_record(&m))
 }
 
 /// Reads the decision vector of a solution file.
-pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, String> {
-    numbers(&read_document(path)?, &["decision_vector"], path)
+pub fn read_decision_vector(path: &Path) -> Result<Vec<f64>, SolutionError> {
+    Ok(SolutionFile::read(path)?.decision_vector)
 }
 
 /// Reads a solution file as a warm start (for `--init`): the decision vector, and the
 /// multipliers when the file has them (files written before they were stored, or by a
 /// solve that returned none, give the point alone).
-pub fn read_warm_start(path: &Path) -> Result<WarmStart, String> {
-    warm_start_of(&read_document(path)?, path)
+pub fn read_warm_start(path: &Path) -> Result<WarmStart, SolutionError> {
+    Ok(warm_start_of(&SolutionFile::read(path)?))
 }
 
-/// The warm start held by the solution document `doc` read from `path`.
-pub(crate) fn warm_start_of(doc: &Value, path: &Path) -> Result<WarmStart, String> {
-    let x = numbers(doc, &["decision_vector"], path)?;
-    let multipliers = multipliers_of(doc, path)?;
-    Ok(WarmStart {
-        x,
-        multipliers,
+/// The warm start held by the solution file `doc`.
+pub(crate) fn warm_start_of(doc: &SolutionFile) -> WarmStart {
+    WarmStart {
+        x: doc.decision_vector.clone(),
+        multipliers: multipliers_of_record(&doc.multipliers),
         source_lambda: None,
-    })
-}
-
-/// The `multipliers` of a document written with [`multipliers_json`] (`None` when null or
-/// absent).
-pub(crate) fn multipliers_of(doc: &Value, path: &Path) -> Result<Option<Multipliers>, String> {
-    Ok(match doc.get("multipliers") {
-        None | Some(Value::Null) => None,
-        Some(_) => Some(Multipliers {
-            g: numbers(doc, &["multipliers", "constraints"], path)?,
-            x_l: numbers(doc, &["multipliers", "lower_bounds"], path)?,
-            x_u: numbers(doc, &["multipliers", "upper_bounds"], path)?,
-        }),
-    })
+    }
 }
 
 /// Reads the result of a one-seed worker's solution file back as a seed result.
-pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult, String> {
-    let v = read_document(path)?;
-    let WarmStart { x, multipliers, .. } = warm_start_of(&v, path)?;
-    let s = &v["status"]["seeds"][0];
-    let num = |key: &str| s[key].as_f64().unwrap_or(f64::INFINITY);
-    let status = s["status"].as_str().unwrap_or("unknown").to_string();
-    let wall = std::time::Duration::from_secs_f64(s["wall_seconds"].as_f64().unwrap_or(0.0));
-    let iterations = s["iterations"].as_u64().unwrap_or(0) as usize;
+pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult, SolutionError> {
+    let doc = SolutionFile::read(path)?;
+    let WarmStart { x, multipliers, .. } = warm_start_of(&doc);
+    let no_origin = || SolutionError::NoOrigin {
+        path: path.to_path_buf(),
+    };
+    let s = doc.status.seeds.first().ok_or_else(no_origin)?;
+    let num = |v: Option<f64>| v.unwrap_or(f64::INFINITY);
+    let wall = std::time::Duration::from_secs_f64(s.wall_seconds);
+    let iterations = s.iterations as usize;
     let result = crate::run::StageResult {
         solver_success: matches!(
-            status.as_str(),
+            s.status.as_str(),
             "Solve_Succeeded" | "Solved_To_Acceptable_Level"
         ),
-        status,
-        objective: num("objective"),
-        violation: num("constraint_violation"),
-        solver_violation: num("constraint_violation"),
+        status: s.status.clone(),
+        objective: num(s.objective),
+        violation: num(s.constraint_violation),
+        solver_violation: num(s.constraint_violation),
         iterations,
         wall,
         eval: std::time::Duration::ZERO,
@@ -515,19 +569,22 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         multipliers,
         mu: f64::NAN,
     };
-    let screened = s["screened"].as_object().map(|c| crate::run::ScreenInfo {
-        status: c["status"].as_str().unwrap_or("unknown").to_string(),
-        objective: c["objective"].as_f64().unwrap_or(f64::INFINITY),
-        violation: c["constraint_violation"].as_f64().unwrap_or(f64::INFINITY),
-        iterations: c["iterations"].as_u64().unwrap_or(0) as usize,
+    let screened = s.screened.as_ref().map(|c| crate::run::ScreenInfo {
+        status: c.status.clone(),
+        objective: num(c.objective),
+        violation: num(c.constraint_violation),
+        iterations: c.iterations as usize,
     });
-    let origin = crate::run::Origin::from_json(&s["origin"])
-        .ok_or_else(|| format!("{}: status.seeds[0] has no readable origin", path.display()))?;
+    let origin = s
+        .origin
+        .as_ref()
+        .map(crate::run::Origin::from_record)
+        .ok_or_else(no_origin)?;
     Ok(crate::run::SeedResult {
         seed,
         origin,
         screened,
-        converged: s["converged"].as_bool().unwrap_or(false),
+        converged: s.converged,
         result,
         iterations,
         wall,

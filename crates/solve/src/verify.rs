@@ -3,12 +3,60 @@
 //! clearance of the floor between the samples the constraints look at.
 
 use crate::clearance::{swing_clearance, FootClearance};
-use crate::config::Config;
-use gaitopt_model::{impact, point_state, Data};
+use crate::config::{Config, ConfigError};
+use gaitopt_model::{impact, point_state, Data, ModelError};
+use gaitopt_results::{ResultsError, SolutionFile};
 use gaitopt_transcription::integrate::{Integrator, Sample, SegmentInput, SegmentResult};
-use gaitopt_transcription::GaitNlp;
-use serde_json::Value;
-use std::path::Path;
+use gaitopt_transcription::{EvalFailure, GaitNlp};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a solution file could not be verified (a failed check is not an error: it is in
+/// the [`Report`]).
+#[derive(Debug, Error)]
+pub enum VerifyError {
+    /// The file cannot be read, or a field is missing or mistyped.
+    #[error(transparent)]
+    Read(#[from] ResultsError),
+    /// Its `problem` section is not a config.
+    #[error("{}: problem section: {source}", path.display())]
+    Problem {
+        /// The file.
+        path: PathBuf,
+        /// Cause.
+        source: serde_json::Error,
+    },
+    /// The recorded config does not make a problem.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// The decision vector does not fit the problem.
+    #[error("decision vector has {found} entries, problem needs {needed}")]
+    Length {
+        /// Entries in the file.
+        found: usize,
+        /// Entries of the problem.
+        needed: usize,
+    },
+    /// The stored point cannot be evaluated.
+    #[error(transparent)]
+    Eval(#[from] EvalFailure),
+    /// A segment cannot be integrated.
+    #[error("phase {phase} segment {seg}: {source}")]
+    Integrate {
+        /// Phase index.
+        phase: usize,
+        /// Segment index.
+        seg: usize,
+        /// Cause.
+        source: ModelError,
+    },
+    /// A collision map failed.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The swing clearance cannot be measured.
+    #[error("{0}")]
+    Clearance(String),
+}
 
 /// Verification tolerances.
 #[derive(Clone, Copy, Debug)]
@@ -72,25 +120,24 @@ pub struct Report {
 }
 
 /// Verifies the solution file at `path`.
-pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    let doc: Value =
-        serde_json::from_str(&text).map_err(|e| format!("{}: not JSON: {e}", path.display()))?;
-    let config: Config = serde_json::from_value(doc["problem"].clone())
-        .map_err(|e| format!("{}: problem section: {e}", path.display()))?;
-    let z = crate::solution::read_decision_vector(path)?;
-    let problem = config.problem().map_err(|e| e.to_string())?;
+pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
+    let doc = SolutionFile::read(path)?;
+    let config: Config =
+        serde_json::from_value(doc.problem.clone()).map_err(|source| VerifyError::Problem {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    let z = doc.decision_vector.clone();
+    let problem = config.problem()?;
     let layout = problem.layout();
     if z.len() != layout.len() {
-        return Err(format!(
-            "decision vector has {} entries, problem needs {}",
-            z.len(),
-            layout.len()
-        ));
+        return Err(VerifyError::Length {
+            found: z.len(),
+            needed: layout.len(),
+        });
     }
-    let mut nlp = GaitNlp::new(problem.clone(), z.clone()).map_err(|e| e.to_string())?;
-    nlp.evaluate(&z, false).map_err(|e| e.to_string())?;
+    let mut nlp = GaitNlp::new(problem.clone(), z.clone())?;
+    nlp.evaluate(&z, false)?;
     let (viol, worst) = nlp.violation();
     let by_kind: Vec<(String, f64)> = nlp
         .violation_by_kind()
@@ -110,7 +157,11 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         let mut out = SegmentResult::default();
         integ
             .values(&problem, &seg, fine, Some(&mut rec), &mut out)
-            .map_err(|e| format!("phase {} segment {}: {e}", node.phase, node.seg))?;
+            .map_err(|source| VerifyError::Integrate {
+                phase: node.phase,
+                seg: node.seg,
+                source,
+            })?;
         cm += out.cost[0];
         cp += out.cost[1];
         // contact points of the phase stay on the ground and at rest
@@ -128,8 +179,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         let next_phase = &problem.phases[next.phase];
         if node.seg + 1 == layout.segments && next_phase.starts_with_impact() {
             let (q, qd) = out.x_end.split_at(nq);
-            impact(&problem.model, &mut data, q, qd, &next_phase.contacts)
-                .map_err(|e| e.to_string())?;
+            impact(&problem.model, &mut data, q, qd, &next_phase.contacts)?;
             target[nq..].copy_from_slice(&data.qd_plus);
         }
         if node.seg + 1 == layout.segments && next.phase == 0 {
@@ -142,20 +192,10 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, String> {
         }
     }
     let t: f64 = (0..layout.phases).map(|k| z[layout.duration(k)]).sum();
-    let human = (
-        doc["summary"]["human_cost_rate"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        cm / t,
-    );
-    let pros = (
-        doc["summary"]["prosthesis_cost_rate"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        cp / t,
-    );
-    let converged = doc["status"]["converged"].as_bool().unwrap_or(false);
-    let clearance = swing_clearance(&problem, &z, fine)?;
+    let human = (doc.summary.human_cost_rate, cm / t);
+    let pros = (doc.summary.prosthesis_cost_rate, cp / t);
+    let converged = doc.status.converged;
+    let clearance = swing_clearance(&problem, &z, fine).map_err(VerifyError::Clearance)?;
     let length_m = problem.model.units().length;
     let mut failures = Vec::new();
     for f in &clearance {

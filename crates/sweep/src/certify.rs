@@ -44,7 +44,8 @@
 //! folder.
 
 use crate::grid::Job;
-use crate::run::{read_json, Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
+use crate::recorded::read_json;
+use crate::run::{Observer, COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
 use crate::spec::{CertifySettings, Sweep};
 use crate::summary::{row_from_solution, write_atomic, JobFacts, Row, Summary, SummaryError};
 use gaitopt_solve::config::{problem_without, SOLVE_KEYS};
@@ -237,7 +238,7 @@ impl State {
         state.format = STATE_FORMAT.into();
         let mut text = serde_json::to_string_pretty(&state).expect("serialisable");
         text.push('\n');
-        write_atomic(&dir.join(STATE_FILE), text.as_bytes())
+        Ok(write_atomic(&dir.join(STATE_FILE), text.as_bytes())?)
     }
 
     /// Whether the job was tried from `from`'s solution with these costs (equal to

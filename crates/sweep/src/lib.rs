@@ -19,6 +19,7 @@ pub mod certify;
 pub mod grid;
 pub mod merge;
 pub mod queue;
+mod recorded;
 pub mod reuse;
 pub mod run;
 pub mod spec;

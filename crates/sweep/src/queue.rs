@@ -47,10 +47,11 @@
 
 use crate::certify::{Certifier, Progress, Report};
 use crate::grid::{Job, Shard};
+use crate::recorded::problem_key;
 use crate::reuse::{chain_solution_dir, decision_vector, start_of_candidate, Reuse};
 use crate::run::{
-    plan, problem_key, resumed_row, reuse_job, solve_into, Counts, Observer, Outcome, Plan,
-    Resumed, RunError, SOLUTION_FILE,
+    plan, resumed_row, reuse_job, solve_into, Counts, Observer, Outcome, Plan, Resumed, RunError,
+    SOLUTION_FILE,
 };
 use crate::spec::{CertifySettings, Sweep};
 use crate::summary::{error_row, JobFacts, Row, Summary, SummaryError};

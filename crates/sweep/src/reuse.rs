@@ -13,7 +13,9 @@
 //! ([`crate::certify`]: its folder holds `attempts/original`), is not taken: its start can
 //! no longer be told from its folder.
 
-use crate::run::{read_json, same_problem, JOB_FILE, SOLUTION_FILE};
+use crate::recorded::{read_job, read_solution, same_problem};
+use gaitopt_results::{JOB_FILE, SOLUTION_FILE};
+use serde::Deserialize;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -34,14 +36,16 @@ pub struct Reuse {
     candidates: Vec<Candidate>,
 }
 
-/// The decision vector of the solution file at `path`.
+/// The decision vector of the solution file at `path` (`None` without one).
 pub(crate) fn decision_vector(path: &Path) -> Option<Vec<f64>> {
-    read_json(path)?
-        .get("decision_vector")?
-        .as_array()?
-        .iter()
-        .map(Value::as_f64)
-        .collect()
+    /// A solution file's decision vector, required.
+    #[derive(Deserialize)]
+    struct Point {
+        decision_vector: Vec<f64>,
+    }
+    gaitopt_results::read::<Point>(path)
+        .ok()
+        .map(|p| p.decision_vector)
 }
 
 impl Reuse {
@@ -119,22 +123,22 @@ fn candidate(sweep_dir: &Path, dir: &Path) -> Option<Candidate> {
     if replaced(dir) {
         return None;
     }
-    let facts = read_json(&dir.join(JOB_FILE))?;
-    if facts["exit_code"].as_i64() != Some(0) {
+    let facts = read_job(&dir.join(JOB_FILE))?;
+    if facts.exit_code != Some(0) {
         return None;
     }
-    let doc = read_json(&dir.join(SOLUTION_FILE))?;
-    if doc["status"]["converged"] != true {
+    let doc = read_solution(&dir.join(SOLUTION_FILE))?;
+    if !doc.status.converged || doc.problem.is_null() {
         return None;
     }
-    let start = match facts["init"].as_str() {
+    let start = match facts.init.as_deref() {
         None => None,
         Some(init) if replaced(&sweep_dir.join(init)) => return None,
         Some(init) => Some(decision_vector(&sweep_dir.join(init).join(SOLUTION_FILE))?),
     };
     Some(Candidate {
         dir: dir.to_path_buf(),
-        problem: doc.get("problem")?.clone(),
+        problem: doc.problem,
         start,
     })
 }

@@ -11,22 +11,17 @@
 //! is rewritten after every finished job.
 
 use crate::grid::{chains, expand, head_parents, root, Job, Shard};
+use crate::recorded::{read_job, read_solution, same_problem};
 use crate::spec::{SpecError, Sweep};
-use crate::summary::{error_row, row_from_solution, JobFacts, Row, Summary, SummaryError};
-use serde_json::{json, Value};
+use crate::summary::{error_row, row_of_solution, JobFacts, Row, Summary, SummaryError};
+use gaitopt_results::{write_atomic, JobRecord, ResultsError, SolutionFile};
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 use thiserror::Error;
 
-/// The child's result file inside a job folder.
-pub const SOLUTION_FILE: &str = "solution.json";
-/// The child's captured output inside a job folder.
-pub const LOG_FILE: &str = "solve.log";
-/// The child's command line inside a job folder.
-pub const COMMAND_FILE: &str = "command.txt";
-/// What the sweep knows of a finished child (exit code, warm start).
-pub const JOB_FILE: &str = "job.json";
+pub use gaitopt_results::{COMMAND_FILE, JOB_FILE, LOG_FILE, SOLUTION_FILE};
 
 /// Errors that stop a sweep (a failing job does not: it is a row).
 #[derive(Debug, Error)]
@@ -233,11 +228,6 @@ pub fn run(
     Ok(outcomes.remove(0))
 }
 
-/// The JSON file at `path`, if it is readable JSON.
-pub(crate) fn read_json(path: &Path) -> Option<Value> {
-    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
-}
-
 /// What `--resume` finds in a job folder.
 pub(crate) enum Resumed {
     /// No readable `solution.json`.
@@ -248,65 +238,29 @@ pub(crate) enum Resumed {
     Row(Row),
 }
 
-/// Whether a solution's recorded `problem` is `expected`. The model is compared by file
-/// name, so that a result folder still resumes after the repository moved. A key the
-/// record lacks is a setting added to gaitopt after the file was written; it matches when
-/// the expected value is that setting's default (what the older run used).
-pub(crate) fn same_problem(recorded: &Value, expected: &Value) -> bool {
-    let defaults = serde_json::to_value(gaitopt_solve::Config::default()).unwrap_or(Value::Null);
-    matches_with_defaults(&problem_key(recorded), &problem_key(expected), &defaults)
-}
-
-/// A resolved config with its model by file name: two complete configs (every key
-/// present, as a plan's are) are the same problem for [`same_problem`] when their keys
-/// are equal.
-pub(crate) fn problem_key(problem: &Value) -> Value {
-    gaitopt_solve::config::problem_without(problem, &[])
-}
-
-/// `recorded == expected`, where keys missing from `recorded` compare equal when
-/// `expected` holds the value of `defaults` there.
-fn matches_with_defaults(recorded: &Value, expected: &Value, defaults: &Value) -> bool {
-    match (recorded, expected) {
-        (Value::Object(r), Value::Object(e)) => {
-            r.keys().all(|k| e.contains_key(k))
-                && e.iter().all(|(k, ev)| match r.get(k) {
-                    Some(rv) => matches_with_defaults(rv, ev, &defaults[k.as_str()]),
-                    None => defaults.get(k) == Some(ev),
-                })
-        }
-        _ => recorded == expected,
-    }
-}
-
 /// The row of a job finished by an earlier run, if its `solution.json` is readable and
 /// was made with the job's config (a file without `problem` is taken as it is).
 pub(crate) fn resumed_row(job: &Job, dir: &Path, problem: &Value) -> Resumed {
-    let Some(doc) = read_json(&dir.join(SOLUTION_FILE)) else {
+    let Some(doc) = read_solution(&dir.join(SOLUTION_FILE)) else {
         return Resumed::Missing;
     };
-    if doc.get("problem").is_some() && !same_problem(&doc["problem"], problem) {
+    if !doc.problem.is_null() && !same_problem(&doc.problem, problem) {
         return Resumed::Stale;
     }
-    let facts = read_json(&dir.join(JOB_FILE)).unwrap_or(Value::Null);
+    let facts = read_job(&dir.join(JOB_FILE));
     // without job.json, the exit code `gaitopt solve` gives for this file
-    let exit_code = match facts["exit_code"].as_i64() {
-        Some(c) => i32::try_from(c).ok(),
-        None if facts.is_object() => None,
-        None => Some(if doc["status"]["converged"] == true {
-            0
-        } else {
-            2
-        }),
+    let exit_code = match &facts {
+        Some(f) => f.exit_code,
+        None => Some(if doc.status.converged { 0 } else { 2 }),
     };
-    let init = facts["init"].as_str();
-    Resumed::Row(row_from_solution(
+    let facts = facts.unwrap_or_default();
+    Resumed::Row(row_of_solution(
         &JobFacts {
             job: &job.name,
             values: &job.values,
             exit_code,
-            wall_seconds: facts["process_seconds"].as_f64().unwrap_or(0.0),
-            init,
+            wall_seconds: facts.process_seconds.unwrap_or(0.0),
+            init: facts.init.as_deref(),
         },
         &doc,
     ))
@@ -337,14 +291,15 @@ pub(crate) fn solve_into(
         Err(message) => error_row(&facts, &message),
         Ok(status) => {
             facts.exit_code = status.code();
-            let record = json!({
-                "exit_code": facts.exit_code,
-                "init": facts.init,
-                "process_seconds": facts.wall_seconds,
-            });
-            let _ = std::fs::write(dir.join(JOB_FILE), format!("{record:#}\n"));
-            match read_json(&dir.join(SOLUTION_FILE)) {
-                Some(doc) => row_from_solution(&facts, &doc),
+            let record = JobRecord {
+                exit_code: facts.exit_code,
+                init: facts.init.map(str::to_string),
+                process_seconds: Some(facts.wall_seconds),
+                ..JobRecord::default()
+            };
+            let _ = record.write(&dir.join(JOB_FILE));
+            match read_solution(&dir.join(SOLUTION_FILE)) {
+                Some(doc) => row_of_solution(&facts, &doc),
                 None => error_row(&facts, &failure_message(&status, &dir.join(LOG_FILE))),
             }
         }
@@ -363,17 +318,22 @@ pub(crate) fn reuse_job(out: &Path, job: &Job, init: Option<&str>, src: &Path) -
         wall_seconds: 0.0,
         init,
     };
-    let copy = || -> Result<Value, String> {
-        let fail = |what: &Path, e: std::io::Error| format!("reusing {}: {e}", what.display());
-        std::fs::create_dir_all(&dir).map_err(|e| fail(&dir, e))?;
-        let text = std::fs::read_to_string(src.join(SOLUTION_FILE))
-            .map_err(|e| fail(&src.join(SOLUTION_FILE), e))?;
-        let doc: Value =
-            serde_json::from_str(&text).map_err(|e| format!("reusing {}: {e}", src.display()))?;
-        let tmp = dir.join(format!("{SOLUTION_FILE}.tmp"));
-        std::fs::write(&tmp, &text).map_err(|e| fail(&tmp, e))?;
-        std::fs::rename(&tmp, dir.join(SOLUTION_FILE)).map_err(|e| fail(&tmp, e))?;
+    let copy = || -> Result<SolutionFile, ResultsError> {
+        let from = src.join(SOLUTION_FILE);
+        let text = std::fs::read_to_string(&from).map_err(|source| ResultsError::Io {
+            path: from.clone(),
+            source,
+        })?;
+        let doc: SolutionFile = gaitopt_results::parse(&text, &from)?;
+        write_atomic(&dir.join(SOLUTION_FILE), text.as_bytes())?;
         let solved_by = std::fs::read_to_string(src.join(COMMAND_FILE)).unwrap_or_default();
+        let record = JobRecord {
+            exit_code: Some(0),
+            init: init.map(str::to_string),
+            process_seconds: Some(0.0),
+            reused_from: Some(src.display().to_string()),
+            ..JobRecord::default()
+        };
         let notes = [
             (
                 COMMAND_FILE,
@@ -389,27 +349,16 @@ pub(crate) fn reuse_job(out: &Path, job: &Job, init: Option<&str>, src: &Path) -
                     src.display()
                 ),
             ),
-            (
-                JOB_FILE,
-                format!(
-                    "{:#}\n",
-                    json!({
-                        "exit_code": 0,
-                        "init": init,
-                        "process_seconds": 0.0,
-                        "reused_from": src.display().to_string(),
-                    })
-                ),
-            ),
+            (JOB_FILE, record.to_text()),
         ];
         for (name, body) in notes {
-            std::fs::write(dir.join(name), body).map_err(|e| fail(&dir.join(name), e))?;
+            write_atomic(&dir.join(name), body.as_bytes())?;
         }
         Ok(doc)
     };
     match copy() {
-        Ok(doc) => row_from_solution(&facts, &doc),
-        Err(message) => error_row(&facts, &message),
+        Ok(doc) => row_of_solution(&facts, &doc),
+        Err(e) => error_row(&facts, &format!("reusing {}: {e}", src.display())),
     }
 }
 
@@ -560,36 +509,5 @@ mod tests {
         assert!(failed[0].1.starts_with("error: cannot start"), "{failed:?}");
         assert_eq!(outcome.counts.failed, 1);
         assert!(opts.out.join("summary.csv").exists());
-    }
-}
-
-#[cfg(test)]
-mod resume_tests {
-    use super::same_problem;
-    use serde_json::{json, Value};
-
-    fn config() -> Value {
-        serde_json::to_value(gaitopt_solve::Config::default()).unwrap()
-    }
-
-    #[test]
-    fn a_setting_added_later_matches_only_at_its_default() {
-        let expected = config();
-        let mut older = expected.clone();
-        older["strategy"]
-            .as_object_mut()
-            .unwrap()
-            .remove("hessian_threads");
-        assert!(same_problem(&older, &expected));
-        let mut changed = expected.clone();
-        changed["strategy"]["hessian_threads"] = json!(3);
-        assert!(!same_problem(&older, &changed));
-        // a value that differs is stale, and so is a key the expected config lacks
-        let mut other = expected.clone();
-        other["lambda"] = json!(0.5);
-        assert!(!same_problem(&other, &expected));
-        let mut extra = expected.clone();
-        extra["unknown"] = json!(1);
-        assert!(!same_problem(&extra, &expected));
     }
 }

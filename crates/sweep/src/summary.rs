@@ -18,19 +18,19 @@
 //! margin, rounds cap, rounds run, whether the cap stopped it and the scope: `sweep`,
 //! `shard K/N` or `merge`; `null` without certification).
 
-use serde_json::{json, Map, Value};
+use gaitopt_results::{ResultsError, SolutionFile, SummaryFile};
+use serde_json::{json, Value};
 use std::collections::BTreeMap;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use thiserror::Error;
 
-/// The `format` word of `summary.json`.
-pub const FORMAT: &str = "gaitopt-sweep-summary/1";
+pub use gaitopt_results::summary::{Row, FORMAT};
+pub use gaitopt_results::write_atomic;
 
 /// File names inside a sweep's output folder.
-pub const CSV_FILE: &str = "summary.csv";
+pub const CSV_FILE: &str = gaitopt_results::SUMMARY_CSV_FILE;
 /// See [`CSV_FILE`].
-pub const JSON_FILE: &str = "summary.json";
+pub const JSON_FILE: &str = gaitopt_results::SUMMARY_JSON_FILE;
 
 /// The columns every row has after `job`, in order. `status` is the solver's status word
 /// or `error: ...`; `exit_code` is that of `gaitopt solve` (0 converged, 2 not converged,
@@ -75,51 +75,15 @@ pub enum SummaryError {
         #[source]
         source: std::io::Error,
     },
-    /// A file that is not a sweep summary.
-    #[error("{path}: {message}")]
-    Format {
-        /// Path.
-        path: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// A file that is not a sweep summary, or a result file that cannot be written.
+    #[error(transparent)]
+    Results(#[from] ResultsError),
 }
 
 fn io_error(path: &Path) -> impl FnOnce(std::io::Error) -> SummaryError + '_ {
     move |source| SummaryError::Io {
         path: path.display().to_string(),
         source,
-    }
-}
-
-/// One job's results.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Row {
-    /// Job name.
-    pub job: String,
-    /// Every other column this row has, in column order.
-    pub cells: Vec<(String, Value)>,
-}
-
-impl Row {
-    /// The cell of `column`, if the row has it.
-    pub fn get(&self, column: &str) -> Option<&Value> {
-        self.cells.iter().find(|(c, _)| c == column).map(|(_, v)| v)
-    }
-
-    /// Whether the job converged.
-    pub fn converged(&self) -> bool {
-        self.get("converged") == Some(&Value::Bool(true))
-    }
-
-    /// The status word (`error: ...` for a job without a solution).
-    pub fn status(&self) -> &str {
-        self.get("status").and_then(Value::as_str).unwrap_or("?")
-    }
-
-    /// The cells as a map, for comparisons that ignore column order.
-    pub fn as_map(&self) -> BTreeMap<&str, &Value> {
-        self.cells.iter().map(|(c, v)| (c.as_str(), v)).collect()
     }
 }
 
@@ -170,41 +134,45 @@ fn exit_cell(facts: &JobFacts) -> Value {
     facts.exit_code.map(|c| json!(c)).unwrap_or(Value::Null)
 }
 
+/// The row of a job that wrote the solution document `doc` (its `solution.json` as JSON;
+/// a document that is not a solution gives a row without solution cells). See
+/// [`row_of_solution`].
+pub fn row_from_solution(facts: &JobFacts, doc: &Value) -> Row {
+    let file: SolutionFile = serde_json::from_value(doc.clone()).unwrap_or_default();
+    row_of_solution(facts, &file)
+}
+
 /// The row of a job that wrote `doc` (its `solution.json`). It counts as converged when
 /// the file says so and `gaitopt solve` exited 0.
-pub fn row_from_solution(facts: &JobFacts, doc: &Value) -> Row {
-    let st = &doc["status"];
-    let status = st["solver_status"]
-        .as_str()
-        .unwrap_or("unknown")
-        .to_string();
-    let converged = st["converged"].as_bool() == Some(true) && facts.exit_code == Some(0);
-    let number = |key: &str| st[key].clone();
-    let wall = if st["wall_seconds"].is_number() {
-        st["wall_seconds"].clone()
-    } else {
-        json!(facts.wall_seconds)
+pub fn row_of_solution(facts: &JobFacts, doc: &SolutionFile) -> Row {
+    let st = &doc.status;
+    let status = match st.solver_status.as_str() {
+        "" => "unknown".to_string(),
+        s => s.to_string(),
     };
+    let converged = st.converged && facts.exit_code == Some(0);
+    let wall = json!(st.wall_seconds.unwrap_or(facts.wall_seconds));
     let mut cells = vec![
         ("status".to_string(), Value::String(status)),
         ("converged".to_string(), Value::Bool(converged)),
         ("exit_code".to_string(), exit_cell(facts)),
         ("wall_seconds".to_string(), wall),
-        ("seeds_tried".to_string(), number("seeds_tried")),
+        ("seeds_tried".to_string(), json!(st.seeds_tried)),
         (
             "seeds_reaching_best".to_string(),
-            number("seeds_reaching_best"),
+            json!(st.seeds_reaching_best),
         ),
-        ("iterations".to_string(), number("iterations")),
+        ("iterations".to_string(), json!(st.iterations)),
         (
             "constraint_violation".to_string(),
-            number("constraint_violation"),
+            json!(st.constraint_violation),
         ),
         ("init".to_string(), init_cell(facts)),
     ];
     cells.extend(varied_cells(facts));
     let varied: Vec<&str> = facts.values.iter().map(|(k, _)| k.as_str()).collect();
-    cells.extend(flatten_summary(&doc["summary"], &varied));
+    let summary = serde_json::to_value(&doc.summary).unwrap_or(Value::Null);
+    cells.extend(flatten_summary(&summary, &varied));
     cells.retain(|(_, v)| !v.is_null());
     Row {
         job: facts.job.to_string(),
@@ -363,60 +331,33 @@ impl Summary {
     pub fn write(&self, dir: &Path) -> Result<(), SummaryError> {
         std::fs::create_dir_all(dir).map_err(io_error(dir))?;
         write_atomic(&dir.join(CSV_FILE), &self.to_csv())?;
-        let mut json =
-            serde_json::to_string_pretty(&self.to_json()).expect("a JSON value always serialises");
-        json.push('\n');
-        write_atomic(&dir.join(JSON_FILE), json.as_bytes())
+        self.to_file().write(&dir.join(JSON_FILE))?;
+        Ok(())
     }
 
     /// The CSV text.
     pub fn to_csv(&self) -> Vec<u8> {
-        let cols = self.columns();
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let record = |row: &Row| -> Vec<String> {
-            cols.iter()
-                .map(|c| {
-                    if c == "job" {
-                        row.job.clone()
-                    } else {
-                        row.get(c).map(csv_cell).unwrap_or_default()
-                    }
-                })
-                .collect()
-        };
-        // writing to a Vec cannot fail
-        w.write_record(&cols).expect("in-memory CSV");
-        for row in &self.rows {
-            w.write_record(record(row)).expect("in-memory CSV");
+        gaitopt_results::summary::to_csv(&self.columns(), &self.rows)
+    }
+
+    /// The `summary.json` document.
+    pub fn to_file(&self) -> SummaryFile {
+        SummaryFile {
+            format: Some(FORMAT.to_string()),
+            sweep: self.sweep.clone(),
+            shard: self.shard.clone(),
+            varied: self.varied.clone(),
+            jobs: self.jobs.clone(),
+            columns: self.columns(),
+            rows: self.rows.iter().map(Row::to_object).collect(),
+            dirs: self.dirs.clone(),
+            certify: self.certify.clone(),
         }
-        w.into_inner().expect("in-memory CSV")
     }
 
     /// The JSON document.
     pub fn to_json(&self) -> Value {
-        let rows: Vec<Value> = self
-            .rows
-            .iter()
-            .map(|r| {
-                let mut m = Map::new();
-                m.insert("job".into(), Value::String(r.job.clone()));
-                for (c, v) in &r.cells {
-                    m.insert(c.clone(), v.clone());
-                }
-                Value::Object(m)
-            })
-            .collect();
-        json!({
-            "format": FORMAT,
-            "sweep": self.sweep,
-            "shard": self.shard,
-            "varied": self.varied,
-            "jobs": self.jobs,
-            "columns": self.columns(),
-            "rows": rows,
-            "dirs": self.dirs,
-            "certify": self.certify,
-        })
+        serde_json::to_value(self.to_file()).expect("a summary serialises")
     }
 
     /// Reads the summary of an output folder: `summary.json`, or `summary.csv` when
@@ -434,69 +375,15 @@ impl Summary {
 
     /// Parses `summary.json` text (`path` for messages).
     pub fn from_json(text: &str, path: &Path) -> Result<Summary, SummaryError> {
-        let bad = |message: String| SummaryError::Format {
-            path: path.display().to_string(),
-            message,
-        };
-        let doc: Value = serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
-        if doc["format"] != FORMAT {
-            return Err(bad(format!(
-                "format is {}, expected \"{FORMAT}\"",
-                doc["format"]
-            )));
-        }
-        let strings = |v: &Value| -> Vec<String> {
-            v.as_array()
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|s| s.as_str().map(str::to_string))
-                        .collect()
-                })
-                .unwrap_or_default()
-        };
-        let columns = strings(&doc["columns"]);
-        let mut rows = Vec::new();
-        for (i, r) in doc["rows"].as_array().into_iter().flatten().enumerate() {
-            let obj = r
-                .as_object()
-                .ok_or_else(|| bad(format!("row {i} is not an object")))?;
-            let job = obj
-                .get("job")
-                .and_then(Value::as_str)
-                .ok_or_else(|| bad(format!("row {i} has no job name")))?
-                .to_string();
-            let mut cells: Vec<(String, Value)> = columns
-                .iter()
-                .filter(|c| *c != "job")
-                .filter_map(|c| {
-                    obj.get(c)
-                        .filter(|v| !v.is_null())
-                        .map(|v| (c.clone(), v.clone()))
-                })
-                .collect();
-            for (c, v) in obj {
-                if c != "job" && !v.is_null() && !columns.contains(c) {
-                    cells.push((c.clone(), v.clone()));
-                }
-            }
-            rows.push(Row { job, cells });
-        }
-        let dirs = doc["dirs"]
-            .as_object()
-            .map(|m| {
-                m.iter()
-                    .filter_map(|(k, v)| v.as_str().map(|s| (k.clone(), s.to_string())))
-                    .collect()
-            })
-            .unwrap_or_default();
+        let file = SummaryFile::parse(text, path)?;
         Ok(Summary {
-            sweep: doc["sweep"].as_str().map(str::to_string),
-            shard: doc["shard"].as_str().map(str::to_string),
-            varied: strings(&doc["varied"]),
-            jobs: strings(&doc["jobs"]),
-            rows,
-            dirs,
-            certify: doc.get("certify").filter(|v| !v.is_null()).cloned(),
+            rows: file.table_rows(path)?,
+            sweep: file.sweep,
+            shard: file.shard,
+            varied: file.varied,
+            jobs: file.jobs,
+            dirs: file.dirs,
+            certify: file.certify.filter(|v| !v.is_null()),
         })
     }
 
@@ -504,77 +391,12 @@ impl Summary {
     /// numbers or strings; the varied keys are the columns between the job columns and
     /// the first summary column, which a CSV cannot tell apart: they are left empty.
     pub fn from_csv(text: &[u8], path: &Path) -> Result<Summary, SummaryError> {
-        let bad = |message: String| SummaryError::Format {
-            path: path.display().to_string(),
-            message,
-        };
-        let mut r = csv::Reader::from_reader(text);
-        let header: Vec<String> = r
-            .headers()
-            .map_err(|e| bad(e.to_string()))?
-            .iter()
-            .map(str::to_string)
-            .collect();
-        let job_col = header
-            .iter()
-            .position(|c| c == "job")
-            .ok_or_else(|| bad("no `job` column".into()))?;
-        let mut rows = Vec::new();
-        for rec in r.records() {
-            let rec = rec.map_err(|e| bad(e.to_string()))?;
-            let job = rec.get(job_col).unwrap_or("").to_string();
-            let cells = header
-                .iter()
-                .zip(rec.iter())
-                .enumerate()
-                .filter(|(i, (_, cell))| *i != job_col && !cell.is_empty())
-                .map(|(_, (c, cell))| (c.clone(), parse_cell(cell)))
-                .collect();
-            rows.push(Row { job, cells });
-        }
+        let (_, rows) = gaitopt_results::summary::from_csv(text, path)?;
         Ok(Summary {
             rows,
             ..Summary::default()
         })
     }
-}
-
-fn csv_cell(v: &Value) -> String {
-    match v {
-        Value::Null => String::new(),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
-fn parse_cell(s: &str) -> Value {
-    match s {
-        "true" => return Value::Bool(true),
-        "false" => return Value::Bool(false),
-        _ => {}
-    }
-    if let Ok(i) = s.parse::<i64>() {
-        return json!(i);
-    }
-    if let Some(n) = s.parse::<f64>().ok().and_then(serde_json::Number::from_f64) {
-        return Value::Number(n);
-    }
-    Value::String(s.to_string())
-}
-
-/// Writes `bytes` to a temporary file beside `path` and renames it over `path`, so that
-/// a reader never sees a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), SummaryError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let mut f = std::fs::File::create(&tmp).map_err(io_error(&tmp))?;
-    f.write_all(bytes).map_err(io_error(&tmp))?;
-    f.sync_all().map_err(io_error(&tmp))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(io_error(path))
 }
 
 #[cfg(test)]
@@ -705,15 +527,5 @@ mod tests {
         }
         let header = String::from_utf8(csv).unwrap();
         assert!(header.starts_with("job,status,converged,exit_code,wall_seconds,seeds_tried,"));
-    }
-
-    #[test]
-    fn atomic_write_leaves_no_temporary_file() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("x.csv");
-        write_atomic(&p, b"one").unwrap();
-        write_atomic(&p, b"two").unwrap();
-        assert_eq!(std::fs::read(&p).unwrap(), b"two");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 }

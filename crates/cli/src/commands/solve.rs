@@ -3,6 +3,7 @@
 use anyhow::Context;
 use clap::Args as ClapArgs;
 use gaitopt_ipopt::IterationInfo;
+use gaitopt_results::{to_pretty_json, write_atomic, SolutionFile, SOLUTION_FILE};
 use gaitopt_solve::run::{InitStart, Progress, StageResult};
 use gaitopt_solve::{load, search, solution};
 use std::path::PathBuf;
@@ -156,8 +157,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     };
     let mut nlp = gaitopt_transcription::GaitNlp::new(problem.clone(), z.clone())?;
     let doc = solution::document(&config, &mut nlp, &z, &outcome);
-    let path = args.out.join("solution.json");
-    solution::write_atomic(&path, &doc).with_context(|| format!("writing {}", path.display()))?;
+    let path = args.out.join(SOLUTION_FILE);
+    doc.write(&path)?;
     print_summary(&doc, &problem);
     println!("wrote {}", path.display());
     Ok(if best.converged {
@@ -192,7 +193,7 @@ fn screen_worker(
         "screened": screened.iter().map(search::screened_to_json).collect::<Vec<_>>(),
     });
     let path = args.out.join("screen.json");
-    solution::write_atomic(&path, &doc).with_context(|| format!("writing {}", path.display()))?;
+    write_atomic(&path, to_pretty_json(&doc).as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -256,7 +257,7 @@ fn parallel(
             let file = dir.join("screened.json");
             if let Some(s) = s {
                 let doc = search::screened_to_json(&search::Screened { seed: k, result: s });
-                solution::write_atomic(&file, &doc)?;
+                write_atomic(&file, to_pretty_json(&doc).as_bytes())?;
                 chosen.push((k, Some(file)));
             } else {
                 chosen.push((k, None));
@@ -289,7 +290,7 @@ fn parallel(
         else {
             return;
         };
-        match gaitopt_solve::solution::read_seed_result(&job.dir.join("solution.json"), *k) {
+        match gaitopt_solve::solution::read_seed_result(&job.dir.join(SOLUTION_FILE), *k) {
             Ok(s) => {
                 if !args.quiet {
                     eprintln!(
@@ -391,93 +392,92 @@ fn run_jobs(
     Ok(())
 }
 
-fn print_summary(doc: &serde_json::Value, problem: &gaitopt_transcription::GaitProblem) {
+fn print_summary(doc: &SolutionFile, problem: &gaitopt_transcription::GaitProblem) {
     let units = problem.model.units();
-    let s = &doc["summary"];
-    let st = &doc["status"];
-    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+    let s = &doc.summary;
+    let st = &doc.status;
     let w_per_kg = |v: f64| units.power_to_w_per_kg(v);
     println!();
     println!("{:<28} {:>14} {:>14}", "quantity", "non-dim", "SI");
     println!(
         "{:<28} {:>14.5} {:>12.3} W/kg",
         "human cost rate",
-        f(&s["human_cost_rate"]),
-        w_per_kg(f(&s["human_cost_rate"]))
+        s.human_cost_rate,
+        w_per_kg(s.human_cost_rate)
     );
     println!(
         "{:<28} {:>14.5} {:>12.3} W/kg",
         "prosthesis cost rate",
-        f(&s["prosthesis_cost_rate"]),
-        w_per_kg(f(&s["prosthesis_cost_rate"]))
+        s.prosthesis_cost_rate,
+        w_per_kg(s.prosthesis_cost_rate)
     );
     println!(
         "{:<28} {:>14.5} {:>12.3} W/kg",
         "total cost rate",
-        f(&s["total_cost_rate"]),
-        w_per_kg(f(&s["total_cost_rate"]))
+        s.total_cost_rate,
+        w_per_kg(s.total_cost_rate)
     );
     println!(
         "{:<28} {:>14.4} {:>12.3} s",
         "stride time",
-        f(&s["stride_time"]),
-        f(&s["stride_time"]) * units.time()
+        s.stride_time,
+        s.stride_time * units.time()
     );
     println!(
         "{:<28} {:>14.4} {:>12.3} m",
         "stride length",
-        f(&s["stride_length"]),
-        f(&s["stride_length"]) * units.length
+        s.stride_length,
+        s.stride_length * units.length
     );
-    if let Some(d) = s["duty_factor"].as_object() {
-        for (leg, v) in d {
-            println!("{:<28} {:>14.3}", format!("duty factor {leg}"), f(v));
-        }
+    for (leg, v) in &s.duty_factor {
+        println!("{:<28} {:>14.3}", format!("duty factor {leg}"), v);
     }
     println!(
         "{:<28} {:>14.3}",
-        "peak prosthesis torque",
-        f(&s["prosthesis"]["peak_torque"])
+        "peak prosthesis torque", s.prosthesis.peak_torque
     );
     println!(
         "{:<28} {:>14} ({} iterations, violation {:.2e}, {}/{} seeds reach the best, {:.1} s)",
         "solver status",
-        st["solver_status"].as_str().unwrap_or("?"),
-        st["iterations"],
-        f(&st["constraint_violation"]),
-        st["seeds_reaching_best"],
-        st["seeds_tried"],
-        f(&st["wall_seconds"])
+        st.solver_status,
+        shown(st.iterations),
+        number(st.constraint_violation),
+        shown(st.seeds_reaching_best),
+        shown(st.seeds_tried),
+        number(st.wall_seconds)
     );
-    println!("{:<28} {:>14}", "converged", st["converged"]);
+    println!("{:<28} {:>14}", "converged", st.converged);
     print_optima(st);
 }
 
+/// A count as the file writes it (`null` when absent).
+fn shown(v: Option<u64>) -> String {
+    v.map_or_else(|| "null".to_string(), |n| n.to_string())
+}
+
+/// A number, NaN when absent.
+fn number(v: Option<f64>) -> f64 {
+    v.unwrap_or(f64::NAN)
+}
+
 /// The distinct optima the converged seeds reached, best first.
-fn print_optima(st: &serde_json::Value) {
-    let Some(optima) = st["optima"].as_array() else {
-        return;
-    };
-    let f = |v: &serde_json::Value| v.as_f64().unwrap_or(f64::NAN);
+fn print_optima(st: &gaitopt_results::solution::Status) {
+    let optima = &st.optima;
     println!();
-    let screened = st["starts_screened"].as_u64().unwrap_or(0);
+    let screened = st.starts_screened;
     println!(
         "{} distinct optima among {} converged of {} refined seeds{}",
         optima.len(),
-        st["seeds"]
-            .as_array()
-            .map_or(0, |s| s.iter().filter(|s| s["converged"] == true).count()),
-        st["seeds_tried"],
+        st.seeds.iter().filter(|s| s.converged).count(),
+        shown(st.seeds_tried),
         if screened > 0 {
             format!(" ({screened} starts screened)")
         } else {
             String::new()
         }
     );
-    if let Some(lost) = st["seeds_without_result"]
-        .as_array()
-        .filter(|l| !l.is_empty())
-    {
+    let lost = &st.seeds_without_result;
+    if !lost.is_empty() {
         let names: Vec<String> = lost.iter().map(|k| k.to_string()).collect();
         println!(
             "  {} refined seed(s) returned no result (seed {}): see their solve.log",
@@ -493,28 +493,25 @@ fn print_optima(st: &serde_json::Value) {
         "#", "total", "human", "prosthesis", "stride", "duty", "torque"
     );
     for (i, o) in optima.iter().enumerate() {
-        let sig = &o["signature"];
-        let duty: Vec<String> = sig["duty_factor"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .map(|d| format!("{:.3}", f(d)))
-            .collect();
-        let seeds: Vec<String> = o["seeds"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .map(|s| s.to_string())
-            .collect();
+        let sig = o
+            .signature
+            .clone()
+            .unwrap_or(gaitopt_results::solution::Signature {
+                stride_time: f64::NAN,
+                duty_factor: Vec::new(),
+                peak_torque: f64::NAN,
+            });
+        let duty: Vec<String> = sig.duty_factor.iter().map(|d| format!("{d:.3}")).collect();
+        let seeds: Vec<String> = o.seeds.iter().map(|s| s.to_string()).collect();
         println!(
             "{:>3} {:>10.5} {:>9.5} {:>10.5} {:>7.3} {:>12} {:>7.3}  {} ({})",
             i + 1,
-            f(&o["objective"]),
-            f(&o["human_cost_rate"]),
-            f(&o["prosthesis_cost_rate"]),
-            f(&sig["stride_time"]),
+            number(o.objective),
+            number(o.human_cost_rate),
+            number(o.prosthesis_cost_rate),
+            sig.stride_time,
             duty.join("/"),
-            f(&sig["peak_torque"]),
+            sig.peak_torque,
             seeds.len(),
             seeds.join(",")
         );
