@@ -30,20 +30,20 @@ mod mass;
 mod pareto;
 pub mod report;
 mod select;
+mod si_scale;
 mod solution;
 pub mod stats;
 pub mod sweep;
 pub mod table;
 mod torque;
-mod units;
 
 pub mod animate;
 
 pub use canvas::{save, to_png, to_svg, DrawError, DrawResult, Figure, Format};
 pub use select::{load_references, make, FigureKind, Inputs, MakeError, Output};
+pub use si_scale::Units;
 pub use solution::{Solution, SolutionError, TIME_EPS};
 pub use sweep::{Row, SweepError, Sweeps};
-pub use units::Units;
 
 pub use duty::DutyFigure;
 pub use gait::GaitFigure;

@@ -6,10 +6,10 @@ use crate::legend::{
     certification_note, chart, draw_legend, line, markers, not_drawn, note, open_markers, range,
     sequential, title_font, Axes, Dash, Entry, LEGEND_ROW,
 };
+use crate::si_scale::Units;
 use crate::solution::fmt_num;
 use crate::stats::{linear_fit, LinearFit};
 use crate::sweep::{SweepError, Sweeps};
-use crate::units::Units;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -12,9 +12,9 @@ use crate::legend::{
     certification_note, chart, draw_legend, line, markers, not_drawn, note, open_markers, palette,
     range, sequential, text_at, title_font, Axes, Dash, Entry, ASYM, GREEN, GREY, SYM,
 };
+use crate::si_scale::Units;
 use crate::solution::{fmt_num, Solution};
 use crate::sweep::{SweepError, Sweeps};
-use crate::units::Units;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

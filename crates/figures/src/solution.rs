@@ -2,7 +2,7 @@
 //! reports use (their types are `gaitopt_results::solution`'s), checked to fit together;
 //! any other field is ignored.
 
-use crate::units::Units;
+use crate::si_scale::Units;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use thiserror::Error;

@@ -16,8 +16,8 @@
 //! column is the swept speed (m/s) or the solution's summary speed (then read as
 //! `summary_speed`).
 
+use crate::si_scale::Units;
 use crate::solution::{Solution, SolutionError};
-use crate::units::Units;
 use gaitopt_results::{SummaryFile, SOLUTION_FILE};
 use serde_json::Value;
 use std::collections::{BTreeMap, HashMap};

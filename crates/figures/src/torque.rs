@@ -6,9 +6,9 @@ use crate::keys::{same_value, sorted_distinct, value_label};
 use crate::legend::{
     chart, draw_legend, line, not_drawn, note, range, sequential, title_font, Axes, Dash, Entry,
 };
+use crate::si_scale::Units;
 use crate::solution::fmt_num;
 use crate::sweep::{SweepError, Sweeps};
-use crate::units::Units;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

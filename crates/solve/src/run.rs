@@ -127,6 +127,21 @@ impl RunOutcome {
     pub fn best(&self) -> &SeedResult {
         &self.seeds[self.best]
     }
+
+    /// The point that `solution.json` documents: the reported seed's, converged or not
+    /// (a failed solve is written up as failed, at the point where it stopped); when that
+    /// seed has no point at all (its solver gave up before an iterate), the first `--init`
+    /// start, else the built-in guess, so that the file still shows where the solve began.
+    pub fn documented_point(&self, problem: &GaitProblem, inits: &[InitStart]) -> Vec<f64> {
+        let best = self.best();
+        if !best.result.x.is_empty() {
+            return best.result.x.clone();
+        }
+        inits.first().map(|w| w.start.x.clone()).unwrap_or_else(|| {
+            let layout = problem.layout();
+            gaitopt_transcription::guess::initial_guess(problem, &layout)
+        })
+    }
 }
 
 struct Forward<'a> {

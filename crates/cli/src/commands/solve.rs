@@ -147,14 +147,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         search::run(&config, &inits, progress)?
     };
     let best = outcome.best();
-    let z = if best.result.x.is_empty() {
-        inits.first().map(|w| w.start.x.clone()).unwrap_or_else(|| {
-            let layout = problem.layout();
-            gaitopt_transcription::guess::initial_guess(&problem, &layout)
-        })
-    } else {
-        best.result.x.clone()
-    };
+    let z = outcome.documented_point(&problem, &inits);
     let mut nlp = gaitopt_transcription::GaitNlp::new(problem.clone(), z.clone())?;
     let doc = solution::document(&config, &mut nlp, &z, &outcome);
     let path = args.out.join(SOLUTION_FILE);
@@ -232,7 +225,7 @@ fn parallel(
                 Err(e) => eprintln!(
                     "{} failed: {e:#}; see {}",
                     job.label,
-                    job.dir.join("solve.log").display()
+                    job.dir.join(gaitopt_results::LOG_FILE).display()
                 ),
             }
         }
@@ -307,7 +300,7 @@ fn parallel(
             Err(e) => {
                 eprintln!(
                     "seed {k} failed: {e}; see {}",
-                    job.dir.join("solve.log").display()
+                    job.dir.join(gaitopt_results::LOG_FILE).display()
                 );
                 lost.push(*k);
             }
@@ -370,12 +363,12 @@ fn run_jobs(
         Worker {
             program: exe.clone(),
             args: a,
-            log: job.dir.join("solve.log"),
+            log: job.dir.join(gaitopt_results::LOG_FILE),
             sharing: at_once,
         }
     };
     run_all(jobs, at_once, worker, |job, outcome| {
-        let log = job.dir.join("solve.log");
+        let log = job.dir.join(gaitopt_results::LOG_FILE);
         match outcome {
             Ok(status) if status.success() => {}
             Ok(status) if !args.quiet => eprintln!(
