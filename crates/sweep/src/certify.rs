@@ -53,6 +53,12 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
+mod dominance;
+pub use dominance::{beaten_by, beats, decision_space, Point};
+mod mark;
+pub use mark::recheck;
+use mark::{job_dir, mark, points};
+
 /// Default relative margin of the dominance check: a solution beats job i only when its
 /// objective under i's weights is lower than `J_i` by more than `1e-4 |J_i|` (the costs
 /// in a summary have about 6 significant digits).
@@ -77,107 +83,6 @@ const SAME_COSTS: f64 = 1e-12;
 const SYMMETRY_KEYS: [&str; 3] = ["symmetry", "symmetry_angle", "symmetry_rate"];
 /// Varied keys that are never neighbours: they change the problem size or only the solve.
 const NOT_NEIGHBOURS: [&str; 5] = ["segments", "model", "seeds", "symmetry", "lambda"];
-
-/// A converged solution as the dominance check sees it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Point {
-    /// Job name.
-    pub job: String,
-    /// The job's config without the solve settings and `lambda` ([`decision_space`]).
-    pub space: Value,
-    /// [`Point::space`] without the symmetry settings.
-    pub free_space: Value,
-    /// Whether the solution satisfies the symmetry constraint.
-    pub symmetric: bool,
-    /// Weights of the human and the prosthesis cost rate in its objective.
-    pub weights: (f64, f64),
-    /// Human cost rate.
-    pub human: f64,
-    /// Prosthesis cost rate.
-    pub prosthesis: f64,
-    /// Its own objective.
-    pub objective: f64,
-}
-
-/// The decision-space key of a resolved config: equal keys, equal problems apart from
-/// the objective's weights.
-pub fn decision_space(problem: &Value) -> Value {
-    problem_without(problem, &SOLVE_KEYS)
-}
-
-impl Point {
-    /// The point of the solution `doc` of a job whose resolved config is `problem`
-    /// (`None` when the summary lacks the cost rates).
-    pub fn new(job: &str, problem: &Value, doc: &Value) -> Option<Point> {
-        let s = &doc["summary"];
-        let human = s["human_cost_rate"].as_f64()?;
-        let prosthesis = s["prosthesis_cost_rate"].as_f64()?;
-        let weights = match (
-            s["objective_weights"]["human"].as_f64(),
-            s["objective_weights"]["prosthesis"].as_f64(),
-        ) {
-            (Some(h), Some(p)) => (h, p),
-            _ if problem["prosthesis"]["kind"] == "passive" => (1.0, 0.0),
-            _ => {
-                let l = problem["lambda"].as_f64()?;
-                (l, 1.0 - l)
-            }
-        };
-        let objective = s["total_cost_rate"]
-            .as_f64()
-            .unwrap_or(weights.0 * human + weights.1 * prosthesis);
-        let mut free = SOLVE_KEYS.to_vec();
-        free.extend(SYMMETRY_KEYS);
-        Some(Point {
-            job: job.to_string(),
-            space: decision_space(problem),
-            free_space: problem_without(problem, &free),
-            symmetric: problem["symmetry"] == true,
-            weights,
-            human,
-            prosthesis,
-            objective,
-        })
-    }
-
-    /// This solution's objective under `weights`.
-    pub fn under(&self, weights: (f64, f64)) -> f64 {
-        weights.0 * self.human + weights.1 * self.prosthesis
-    }
-}
-
-/// By how much solution `j` beats job `i` under i's weights: `Some(J_i - value)` when it
-/// does (by more than `margin |J_i|`), `None` when it does not or the two are not
-/// comparable (other decision spaces, a free solution against a symmetric job, the same
-/// job).
-pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
-    if i.job == j.job {
-        return None;
-    }
-    let comparable =
-        i.space == j.space || (!i.symmetric && j.symmetric && i.free_space == j.free_space);
-    if !comparable {
-        return None;
-    }
-    let gain = i.objective - j.under(i.weights);
-    (gain > margin * i.objective.abs()).then_some(gain)
-}
-
-/// For each point, the points that beat it, best first: `(index, gain)`.
-pub fn beaten_by(points: &[Point], margin: f64) -> Vec<Vec<(usize, f64)>> {
-    points
-        .iter()
-        .map(|i| {
-            let mut by: Vec<(usize, f64)> = points
-                .iter()
-                .enumerate()
-                .filter_map(|(k, j)| beats(i, j, margin).map(|g| (k, g)))
-                .collect();
-            by.sort_by(|a, b| b.1.total_cmp(&a.1));
-            by
-        })
-        .collect()
-}
 
 /// Why a job is re-solved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -376,78 +281,6 @@ pub(crate) struct Resolve {
     pub(crate) from_file: PathBuf,
     /// The attempt's folder, `DIR/<job>/attempts/<n>`.
     pub(crate) dir: PathBuf,
-}
-
-/// A job folder of a summary in folder `out`.
-fn job_dir(summary: &Summary, out: &Path, job: &str) -> PathBuf {
-    out.join(summary.dirs.get(job).map(String::as_str).unwrap_or(job))
-}
-
-/// The converged rows' points, from their solution files (`problem_of` gives a job's
-/// resolved config, else the file's `problem` is used).
-fn points(summary: &Summary, out: &Path, problem_of: &dyn Fn(&str) -> Option<Value>) -> Vec<Point> {
-    summary
-        .rows
-        .iter()
-        .filter(|r| r.converged())
-        .filter_map(|r| {
-            let doc = read_json(&job_dir(summary, out, &r.job).join(SOLUTION_FILE))?;
-            let problem = problem_of(&r.job).unwrap_or_else(|| doc["problem"].clone());
-            Point::new(&r.job, &problem, &doc)
-        })
-        .collect()
-}
-
-/// Sets the certification cells of every row: `certified` from `points`, the rest from
-/// the jobs' `certify.json` (rows of jobs without a readable solution get no cells).
-fn mark(summary: &mut Summary, out: &Path, points: &[Point], margin: f64) -> Report {
-    let by = beaten_by(points, margin);
-    let mut report = Report {
-        converged: points.len(),
-        ..Report::default()
-    };
-    let dirs: Vec<PathBuf> = summary
-        .rows
-        .iter()
-        .map(|r| job_dir(summary, out, &r.job))
-        .collect();
-    for (row, dir) in summary.rows.iter_mut().zip(dirs) {
-        row.cells
-            .retain(|(c, _)| !CERTIFY_COLUMNS.contains(&c.as_str()));
-        let certified = match points.iter().position(|p| p.job == row.job) {
-            Some(k) => match by[k].first() {
-                None => {
-                    report.certified += 1;
-                    true
-                }
-                Some((j, _)) => {
-                    report
-                        .beaten
-                        .push((row.job.clone(), points[*j].job.clone()));
-                    false
-                }
-            },
-            None if row.converged() => continue,
-            None => false,
-        };
-        let state = State::read(&dir);
-        row.cells.push(("certified".into(), json!(certified)));
-        row.cells.push(("repairs".into(), json!(state.repairs())));
-        row.cells
-            .push(("attempts".into(), json!(state.attempts.len())));
-        if let Some(from) = state.repaired_from() {
-            row.cells.push(("repaired_from".into(), json!(from)));
-        }
-    }
-    report
-}
-
-/// Recomputes `certified` for the rows of `summary` (e.g. merged shards, whose jobs were
-/// certified only within their shard) without solving anything; `dir` is the summary's
-/// folder. A converged row whose solution cannot be read gets no certification cells.
-pub fn recheck(summary: &mut Summary, dir: &Path, margin: f64) -> Report {
-    let pts = points(summary, dir, &|_| None);
-    mark(summary, dir, &pts, margin)
 }
 
 impl Certifier<'_> {
@@ -805,111 +638,4 @@ pub fn certify_folder(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn config() -> Value {
-        serde_json::to_value(gaitopt_solve::Config::default()).unwrap()
-    }
-
-    /// A point of job `job` with `lambda`, `symmetry` and the costs `(h, p)`.
-    fn at(job: &str, lambda: f64, symmetry: bool, (h, p): (f64, f64)) -> Point {
-        let mut problem = config();
-        problem["lambda"] = json!(lambda);
-        problem["symmetry"] = json!(symmetry);
-        let doc = json!({"summary": {
-            "human_cost_rate": h, "prosthesis_cost_rate": p,
-            "total_cost_rate": lambda * h + (1.0 - lambda) * p,
-            "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}});
-        Point::new(job, &problem, &doc).unwrap()
-    }
-
-    #[test]
-    fn a_solution_beats_a_job_only_below_its_objective_by_the_margin() {
-        let i = at("i", 0.9, false, (0.30, 0.50)); // J = 0.32
-        let better = at("j", 0.5, false, (0.20, 0.60)); // 0.9 * 0.2 + 0.1 * 0.6 = 0.24
-        let gain = beats(&i, &better, DEFAULT_MARGIN).unwrap();
-        assert!((gain - 0.08).abs() < 1e-12, "{gain}");
-        // worse under i's weights, though better under its own
-        let worse = at("k", 0.1, false, (0.50, 0.05)); // 0.45 + 0.005 = 0.455 > 0.32
-        assert_eq!(beats(&i, &worse, DEFAULT_MARGIN), None);
-        // within the margin: 0.32 * (1 - 0.5e-4) is not low enough
-        let h = (0.32 * (1.0 - 0.5e-4) - 0.1 * 0.5) / 0.9;
-        let close = at("c", 0.5, false, (h, 0.5));
-        assert_eq!(beats(&i, &close, DEFAULT_MARGIN), None);
-        assert!(beats(&i, &close, 0.0).is_some());
-        // never itself
-        assert_eq!(beats(&i, &i, 0.0), None);
-    }
-
-    #[test]
-    fn a_symmetric_solution_may_beat_a_free_job_but_not_the_other_way_round() {
-        let free = at("free", 0.9, false, (0.30, 0.50));
-        let sym = at("sym", 0.9, true, (0.20, 0.40));
-        assert!(beats(&free, &sym, DEFAULT_MARGIN).is_some());
-        let sym_worse = at("sym2", 0.9, true, (0.40, 0.60));
-        let free_better = at("free", 0.9, false, (0.10, 0.10));
-        assert_eq!(beats(&sym_worse, &free_better, DEFAULT_MARGIN), None);
-        // symmetric jobs compare among themselves
-        assert!(beats(&sym_worse, &sym, DEFAULT_MARGIN).is_some());
-    }
-
-    #[test]
-    fn different_decision_spaces_are_never_compared() {
-        let i = at("i", 0.9, false, (0.30, 0.50));
-        let mut j = at("j", 0.9, false, (0.01, 0.01));
-        assert!(beats(&i, &j, DEFAULT_MARGIN).is_some());
-        for (key, value) in [
-            ("speed", json!(1.1)),
-            ("segments", json!(3)),
-            ("cost_model", json!("work")),
-        ] {
-            let mut problem = config();
-            problem[key] = value;
-            j.space = decision_space(&problem);
-            j.free_space = j.space.clone();
-            assert_eq!(beats(&i, &j, DEFAULT_MARGIN), None, "{key}");
-        }
-        // the solve settings and lambda do not change the decision space
-        let mut a = config();
-        let mut b = config();
-        a["seeds"] = json!(4);
-        b["lambda"] = json!(0.2);
-        b["solver"]["max_iter"] = json!(7);
-        b["strategy"] = json!({});
-        b["model"] = json!("/elsewhere/configs/models/amputee.toml");
-        a["model"] = json!("configs/models/amputee.toml");
-        assert_eq!(decision_space(&a), decision_space(&b));
-        let mut c = a.clone();
-        c["prosthesis"]["mass_factor"] = json!(1.5);
-        assert_ne!(decision_space(&a), decision_space(&c));
-    }
-
-    #[test]
-    fn passive_and_unweighted_solutions_compare_human_cost() {
-        let mut problem = config();
-        problem["prosthesis"]["kind"] = json!("passive");
-        problem["lambda"] = json!(1.0);
-        let doc =
-            |h: f64, p: f64| json!({"summary": {"human_cost_rate": h, "prosthesis_cost_rate": p}});
-        // no objective_weights, no total: (1, 0) for a passive foot, J = h
-        let i = Point::new("i", &problem, &doc(0.30, 0.01)).unwrap();
-        assert_eq!((i.weights, i.objective), ((1.0, 0.0), 0.30));
-        let j = Point::new("j", &problem, &doc(0.29, 5.0)).unwrap();
-        assert!(beats(&i, &j, DEFAULT_MARGIN).is_some());
-        assert_eq!(beats(&j, &i, DEFAULT_MARGIN), None);
-    }
-
-    #[test]
-    fn beaten_by_lists_the_best_first() {
-        let pts = [
-            at("a", 0.9, false, (0.30, 0.50)),
-            at("b", 0.9, false, (0.25, 0.50)),
-            at("c", 0.9, false, (0.20, 0.50)),
-        ];
-        let by = beaten_by(&pts, DEFAULT_MARGIN);
-        assert_eq!(by[0].iter().map(|x| x.0).collect::<Vec<_>>(), [2, 1]);
-        assert_eq!(by[1].iter().map(|x| x.0).collect::<Vec<_>>(), [2]);
-        assert!(by[2].is_empty());
-    }
-}
+mod tests;

@@ -1,0 +1,107 @@
+//! The dominance check: job `i` is beaten by the solution of job `j` when `j`'s cost
+//! rates, weighed with `i`'s own weights, undercut `i`'s objective:
+//! `lambda_i h_j + (1 - lambda_i) p_j < J_i` (by more than a relative margin), for jobs of
+//! one decision space, or a symmetric solution against a free job of the same space.
+
+use super::*;
+
+/// A converged solution as the dominance check sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Job name.
+    pub job: String,
+    /// The job's config without the solve settings and `lambda` ([`decision_space`]).
+    pub space: Value,
+    /// [`Point::space`] without the symmetry settings.
+    pub free_space: Value,
+    /// Whether the solution satisfies the symmetry constraint.
+    pub symmetric: bool,
+    /// Weights of the human and the prosthesis cost rate in its objective.
+    pub weights: (f64, f64),
+    /// Human cost rate.
+    pub human: f64,
+    /// Prosthesis cost rate.
+    pub prosthesis: f64,
+    /// Its own objective.
+    pub objective: f64,
+}
+
+/// The decision-space key of a resolved config: equal keys, equal problems apart from
+/// the objective's weights.
+pub fn decision_space(problem: &Value) -> Value {
+    problem_without(problem, &SOLVE_KEYS)
+}
+
+impl Point {
+    /// The point of the solution `doc` of a job whose resolved config is `problem`
+    /// (`None` when the summary lacks the cost rates).
+    pub fn new(job: &str, problem: &Value, doc: &Value) -> Option<Point> {
+        let s = &doc["summary"];
+        let human = s["human_cost_rate"].as_f64()?;
+        let prosthesis = s["prosthesis_cost_rate"].as_f64()?;
+        let weights = match (
+            s["objective_weights"]["human"].as_f64(),
+            s["objective_weights"]["prosthesis"].as_f64(),
+        ) {
+            (Some(h), Some(p)) => (h, p),
+            _ if problem["prosthesis"]["kind"] == "passive" => (1.0, 0.0),
+            _ => {
+                let l = problem["lambda"].as_f64()?;
+                (l, 1.0 - l)
+            }
+        };
+        let objective = s["total_cost_rate"]
+            .as_f64()
+            .unwrap_or(weights.0 * human + weights.1 * prosthesis);
+        let mut free = SOLVE_KEYS.to_vec();
+        free.extend(SYMMETRY_KEYS);
+        Some(Point {
+            job: job.to_string(),
+            space: decision_space(problem),
+            free_space: problem_without(problem, &free),
+            symmetric: problem["symmetry"] == true,
+            weights,
+            human,
+            prosthesis,
+            objective,
+        })
+    }
+
+    /// This solution's objective under `weights`.
+    pub fn under(&self, weights: (f64, f64)) -> f64 {
+        weights.0 * self.human + weights.1 * self.prosthesis
+    }
+}
+
+/// By how much solution `j` beats job `i` under i's weights: `Some(J_i - value)` when it
+/// does (by more than `margin |J_i|`), `None` when it does not or the two are not
+/// comparable (other decision spaces, a free solution against a symmetric job, the same
+/// job).
+pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
+    if i.job == j.job {
+        return None;
+    }
+    let comparable =
+        i.space == j.space || (!i.symmetric && j.symmetric && i.free_space == j.free_space);
+    if !comparable {
+        return None;
+    }
+    let gain = i.objective - j.under(i.weights);
+    (gain > margin * i.objective.abs()).then_some(gain)
+}
+
+/// For each point, the points that beat it, best first: `(index, gain)`.
+pub fn beaten_by(points: &[Point], margin: f64) -> Vec<Vec<(usize, f64)>> {
+    points
+        .iter()
+        .map(|i| {
+            let mut by: Vec<(usize, f64)> = points
+                .iter()
+                .enumerate()
+                .filter_map(|(k, j)| beats(i, j, margin).map(|g| (k, g)))
+                .collect();
+            by.sort_by(|a, b| b.1.total_cmp(&a.1));
+            by
+        })
+        .collect()
+}

@@ -1,0 +1,106 @@
+use super::*;
+
+fn config() -> Value {
+    serde_json::to_value(gaitopt_solve::Config::default()).unwrap()
+}
+
+/// A point of job `job` with `lambda`, `symmetry` and the costs `(h, p)`.
+fn at(job: &str, lambda: f64, symmetry: bool, (h, p): (f64, f64)) -> Point {
+    let mut problem = config();
+    problem["lambda"] = json!(lambda);
+    problem["symmetry"] = json!(symmetry);
+    let doc = json!({"summary": {
+        "human_cost_rate": h, "prosthesis_cost_rate": p,
+        "total_cost_rate": lambda * h + (1.0 - lambda) * p,
+        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}});
+    Point::new(job, &problem, &doc).unwrap()
+}
+
+#[test]
+fn a_solution_beats_a_job_only_below_its_objective_by_the_margin() {
+    let i = at("i", 0.9, false, (0.30, 0.50)); // J = 0.32
+    let better = at("j", 0.5, false, (0.20, 0.60)); // 0.9 * 0.2 + 0.1 * 0.6 = 0.24
+    let gain = beats(&i, &better, DEFAULT_MARGIN).unwrap();
+    assert!((gain - 0.08).abs() < 1e-12, "{gain}");
+    // worse under i's weights, though better under its own
+    let worse = at("k", 0.1, false, (0.50, 0.05)); // 0.45 + 0.005 = 0.455 > 0.32
+    assert_eq!(beats(&i, &worse, DEFAULT_MARGIN), None);
+    // within the margin: 0.32 * (1 - 0.5e-4) is not low enough
+    let h = (0.32 * (1.0 - 0.5e-4) - 0.1 * 0.5) / 0.9;
+    let close = at("c", 0.5, false, (h, 0.5));
+    assert_eq!(beats(&i, &close, DEFAULT_MARGIN), None);
+    assert!(beats(&i, &close, 0.0).is_some());
+    // never itself
+    assert_eq!(beats(&i, &i, 0.0), None);
+}
+
+#[test]
+fn a_symmetric_solution_may_beat_a_free_job_but_not_the_other_way_round() {
+    let free = at("free", 0.9, false, (0.30, 0.50));
+    let sym = at("sym", 0.9, true, (0.20, 0.40));
+    assert!(beats(&free, &sym, DEFAULT_MARGIN).is_some());
+    let sym_worse = at("sym2", 0.9, true, (0.40, 0.60));
+    let free_better = at("free", 0.9, false, (0.10, 0.10));
+    assert_eq!(beats(&sym_worse, &free_better, DEFAULT_MARGIN), None);
+    // symmetric jobs compare among themselves
+    assert!(beats(&sym_worse, &sym, DEFAULT_MARGIN).is_some());
+}
+
+#[test]
+fn different_decision_spaces_are_never_compared() {
+    let i = at("i", 0.9, false, (0.30, 0.50));
+    let mut j = at("j", 0.9, false, (0.01, 0.01));
+    assert!(beats(&i, &j, DEFAULT_MARGIN).is_some());
+    for (key, value) in [
+        ("speed", json!(1.1)),
+        ("segments", json!(3)),
+        ("cost_model", json!("work")),
+    ] {
+        let mut problem = config();
+        problem[key] = value;
+        j.space = decision_space(&problem);
+        j.free_space = j.space.clone();
+        assert_eq!(beats(&i, &j, DEFAULT_MARGIN), None, "{key}");
+    }
+    // the solve settings and lambda do not change the decision space
+    let mut a = config();
+    let mut b = config();
+    a["seeds"] = json!(4);
+    b["lambda"] = json!(0.2);
+    b["solver"]["max_iter"] = json!(7);
+    b["strategy"] = json!({});
+    b["model"] = json!("/elsewhere/configs/models/amputee.toml");
+    a["model"] = json!("configs/models/amputee.toml");
+    assert_eq!(decision_space(&a), decision_space(&b));
+    let mut c = a.clone();
+    c["prosthesis"]["mass_factor"] = json!(1.5);
+    assert_ne!(decision_space(&a), decision_space(&c));
+}
+
+#[test]
+fn passive_and_unweighted_solutions_compare_human_cost() {
+    let mut problem = config();
+    problem["prosthesis"]["kind"] = json!("passive");
+    problem["lambda"] = json!(1.0);
+    let doc =
+        |h: f64, p: f64| json!({"summary": {"human_cost_rate": h, "prosthesis_cost_rate": p}});
+    // no objective_weights, no total: (1, 0) for a passive foot, J = h
+    let i = Point::new("i", &problem, &doc(0.30, 0.01)).unwrap();
+    assert_eq!((i.weights, i.objective), ((1.0, 0.0), 0.30));
+    let j = Point::new("j", &problem, &doc(0.29, 5.0)).unwrap();
+    assert!(beats(&i, &j, DEFAULT_MARGIN).is_some());
+    assert_eq!(beats(&j, &i, DEFAULT_MARGIN), None);
+}
+
+#[test]
+fn beaten_by_lists_the_best_first() {
+    let pts = [
+        at("a", 0.9, false, (0.30, 0.50)),
+        at("b", 0.9, false, (0.25, 0.50)),
+        at("c", 0.9, false, (0.20, 0.50)),
+    ];
+    let by = beaten_by(&pts, DEFAULT_MARGIN);
+    assert_eq!(by[0].iter().map(|x| x.0).collect::<Vec<_>>(), [2, 1]);
+    assert_eq!(by[1].iter().map(|x| x.0).collect::<Vec<_>>(), [2]);
+    assert!(by[2].is_empty());
+}
