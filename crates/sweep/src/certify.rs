@@ -586,15 +586,18 @@ fn promote(dir: &Path, attempt_dir: &Path, state: &State, p: &Planned) -> Result
             write_atomic(&dir.join(name), &bytes)?;
         }
     }
-    let facts = read_json(&attempt_dir.join(JOB_FILE)).unwrap_or(Value::Null);
-    let record = json!({
-        "exit_code": 0,
-        "init": p.from,
-        "process_seconds": facts["process_seconds"],
-        "repaired_from": p.from,
-        "attempt": format!("{ATTEMPTS_DIR}/{}", p.number),
-    });
-    write_atomic(&dir.join(JOB_FILE), format!("{record:#}\n").as_bytes())?;
+    let process_seconds = gaitopt_results::JobRecord::read(&attempt_dir.join(JOB_FILE))
+        .ok()
+        .and_then(|r| r.process_seconds);
+    let record = gaitopt_results::JobRecord {
+        exit_code: Some(0),
+        init: Some(p.from.clone()),
+        process_seconds,
+        reused_from: None,
+        repaired_from: Some(p.from.clone()),
+        attempt: Some(format!("{ATTEMPTS_DIR}/{}", p.number)),
+    };
+    record.write(&dir.join(JOB_FILE))?;
     Ok(())
 }
 
