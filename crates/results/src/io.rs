@@ -66,6 +66,13 @@ pub fn to_pretty_json<T: Serialize>(value: &T) -> String {
     serde_json::to_string_pretty(&v).expect("a JSON value always serialises")
 }
 
+/// [`to_pretty_json`] with a final newline: the text of `job.json` and `summary.json`.
+pub(crate) fn to_json_file_text<T: Serialize>(value: &T) -> String {
+    let mut text = to_pretty_json(value);
+    text.push('\n');
+    text
+}
+
 /// Writes `bytes` to a temporary file beside `path` (creating the folder) and renames it
 /// over `path`, so that a reader never sees a half-written file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ResultsError> {

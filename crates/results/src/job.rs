@@ -1,7 +1,7 @@
 //! `job.json`: what a sweep knows of a finished job apart from its `solution.json` (what
 //! `--resume` and `--reuse` read back). It has no `format` word.
 
-use crate::io::{to_pretty_json, write_atomic};
+use crate::io::{to_json_file_text, write_atomic};
 use crate::ResultsError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -38,9 +38,7 @@ impl JobRecord {
 
     /// The text of the file (pretty JSON, keys sorted, final newline).
     pub fn to_text(&self) -> String {
-        let mut text = to_pretty_json(self);
-        text.push('\n');
-        text
+        to_json_file_text(self)
     }
 
     /// Writes the file atomically.

@@ -8,7 +8,7 @@
 //! header; a cell a row does not have is empty in the CSV and absent in the JSON. Which
 //! columns there are is the sweep's business (`gaitopt-sweep`'s `summary` module).
 
-use crate::io::{check_format, to_pretty_json, write_atomic};
+use crate::io::{check_format, to_json_file_text, write_atomic};
 use crate::ResultsError;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
@@ -103,9 +103,7 @@ impl SummaryFile {
 
     /// The text of the file (pretty JSON, keys sorted, final newline).
     pub fn to_text(&self) -> String {
-        let mut text = to_pretty_json(self);
-        text.push('\n');
-        text
+        to_json_file_text(self)
     }
 
     /// Writes the file atomically.
