@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: the paper's default case (amputee, robotic prosthesis, lambda 0.95,
-# 1.3 m/s) solved end to end, verified, and drawn. Outputs in results/amputee/.
+# 1.3 m/s) solved end to end, verified, and drawn. Outputs in results/amputee/: the
+# solution, the gait and kinetics figures and report.html (one page that opens offline).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -17,6 +18,9 @@ status=0
 vstatus=0
 "$bin" verify "$out/solution.json" || vstatus=$?
 [ "$status" -ne 0 ] || status=$vstatus
-"$bin" plot --force "$out/solution.json"   # the figure of this run replaces an earlier one
-echo "results: $out/solution.json, figure: $out/gait.svg"
+# the figures and the page of this run replace an earlier run's
+"$bin" plot --force "$out/solution.json"
+"$bin" plot --force --figure kinetics "$out/solution.json"
+"$bin" report --html --force "$out/solution.json"
+echo "results: $out/solution.json, figures: $out/gait.svg $out/kinetics.svg, page: $out/report.html"
 exit "$status"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The whole test suite: setup, formatting, the size rules of the source tree
+# The whole test suite: setup (Ipopt; OpenSim's Python package and Debian's chromium for
+# the export and HTML-report tests, installed when missing), formatting, the size rules of the source tree
 # (scripts/code-size.py), every workspace test (release build, shared with scripts/main.sh),
 # then clippy with warnings as errors. A missing rustfmt or clippy is an
 # error, not a skipped check.
@@ -27,6 +28,14 @@ if ! python3 -c 'import opensim' >/dev/null 2>&1; then
     fi
     # a Debian-managed python3 refuses plain pip installs (PEP 668): then as its docs allow
     python3 -m pip install opensim || python3 -m pip install --break-system-packages opensim
+fi
+
+# the HTML report's browser test (crates/cli/tests/report_html.rs) needs a headless browser
+if ! command -v chromium >/dev/null 2>&1; then
+    echo "test: installing Debian's chromium for the HTML report's browser test" >&2
+    apt=(apt-get); [[ "$(id -u)" -eq 0 ]] || apt=(sudo apt-get)
+    DEBIAN_FRONTEND=noninteractive "${apt[@]}" install -y chromium \
+        || { "${apt[@]}" update && DEBIAN_FRONTEND=noninteractive "${apt[@]}" install -y chromium; }
 fi
 
 cargo fmt --all --check

@@ -206,13 +206,14 @@ fn an_unconverged_solution_is_marked_on_figures_exports_and_reports() {
             vec!["export"],
             vec!["export", "--format", "csv"],
             vec!["plot", "--format", "svg"],
+            vec!["plot", "--format", "svg", "--figure", "kinetics"],
         ] {
             let (code, _, err) = run(gaitopt().args(&args).arg(folder));
             assert_eq!(code, 0, "{args:?}: {err}");
         }
     }
     let read = |f: &Path, name: &str| std::fs::read_to_string(f.join(name)).unwrap();
-    for name in ["walk.svg", "gait.svg"] {
+    for name in ["walk.svg", "gait.svg", "kinetics.svg"] {
         assert!(read(&bad, name).contains("NOT CONVERGED"), "{name}");
         assert!(!read(&good, name).contains("NOT CONVERGED"), "{name}");
     }

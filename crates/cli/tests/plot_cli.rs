@@ -451,6 +451,82 @@ fn an_unknown_figure_is_named_with_the_choices() {
 }
 
 #[test]
+fn kinetics_of_one_solution_draw_every_part_and_each_part_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let fixture = fixture();
+    let f = fixture.to_str().unwrap();
+    let out = plot(dir.path(), &[f, "--figure", "kinetics"]);
+    assert!(out.contains("kinetics.svg"), "{out}");
+    let svg = outputs(dir.path(), "kinetics");
+    assert_has(
+        &svg,
+        &[
+            "Kinetics over one stride: amputee",
+            "ground reaction force, fore-aft",
+            "hip moment",
+            "ankle power",
+            "vasti, force",
+            "tibialis_anterior, activation",
+            "heel height",
+            "biological leg",
+            "prosthetic leg",
+            "shaded: stance",
+        ],
+    );
+    for (kind, caption) in [
+        ("grf", "ground reaction force, vertical"),
+        ("moments", "knee moment"),
+        ("muscles", "soleus, force"),
+        ("clearance", "toe height"),
+    ] {
+        plot(dir.path(), &[f, "--figure", kind]);
+        let svg = outputs(dir.path(), kind);
+        assert_has(&svg, &[caption]);
+        assert!(
+            !svg.contains("hip moment") || kind == "moments",
+            "{kind} draws only its part"
+        );
+    }
+}
+
+#[test]
+fn kinetics_of_a_non_amputee_have_right_and_left_legs() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("solution.json");
+    std::fs::write(&path, non_amputee_text()).unwrap();
+    plot(
+        dir.path(),
+        &[
+            path.to_str().unwrap(),
+            "--figure",
+            "moments",
+            "--format",
+            "both",
+        ],
+    );
+    let svg = outputs(dir.path(), "moments");
+    assert_has(&svg, &["right leg", "left leg", "non-amputee"]);
+}
+
+#[test]
+fn kinetics_draw_one_solution_at_a_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = fixture();
+    let (code, _, err) = run(gaitopt()
+        .arg("plot")
+        .arg(&f)
+        .arg(&f)
+        .args(["--figure", "kinetics", "--out"])
+        .arg(dir.path()));
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("kinetics draws one solution; 2 were given"),
+        "{err}"
+    );
+    assert!(!dir.path().join("kinetics.svg").exists());
+}
+
+#[test]
 fn sweep_figures_refuse_solution_files() {
     let (code, _, err) = run(gaitopt()
         .arg("plot")

@@ -122,7 +122,7 @@ pub(crate) fn leg_colour(index: usize, name: &str) -> RGBColor {
     }
 }
 
-fn leg_label(name: &str) -> String {
+pub(crate) fn leg_label(name: &str) -> String {
     match name {
         "bio" => "biological leg".into(),
         "pros" => "prosthetic leg".into(),

@@ -1,14 +1,16 @@
 //! Figures, tables, animations and exports made from finished results: one
-//! `solution.json` (format `gaitopt-solution/1`, see `gaitopt_results::solution`) or the `summary.csv` and per-job solution
-//! files of one or more sweeps. This crate reads those files and draws the paper's
-//! figures (Fig. 2, 3A, 3B, 4A, 4B, S3, S4, S5) as SVG and PNG with `plotters`, writes
-//! Table S5 (Markdown and CSV), an animated SVG of a walk (Video V1), OpenSim `.sto`
-//! and CSV exports, an OpenSim model of the biped with its motion and ground forces
-//! ([`opensim`]) and a text report of derived numbers. It owns only presentation: it
-//! never builds, solves or re-integrates a problem (that is `gaitopt-solve`), never writes
-//! a sweep (that is `gaitopt-sweep`) and depends on no other gaitopt crate than the
-//! formats' (`gaitopt-results`), so it works on any file that follows the format, from
-//! this program or another.
+//! `solution.json` (format `gaitopt-solution/1`, see `gaitopt_results::solution`) or the
+//! `summary.csv` and per-job solution files of one or more sweeps. This crate reads those
+//! files and draws the paper's figures (Fig. 2, 3A, 3B, 4A, 4B, S3, S4, S5) and the
+//! kinetics of a solution (ground forces, joint moments and powers, muscles, clearance;
+//! [`KineticsFigure`]) as SVG and PNG with `plotters`, writes Table S5 (Markdown and CSV),
+//! an animated SVG of a walk (Video V1), OpenSim `.sto` and CSV exports, an OpenSim model
+//! of the biped with its motion and ground forces ([`opensim`]), a text report of derived
+//! numbers and a self-contained HTML page of a solution or a sweep ([`html`]). It owns
+//! only presentation: it never builds, solves or re-integrates a problem (that is
+//! `gaitopt-solve`), never writes a sweep (that is `gaitopt-sweep`) and depends on no
+//! other gaitopt crate than the formats' (`gaitopt-results`), so it works on any file that
+//! follows the format, from this program or another.
 //!
 //! Units: every number in the inputs is non-dimensional (mass `M`, leg length `l`,
 //! gravity `g`); [`Units`] (the `units` of `solution.json`) converts with time
@@ -27,7 +29,9 @@ mod canvas;
 mod duty;
 pub mod export;
 mod gait;
+pub mod html;
 mod keys;
+mod kinetics;
 mod legend;
 mod mass;
 pub mod opensim;
@@ -50,6 +54,7 @@ pub use sweep::{Row, SweepError, Sweeps};
 
 pub use duty::DutyFigure;
 pub use gait::GaitFigure;
+pub use kinetics::{KineticsFigure, KineticsPart};
 pub use mass::MassFigure;
 pub use pareto::{ParetoFigure, ParetoOptions};
 pub use torque::TorqueFigure;

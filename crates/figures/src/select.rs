@@ -4,6 +4,7 @@
 use crate::canvas::{save, DrawError, Format};
 use crate::duty::DutyFigure;
 use crate::gait::GaitFigure;
+use crate::kinetics::{KineticsFigure, KineticsPart};
 use crate::mass::MassFigure;
 use crate::pareto::{ParetoFigure, ParetoOptions};
 use crate::solution::{Solution, SolutionError};
@@ -36,11 +37,22 @@ pub enum FigureKind {
     S5,
     /// Table S5: non-amputee, replacement and amputee costs per cost model.
     TableS5,
+    /// Kinetics of one solution: ground forces, joint moments and powers, muscle forces
+    /// and activations, heel and toe heights.
+    Kinetics,
+    /// Ground reaction forces of one solution.
+    Grf,
+    /// Joint moments and powers of one solution.
+    Moments,
+    /// Muscle forces and activations of one solution.
+    Muscles,
+    /// Heel and toe heights of one solution, with its lowest swing clearance.
+    Clearance,
 }
 
 impl FigureKind {
     /// Every kind, in the paper's order.
-    pub const ALL: [FigureKind; 9] = [
+    pub const ALL: [FigureKind; 14] = [
         FigureKind::Fig2,
         FigureKind::Fig3a,
         FigureKind::Fig3b,
@@ -50,6 +62,11 @@ impl FigureKind {
         FigureKind::S4,
         FigureKind::S5,
         FigureKind::TableS5,
+        FigureKind::Kinetics,
+        FigureKind::Grf,
+        FigureKind::Moments,
+        FigureKind::Muscles,
+        FigureKind::Clearance,
     ];
 
     /// The name used on the command line and as the file stem.
@@ -64,6 +81,11 @@ impl FigureKind {
             FigureKind::S4 => "s4",
             FigureKind::S5 => "s5",
             FigureKind::TableS5 => "table-s5",
+            FigureKind::Kinetics => "kinetics",
+            FigureKind::Grf => "grf",
+            FigureKind::Moments => "moments",
+            FigureKind::Muscles => "muscles",
+            FigureKind::Clearance => "clearance",
         }
     }
 
@@ -73,6 +95,29 @@ impl FigureKind {
             .into_iter()
             .find(|k| k.name() == name)
             .ok_or_else(|| MakeError::UnknownFigure(name.into()))
+    }
+
+    /// Whether the figure is drawn from solution files (Fig. 2 and the kinetics), not
+    /// from sweeps.
+    pub fn from_solutions(self) -> bool {
+        self == FigureKind::Fig2 || self.kinetics().is_some()
+    }
+
+    /// The kinetics part a kinetics figure draws.
+    pub fn kinetics(self) -> Option<KineticsPart> {
+        match self {
+            FigureKind::Kinetics => Some(KineticsPart::All),
+            FigureKind::Grf => Some(KineticsPart::GroundForces),
+            FigureKind::Moments => Some(KineticsPart::Moments),
+            FigureKind::Muscles => Some(KineticsPart::Muscles),
+            FigureKind::Clearance => Some(KineticsPart::Clearance),
+            _ => None,
+        }
+    }
+
+    /// Every kind's name, comma-separated.
+    pub fn names() -> String {
+        Self::ALL.map(Self::name).join(", ")
     }
 
     /// Default grouping key (one line per value) of the Pareto figures.
@@ -109,6 +154,11 @@ impl FigureKind {
             FigureKind::S4 => "Fig. S4: cost rates against prosthetic foot mass, linear fits per λ",
             FigureKind::S5 => "Fig. S5: duty factor of each leg against λ",
             FigureKind::TableS5 => "Table S5: human cost rate per cost model",
+            FigureKind::Kinetics
+            | FigureKind::Grf
+            | FigureKind::Moments
+            | FigureKind::Muscles
+            | FigureKind::Clearance => "kinetics over one stride",
         }
     }
 }
@@ -117,10 +167,11 @@ impl FigureKind {
 #[derive(Debug, Error)]
 pub enum MakeError {
     /// Not one of [`FigureKind::ALL`].
-    #[error(
-        "unknown figure `{0}` (one of: fig2, fig3a, fig3b, fig4a, fig4b, s3, s4, s5, table-s5)"
-    )]
+    #[error("unknown figure `{0}` (one of: {names})", names = FigureKind::names())]
     UnknownFigure(String),
+    /// A kinetics figure was given more or fewer than one solution.
+    #[error("{0} draws one solution; {1} were given (draw them one at a time)")]
+    OneSolution(&'static str, usize),
     /// The figure needs solution files and none was given.
     #[error("{0} needs one or more solution.json files (or choose a sweep figure: --figure NAME --sweep DIR)")]
     NeedsSolutions(&'static str),
@@ -261,6 +312,21 @@ pub fn make(kind: Option<FigureKind>, inputs: &Inputs, out: &Path) -> Result<Out
                 .collect::<Result<Vec<_>, MakeError>>()?;
             let stem = if sols.len() == 1 { "gait" } else { "fig2" };
             let fig = GaitFigure::new(stem, sols);
+            (save(&fig, out, formats)?, fig.title().to_string())
+        }
+        FigureKind::Kinetics
+        | FigureKind::Grf
+        | FigureKind::Moments
+        | FigureKind::Muscles
+        | FigureKind::Clearance => {
+            let [path] = inputs.solutions.as_slice() else {
+                return match inputs.solutions.len() {
+                    0 => Err(MakeError::NeedsSolutions(name)),
+                    n => Err(MakeError::OneSolution(name, n)),
+                };
+            };
+            let part = kind.kinetics().expect("a kinetics kind");
+            let fig = KineticsFigure::new(&Solution::load(path)?, part, name);
             (save(&fig, out, formats)?, fig.title().to_string())
         }
         FigureKind::Fig3a | FigureKind::Fig4a | FigureKind::Fig4b | FigureKind::S3 => {

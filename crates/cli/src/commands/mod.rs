@@ -33,7 +33,8 @@ pub enum Command {
     Merge(merge::Args),
     /// Export a solution for other tools (CSV, OpenSim: .sto, model, motion, ground forces).
     Export(export::Args),
-    /// Derived numbers of solutions (e.g. the muscle-replacement cost of a non-amputee gait).
+    /// Derived numbers of solutions (e.g. the muscle-replacement cost of a non-amputee gait);
+    /// --html: a self-contained page of a solution or a sweep.
     Report(report::Args),
     /// Design the prosthesis drive of a solution or a front: mechanics in SI, motors at
     /// their best ratio, battery for a day, impedance controller fit, figures.

@@ -14,9 +14,11 @@ use std::process::ExitCode;
 #[command(after_help = EXAMPLES)]
 pub struct Args {
     /// Solution files (solution.json, or folders holding one) for the gait figure: one gives gait.svg/.png
-    /// (stick figures and joint angles), several give fig2.svg/.png with one row each.
+    /// (stick figures and joint angles), several give fig2.svg/.png with one row each. The
+    /// kinetics figures (kinetics, grf, moments, muscles, clearance) take one.
     pub solutions: Vec<PathBuf>,
-    /// The paper figure to draw; without it, solution files give the gait figure.
+    /// The figure to draw: a paper figure from sweeps, or a kinetics figure of one
+    /// solution; without it, solution files give the gait figure.
     #[arg(long, value_enum)]
     pub figure: Option<FigureKind>,
     /// A sweep folder (holding summary.csv); repeat to draw rows of several sweeps
@@ -69,6 +71,9 @@ const EXAMPLES: &str = "One command per paper figure (sweep folders from `gaitop
   gaitopt plot --figure s4 --sweep results/fig4a
   gaitopt plot --figure s5 --sweep results/fig3a
   gaitopt plot --figure table-s5 --sweep results/figS3 --non-amputee results/figS3-non-amputee
+Kinetics of one solution (into its folder): ground forces, joint moments and powers, muscles, clearance:
+  gaitopt plot --figure kinetics results/amputee
+  gaitopt plot --figure grf results/amputee      (or moments, muscles, clearance: one kind each)
 Each writes <figure>.svg and <figure>.png (table-s5: .md and .csv) into --out; only converged jobs are drawn, the others are listed under the figure.";
 
 /// Image formats of `--format`.
@@ -85,7 +90,7 @@ pub enum ImageFormat {
 /// Runs the command.
 pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let kind = args.figure.unwrap_or(FigureKind::Fig2);
-    if kind != FigureKind::Fig2 && !args.solutions.is_empty() {
+    if !kind.from_solutions() && !args.solutions.is_empty() {
         anyhow::bail!(
             "--figure {} is drawn from sweeps (--sweep DIR), not from solution files ({})",
             kind.name(),
