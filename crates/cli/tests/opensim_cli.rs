@@ -6,7 +6,10 @@
 //! The fixture `tests/golden/opensim-amputee.json` is the paper's default case as
 //! `scripts/main.sh` solves it (16 starts, 4 seeds, 6 segments, 4 sub-steps, lambda =
 //! 0.95), every sample at full precision, without its decision vector, multipliers and
-//! per-seed records.
+//! per-seed records. `tests/golden/opensim-non-amputee.json` is the non-amputee of
+//! `configs/sweeps/fig3a-non-amputee.toml` (16 starts, 4 seeds) and
+//! `tests/golden/opensim-passive.json` a passive prosthesis (`prosthesis.kind = "passive"`,
+//! stiffness 0.5, lambda 1, 30 sub-steps, one start), both stored the same way.
 
 mod common;
 use common::{gaitopt, repo, run};
@@ -29,9 +32,13 @@ const FILES: [&str; 7] = [
 ];
 
 fn export_folder(dir: &Path) {
+    export_solution(&opensim_fixture(), dir)
+}
+
+fn export_solution(solution: &Path, dir: &Path) {
     let (code, out, err) = run(gaitopt()
         .arg("export")
-        .arg(opensim_fixture())
+        .arg(solution)
         .args(["--format", "opensim", "--out"])
         .arg(dir));
     assert_eq!(code, 0, "{err}");
@@ -70,6 +77,34 @@ fn opensims_inverse_dynamics_reproduces_gaitopts_joint_torques_with_small_residu
     for joint in ["hip_flexion_r", "knee_angle_l", "ankle_angle_l"] {
         assert!(out.contains(&format!("{joint}_moment")), "{out}");
     }
+}
+
+/// OpenSim's check of the export of `fixture` (in `tests/golden`) passes, naming `joints`.
+fn passes_opensims_check(fixture: &str, joints: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let solution = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(fixture);
+    export_solution(&solution, dir.path());
+    let (code, out, err) = opensim_check(dir.path());
+    assert_eq!(code, 0, "{fixture}: {out}\n{err}");
+    assert!(out.contains("opensim_check: passed"), "{out}");
+    for joint in joints {
+        assert!(out.contains(&format!("{joint}_moment")), "{out}");
+    }
+}
+
+#[test]
+fn opensims_inverse_dynamics_agrees_on_a_non_amputee_gait() {
+    passes_opensims_check(
+        "opensim-non-amputee.json",
+        &["hip_flexion_r", "ankle_angle_r", "ankle_angle_l"],
+    );
+}
+
+#[test]
+fn opensims_inverse_dynamics_agrees_on_a_passive_prosthesis_gait() {
+    passes_opensims_check("opensim-passive.json", &["hip_flexion_r", "ankle_angle_l"]);
 }
 
 #[test]

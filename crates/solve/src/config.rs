@@ -7,7 +7,7 @@ use gaitopt_costs::{CostModel, Smoothing, Tendon};
 use gaitopt_model::{Model, Stabilization};
 pub use gaitopt_transcription::ProsthesisKind;
 use gaitopt_transcription::{
-    phase_sequence, GaitProblem, HessianModel, Prosthesis, Symmetry, PAPER_PHASES,
+    phase_sequence, DriveLimits, GaitProblem, HessianModel, Prosthesis, Symmetry, PAPER_PHASES,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -116,6 +116,59 @@ pub struct ProsthesisConfig {
     pub cost_moment_arm: f64,
     /// Torque-rate weight of the prosthesis cost.
     pub eps: f64,
+    /// Optional limits on a robotic prosthesis's drive, imposed at every node.
+    pub limits: DriveLimitsConfig,
+}
+
+/// `[prosthesis.limits]`: limits on the robotic prosthesis's drive, each optional, imposed
+/// at every node (`gaitopt verify` reports the trajectory between the nodes against them).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct DriveLimitsConfig {
+    /// Largest prosthetic ankle speed, rad/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+    /// Largest mechanical power of the prosthesis, `|torque x ankle speed|`, W.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power: Option<f64>,
+    /// A motor file of the catalogue (`configs/motors/*.toml`, relative to the config
+    /// file): its peak torque and its torque-speed line at the nominal voltage, through
+    /// the transmission, bound the ankle torque and speed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor: Option<PathBuf>,
+    /// Transmission ratio, motor turns per ankle turn (needed with `motor`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
+    /// Transmission efficiency with `motor`, `0 < efficiency <= 1` (default 0.9, an
+    /// assumption: `configs/motors/transmission.toml`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub efficiency: Option<f64>,
+}
+
+impl DriveLimitsConfig {
+    /// The limits in the problem's units (`Units` of the model), reading the motor file.
+    fn resolve(&self, units: &gaitopt_model::Units) -> Result<DriveLimits, ConfigError> {
+        let mut d = DriveLimits {
+            speed: self.speed.map(|w| w * units.time()),
+            power: self.power.map(|p| p / units.power()),
+            ..DriveLimits::default()
+        };
+        if let Some(path) = &self.motor {
+            let motor = gaitopt_design::Motor::read(path)
+                .map_err(|e| invalid("prosthesis.limits.motor", path.display(), &e.to_string()))?;
+            let n = self.ratio.unwrap_or(f64::NAN);
+            let eta = self
+                .efficiency
+                .unwrap_or(gaitopt_design::motor::DEFAULT_EFFICIENCY);
+            let kt = motor.motor.torque_constant_nm_per_a;
+            d.peak = Some(eta * n * kt * motor.peak_current_limit_a() / units.torque());
+            d.line = Some((
+                eta * n * motor.stall_torque_nm() / units.torque(),
+                motor.no_load_speed_rad_s() / n * units.time(),
+            ));
+        }
+        Ok(d)
+    }
 }
 
 impl Default for ProsthesisConfig {
@@ -127,6 +180,7 @@ impl Default for ProsthesisConfig {
             damping_factor: 1.73,
             cost_moment_arm: gaitopt_costs::DEFAULT_R_METRES,
             eps: 0.01,
+            limits: DriveLimitsConfig::default(),
         }
     }
 }
@@ -461,9 +515,14 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
                 origin,
                 message: e.to_string(),
             })?;
+    let base = path.parent().unwrap_or(Path::new("."));
     if config.model.is_relative() {
-        let base = path.parent().unwrap_or(Path::new("."));
         config.model = base.join(&config.model);
+    }
+    if let Some(motor) = config.prosthesis.limits.motor.as_mut() {
+        if motor.is_relative() {
+            *motor = base.join(&*motor);
+        }
     }
     config.validate()?;
     Ok(config)
@@ -537,6 +596,7 @@ impl Config {
                 angle: self.symmetry_angle,
                 rate: self.symmetry_rate * time,
             }),
+            drive: self.prosthesis.limits.resolve(&units)?,
             model,
         };
         problem.validate()?;

@@ -237,3 +237,39 @@ fn a_coarser_hessian_integration_is_exact_only_at_the_problems_own_substeps() {
     assert!(errors[0] < 1e-5, "{errors:?}");
     assert!(errors[1] > 1e-4 && errors[2] > errors[1], "{errors:?}");
 }
+
+/// The drive limits' rows (`prosthesis.limits`): the product term of the power rows, and
+/// the linear speed, peak and torque-speed rows, each kind's curvature on its own.
+#[test]
+fn exact_hessian_of_the_drive_limits() {
+    let motor = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../configs/motors/maxon-ec-4pole-32-hd-48v.toml")
+        .to_string_lossy()
+        .into_owned();
+    let motor = format!("prosthesis.limits.motor={motor:?}");
+    let sets = [
+        "substeps=1",
+        "segments=2",
+        "prosthesis.limits.speed=8.0",
+        "prosthesis.limits.power=150.0",
+        motor.as_str(),
+        "prosthesis.limits.ratio=100.0",
+    ];
+    let (mut nlp, z) = problem_nlp(&sets, HessianModel::Exact);
+    let mut failures = Vec::new();
+    for kind in ["drive_speed", "drive_peak", "drive_envelope", "drive_power"] {
+        assert!(
+            nlp.rows().kind.iter().any(|k| k.as_str() == kind),
+            "{kind} rows"
+        );
+        let e = worst_error(&mut nlp, &z, Some(kind), 0.0);
+        eprintln!("{kind:>20}: relative error of H v {e:.2e}");
+        if e > 1e-4 {
+            failures.push((kind, e));
+        }
+    }
+    let e = worst_error(&mut nlp, &z, None, 1.0);
+    eprintln!("all rows + objective: relative error of H v {e:.2e}");
+    assert!(e < 1e-4, "{e}");
+    assert!(failures.is_empty(), "{failures:?}");
+}

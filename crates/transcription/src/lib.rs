@@ -34,8 +34,8 @@ pub use hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
 pub use layout::{Layout, Node};
 pub use nlp::{EvalFailure, EvalStats, GaitNlp, HessianModel};
 pub use problem::{
-    lambda_allowed, phase_sequence, GaitProblem, Phase, ProblemError, Prosthesis, ProsthesisKind,
-    Symmetry, PAPER_PHASES,
+    lambda_allowed, phase_sequence, DriveLimits, GaitProblem, Phase, ProblemError, Prosthesis,
+    ProsthesisKind, Symmetry, PAPER_PHASES,
 };
 pub use rows::{RowKind, RowMeta};
 pub use sensitivity::{SensitivityError, Tangent};

@@ -130,6 +130,32 @@ impl Prosthesis {
     }
 }
 
+/// Optional limits on the prosthesis drive, imposed at every node (non-dimensional: torque
+/// `M g l`, rate per time unit `sqrt(l/g)`, power `M g^1.5 l^0.5`); `None` = no limit.
+/// With a motor and transmission of ratio `n` and efficiency `eta`, the limits at the
+/// ankle are the motor's: peak torque `eta n k_t I_peak` and the torque-speed line of its
+/// winding at the nominal voltage, `|tau / stall + rate / no_load| <= 1`, with the ankle
+/// torque at zero speed `stall = eta n k_t U / R` and the ankle rate at zero torque
+/// `no_load = omega_0 / n` (the motoring quadrants; braking is bounded by the peak torque).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DriveLimits {
+    /// `|ankle rate| <= speed`.
+    pub speed: Option<f64>,
+    /// `|torque x ankle rate| <= power`.
+    pub power: Option<f64>,
+    /// `|torque| <= peak`.
+    pub peak: Option<f64>,
+    /// `(stall, no_load)` of the torque-speed line.
+    pub line: Option<(f64, f64)>,
+}
+
+impl DriveLimits {
+    /// Whether any limit is set.
+    pub fn any(&self) -> bool {
+        self.speed.is_some() || self.power.is_some() || self.peak.is_some() || self.line.is_some()
+    }
+}
+
 /// Approximate left-right symmetry: joint angles and rates of the first leg during one
 /// step within a tolerance of the second leg's one step (half the phases) later.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -191,6 +217,8 @@ pub struct GaitProblem {
     pub duration_bounds: (f64, f64),
     /// Optional approximate symmetry constraint.
     pub symmetry: Option<Symmetry>,
+    /// Optional limits on the prosthesis drive.
+    pub drive: DriveLimits,
 }
 
 impl GaitProblem {
@@ -264,6 +292,27 @@ impl GaitProblem {
                         self.segments
                     ),
                 );
+            }
+        }
+        if self.drive.any() && self.prosthesis.kind() != ProsthesisKind::Robotic {
+            return Err(ProblemError::Invalid {
+                field: "prosthesis.limits",
+                value: "set".into(),
+                allowed: "drive limits only with prosthesis.kind = \"robotic\" (a motor)".into(),
+            });
+        }
+        let d = &self.drive;
+        for (field, v) in [
+            ("prosthesis.limits.speed", d.speed),
+            ("prosthesis.limits.power", d.power),
+            ("prosthesis.limits (peak torque)", d.peak),
+            ("prosthesis.limits (stall torque)", d.line.map(|l| l.0)),
+            ("prosthesis.limits (no-load speed)", d.line.map(|l| l.1)),
+        ] {
+            if let Some(v) = v {
+                if !(v > 0.0 && v.is_finite()) {
+                    return bad(field, v, "a positive, finite limit");
+                }
             }
         }
         if self.model.actuators().is_empty() && self.lambda < 1.0 {

@@ -26,6 +26,14 @@ pub enum RowKind {
     FibreVelocity,
     /// Approximate left-right symmetry.
     Symmetry,
+    /// The prosthetic ankle's speed within `prosthesis.limits.speed` (at the nodes).
+    DriveSpeed,
+    /// The prosthesis torque within the motor's peak torque at the ankle (at the nodes).
+    DrivePeak,
+    /// The prosthesis torque and speed within the motor's torque-speed line (at the nodes).
+    DriveEnvelope,
+    /// The prosthesis power within `prosthesis.limits.power` (at the nodes).
+    DrivePower,
 }
 
 impl RowKind {
@@ -42,6 +50,10 @@ impl RowKind {
             RowKind::Activation => "activation",
             RowKind::FibreVelocity => "fibre_velocity",
             RowKind::Symmetry => "symmetry",
+            RowKind::DriveSpeed => "drive_speed",
+            RowKind::DrivePeak => "drive_peak",
+            RowKind::DriveEnvelope => "drive_envelope",
+            RowKind::DrivePower => "drive_power",
         }
     }
 }
@@ -111,6 +123,16 @@ pub enum Term {
     Rate {
         /// Muscle (control) index.
         i: usize,
+        /// Coefficient.
+        coef: f64,
+    },
+    /// The product `p_a p_b` of two different parameters of the row's segment (indices
+    /// into `[x0, s0, s1, T]`), e.g. the prosthesis power `torque x ankle rate`.
+    Product {
+        /// First parameter.
+        a: usize,
+        /// Second parameter (not `a`).
+        b: usize,
         /// Coefficient.
         coef: f64,
     },

@@ -10,8 +10,8 @@ use gaitopt_model::{Axis, Model, Stabilization};
 use gaitopt_transcription::guess::{initial_guess, perturb};
 use gaitopt_transcription::testing::{check_first_derivatives, PatternCheck};
 use gaitopt_transcription::{
-    phase_sequence, GaitNlp, GaitProblem, HessianModel, Node, Prosthesis, RowKind, Symmetry,
-    PAPER_PHASES,
+    phase_sequence, DriveLimits, GaitNlp, GaitProblem, HessianModel, Node, Prosthesis, RowKind,
+    Symmetry, PAPER_PHASES,
 };
 use std::collections::{BTreeMap, HashSet};
 use std::path::Path;
@@ -47,6 +47,7 @@ fn problem(segments: usize, substeps: usize) -> GaitProblem {
             angle: 0.05,
             rate: 0.05 * time,
         }),
+        drive: DriveLimits::default(),
         model,
     };
     problem.validate().unwrap();

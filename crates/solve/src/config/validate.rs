@@ -97,7 +97,75 @@ impl ProsthesisConfig {
             self.cost_moment_arm,
             "a length in (0, 2) m",
         )?;
-        require(self.eps >= 0.0, "prosthesis.eps", self.eps, ">= 0")
+        require(self.eps >= 0.0, "prosthesis.eps", self.eps, ">= 0")?;
+        self.limits.validate(self.kind)
+    }
+}
+
+impl super::DriveLimitsConfig {
+    /// Checks each limit's range and that the motor comes with its transmission ratio.
+    // `!(x > a)` also rejects NaN
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    fn validate(&self, kind: super::ProsthesisKind) -> Result<(), ConfigError> {
+        let any = self.speed.is_some() || self.power.is_some() || self.motor.is_some();
+        if any && kind != super::ProsthesisKind::Robotic {
+            return Err(invalid(
+                "prosthesis.limits",
+                "set",
+                "drive limits only with prosthesis.kind = \"robotic\" (a passive foot has no motor)",
+            ));
+        }
+        if let Some(w) = self.speed {
+            require(
+                w > 0.0 && w <= 200.0,
+                "prosthesis.limits.speed",
+                w,
+                "an ankle speed in (0, 200] rad/s",
+            )?;
+        }
+        if let Some(p) = self.power {
+            require(
+                p > 0.0 && p <= 10_000.0,
+                "prosthesis.limits.power",
+                p,
+                "a power in (0, 10000] W",
+            )?;
+        }
+        match (&self.motor, self.ratio) {
+            (Some(m), _) if !m.is_file() => Err(invalid(
+                "prosthesis.limits.motor",
+                m.display(),
+                "an existing motor file (e.g. configs/motors/maxon-ec-4pole-32-hd-48v.toml)",
+            )),
+            (Some(_), None) => Err(invalid(
+                "prosthesis.limits.ratio",
+                "(absent)",
+                "a transmission ratio with prosthesis.limits.motor (motor turns per ankle turn; gaitopt design finds the best)",
+            )),
+            (None, Some(n)) => Err(invalid(
+                "prosthesis.limits.ratio",
+                n,
+                "only together with prosthesis.limits.motor",
+            )),
+            (Some(_), Some(n)) if !(n > 0.0 && n <= 1000.0) => Err(invalid(
+                "prosthesis.limits.ratio",
+                n,
+                "a ratio in (0, 1000]",
+            )),
+            _ => match self.efficiency {
+                Some(e) if self.motor.is_none() => Err(invalid(
+                    "prosthesis.limits.efficiency",
+                    e,
+                    "only together with prosthesis.limits.motor",
+                )),
+                Some(e) if !(e > 0.0 && e <= 1.0) => Err(invalid(
+                    "prosthesis.limits.efficiency",
+                    e,
+                    "0 < efficiency <= 1",
+                )),
+                _ => Ok(()),
+            },
+        }
     }
 }
 

@@ -135,6 +135,9 @@ impl GaitNlp {
             chain_state_curvature(&mut acc.lower, np, &sens_x, &w_xx, None, state_only, m, p);
         }
         self.rate_curvature(&at, &w.rate_w, &mut acc.lower);
+        for &(a, b, wt) in &w.products {
+            sym_add(&mut acc.lower, np, a, b, wt);
+        }
         let mut samples = self.swing_curvature(&at, &mut w, &mut acc);
         for r in 0..np {
             for c in 0..=r {
@@ -182,6 +185,7 @@ impl GaitNlp {
             heights: Vec::new(),
             swing_heights: Vec::new(),
             rate_w: vec![0.0; at.nu],
+            products: Vec::new(),
         };
         for &(row, term) in &self.seg_terms[at.s] {
             let lam = mult_g[row];
@@ -208,6 +212,7 @@ impl GaitNlp {
                     .swing_heights
                     .push((point, SwingSample { step, frac }, lam * coef)),
                 Term::Rate { i, coef } => w.rate_w[i] += lam * coef,
+                Term::Product { a, b, coef } => w.products.push((a, b, lam * coef)),
             }
         }
         w
@@ -485,6 +490,8 @@ struct TermWeights {
     swing_heights: Vec<(usize, SwingSample, f64)>,
     /// Tendon-rate terms per muscle.
     rate_w: Vec<f64>,
+    /// Products of two segment parameters `(a, b, weight)`.
+    products: Vec<(usize, usize, f64)>,
 }
 
 /// The element's lower triangle being summed, with the buffers of

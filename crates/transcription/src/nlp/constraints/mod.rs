@@ -19,6 +19,7 @@ use gaitopt_model::point_state;
 mod clearance;
 mod contact_force;
 mod continuity;
+mod drive;
 mod impulse;
 mod muscle;
 mod symmetry;
@@ -35,8 +36,9 @@ pub(super) trait SegmentConstraint {
 }
 
 /// Every kind, in the order its rows appear within a segment.
-const KINDS: [&dyn SegmentConstraint; 7] = [
+const KINDS: [&dyn SegmentConstraint; 8] = [
     &muscle::MuscleBounds,
+    &drive::DriveRows,
     &contact_force::ContactForces,
     &clearance::Clearance,
     &symmetry::Symmetry,
