@@ -2,7 +2,8 @@
 //! limit, and a catalogued motor's peak torque and torque-speed line through a
 //! transmission. The rows are checked for their number, their units (against the motor
 //! file, read here on its own), their derivatives against finite differences, and on a
-//! coarse solve: a speed limit below the free optimum's peak holds at every node.
+//! coarse solve: a speed limit below the free optimum's peak holds at every node and
+//! sub-step boundary.
 
 use gaitopt_solve::{solve, Quiet};
 use gaitopt_transcription::guess::{initial_guess, perturb};
@@ -34,7 +35,7 @@ fn limited(extra: &[&str]) -> gaitopt_solve::Config {
     let motor = motor_set();
     let mut sets = vec![
         "segments=2",
-        "substeps=1",
+        "substeps=2",
         "prosthesis.limits.speed=8.0",
         "prosthesis.limits.power=150.0",
         motor.as_str(),
@@ -49,20 +50,27 @@ fn count(nlp: &GaitNlp, kind: RowKind) -> usize {
 }
 
 #[test]
-fn each_limit_is_one_row_per_node_in_the_problems_units() {
+fn each_limit_has_its_rows_in_the_problems_units() {
     let problem = limited(&[]).problem().unwrap();
     let u = *problem.model.units();
     let nodes = problem.phases.len() * problem.segments;
+    // speed and torque-speed rows also at the sub-step boundaries and before collisions
+    let impacts = problem
+        .phases
+        .iter()
+        .filter(|p| p.starts_with_impact())
+        .count();
+    let between = nodes * (problem.substeps - 1) + impacts;
     let z = initial_guess(&problem, &problem.layout());
     let d = problem.drive;
     let nlp = GaitNlp::new(problem, z).unwrap();
-    for kind in [
-        RowKind::DriveSpeed,
-        RowKind::DrivePeak,
-        RowKind::DriveEnvelope,
-        RowKind::DrivePower,
+    for (kind, n) in [
+        (RowKind::DriveSpeed, nodes + between),
+        (RowKind::DrivePeak, nodes),
+        (RowKind::DriveEnvelope, nodes + between),
+        (RowKind::DrivePower, nodes),
     ] {
-        assert_eq!(count(&nlp, kind), nodes, "{kind:?}");
+        assert_eq!(count(&nlp, kind), n, "{kind:?}");
     }
     let rows = nlp.rows();
     for (k, kind) in rows.kind.iter().enumerate() {
@@ -171,25 +179,40 @@ fn bad_limits_are_refused_by_name() {
     assert!(e.contains("torque"), "an unknown key is named: {e}");
 }
 
-/// The largest prosthetic-ankle speed (rad/s) at the nodes of solution `z`.
-fn node_peak_speed(cfg: &gaitopt_solve::Config, z: &[f64]) -> f64 {
+/// The largest prosthetic-ankle speed (rad/s) of solution `z` at its nodes, and at every
+/// RK4 sub-step boundary and segment end of its own integration.
+fn peak_speeds(cfg: &gaitopt_solve::Config, z: &[f64]) -> (f64, f64) {
+    use gaitopt_transcription::integrate::{Integrator, SegmentInput, SegmentResult};
     let problem = cfg.problem().unwrap();
     let l = problem.layout();
-    let nq = problem.model.nq();
-    let c = nq + problem.model.actuators()[0].coordinate;
+    let c = problem.model.nq() + problem.model.actuators()[0].coordinate;
     let per_time = 1.0 / problem.model.units().time();
-    l.all_nodes()
+    let nodes = l
+        .all_nodes()
         .map(|n| z[l.state(n)][c].abs() * per_time)
-        .fold(0.0, f64::max)
+        .fold(0.0, f64::max);
+    let mut integ = Integrator::new(&problem);
+    let mut all = nodes;
+    for node in l.all_nodes() {
+        let seg = SegmentInput::at(&problem, z, node);
+        let (mut rec, mut out) = (Vec::new(), SegmentResult::default());
+        integ
+            .values(&problem, &seg, problem.substeps, Some(&mut rec), &mut out)
+            .unwrap();
+        for x in rec.iter().map(|s| &s.x).chain([&out.x_end]) {
+            all = all.max(x[c].abs() * per_time);
+        }
+    }
+    (nodes, all)
 }
 
 #[test]
-fn a_speed_limit_below_the_free_peak_holds_at_every_node() {
+fn a_speed_limit_below_the_free_peak_holds_at_every_node_and_sub_step() {
     let coarse = ["segments=2", "substeps=2", "seeds=1", "strategy.starts=1"];
     let free_cfg = config(&coarse);
     let free = solve(&free_cfg, None, &mut Quiet).unwrap();
     assert!(free.best().converged, "{}", free.best().result.status);
-    let free_peak = node_peak_speed(&free_cfg, &free.best().result.x);
+    let (_, free_peak) = peak_speeds(&free_cfg, &free.best().result.x);
     let limit = (0.6 * free_peak * 100.0).round() / 100.0;
     let set = format!("prosthesis.limits.speed={limit}");
     let sets: Vec<&str> = coarse.iter().copied().chain([set.as_str()]).collect();
@@ -197,9 +220,9 @@ fn a_speed_limit_below_the_free_peak_holds_at_every_node() {
     let out = solve(&cfg, None, &mut Quiet).unwrap();
     let best = out.best();
     assert!(best.converged, "{}", best.result.status);
-    let peak = node_peak_speed(&cfg, &best.result.x);
+    let (at_nodes, peak) = peak_speeds(&cfg, &best.result.x);
     eprintln!(
-        "free: peak {free_peak:.2} rad/s at the nodes, objective {:.5}; limited to {limit} rad/s: peak {peak:.3}, objective {:.5}",
+        "free: peak {free_peak:.2} rad/s, objective {:.5}; limited to {limit} rad/s: peak {peak:.3} (nodes {at_nodes:.3}), objective {:.5}",
         free.best().result.objective,
         best.result.objective
     );

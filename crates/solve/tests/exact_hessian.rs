@@ -248,7 +248,7 @@ fn exact_hessian_of_the_drive_limits() {
         .into_owned();
     let motor = format!("prosthesis.limits.motor={motor:?}");
     let sets = [
-        "substeps=1",
+        "substeps=2",
         "segments=2",
         "prosthesis.limits.speed=8.0",
         "prosthesis.limits.power=150.0",

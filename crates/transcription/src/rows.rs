@@ -126,6 +126,16 @@ pub enum Term {
         /// Coefficient.
         coef: f64,
     },
+    /// `x_k[i]`: state `i` at sub-step boundary `k` (`1 ..= substeps`) of the row's
+    /// segment, linear in it (`k = substeps` is the integrated end state).
+    SubState {
+        /// Sub-step boundary.
+        k: usize,
+        /// State index.
+        i: usize,
+        /// Coefficient.
+        coef: f64,
+    },
     /// The product `p_a p_b` of two different parameters of the row's segment (indices
     /// into `[x0, s0, s1, T]`), e.g. the prosthesis power `torque x ankle rate`.
     Product {

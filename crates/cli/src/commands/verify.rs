@@ -94,6 +94,15 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             }
         ),
     }
+    for d in &r.drive {
+        crate::say!(
+            "  drive limit, {:<17} largest {:.1}% of it between the nodes ({}; reported, not \
+             checked: the problem limits the nodes)",
+            d.limit,
+            100.0 * d.fraction,
+            d.phase
+        );
+    }
     crate::say!(
         "  human cost rate               stored {:.6}  recomputed {:.6}",
         r.human.0,

@@ -139,6 +139,18 @@ impl GaitNlp {
             sym_add(&mut acc.lower, np, a, b, wt);
         }
         let mut samples = self.swing_curvature(&at, &mut w, &mut acc);
+        // states at sub-step boundaries enter linearly: their weights are adjoints there
+        for &(k, i, wt) in &w.sub_states {
+            if k == self.problem.substeps {
+                w.mu_x[i] += wt;
+            } else if let Some(sw) = samples.iter_mut().find(|sw| sw.sample == k) {
+                sw.mu_x[i] += wt;
+            } else {
+                let mut mu_x = vec![0.0; nx];
+                mu_x[i] = wt;
+                samples.push(SampleWeight { sample: k, mu_x });
+            }
+        }
         for r in 0..np {
             for c in 0..=r {
                 let v = acc.lower[r * np + c];
@@ -186,6 +198,7 @@ impl GaitNlp {
             swing_heights: Vec::new(),
             rate_w: vec![0.0; at.nu],
             products: Vec::new(),
+            sub_states: Vec::new(),
         };
         for &(row, term) in &self.seg_terms[at.s] {
             let lam = mult_g[row];
@@ -213,6 +226,7 @@ impl GaitNlp {
                     .push((point, SwingSample { step, frac }, lam * coef)),
                 Term::Rate { i, coef } => w.rate_w[i] += lam * coef,
                 Term::Product { a, b, coef } => w.products.push((a, b, lam * coef)),
+                Term::SubState { k, i, coef } => w.sub_states.push((k, i, lam * coef)),
             }
         }
         w
@@ -492,6 +506,8 @@ struct TermWeights {
     rate_w: Vec<f64>,
     /// Products of two segment parameters `(a, b, weight)`.
     products: Vec<(usize, usize, f64)>,
+    /// Sub-step boundary states `(k, i, weight)`.
+    sub_states: Vec<(usize, usize, f64)>,
 }
 
 /// The element's lower triangle being summed, with the buffers of

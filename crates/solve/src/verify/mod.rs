@@ -14,6 +14,9 @@ use gaitopt_transcription::{EvalFailure, GaitNlp};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+mod drive;
+pub use drive::DriveExcursion;
+
 /// Why a solution file could not be verified (a failed check is not an error: it is in
 /// the [`Report`]).
 #[derive(Debug, Error)]
@@ -126,6 +129,9 @@ pub struct Report {
     pub clearance: Vec<FootClearance>,
     /// Joints that pass their range of motion between the nodes, deepest first.
     pub range_of_motion: Vec<RangeExcursion>,
+    /// Each drive limit the problem sets (`prosthesis.limits`), with the largest fraction
+    /// of it on the fine integration, largest first (empty without limits).
+    pub drive: Vec<DriveExcursion>,
     /// Metres per non-dimensional length (for reports in mm).
     pub length_m: f64,
     /// Human cost rate: stored, recomputed with the fine integrator.
@@ -171,6 +177,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
     let nq = problem.model.nq();
     let (mut drift, mut contact_drift, mut cm, mut cp) = (0.0_f64, 0.0_f64, 0.0, 0.0);
     let mut excursions = Excursions::new(&problem.model);
+    let mut drive = drive::DriveCheck::new(&problem);
     for node in layout.all_nodes() {
         let next = layout.next(node);
         let phase = &problem.phases[node.phase];
@@ -187,6 +194,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
         cm += out.cost[0];
         cp += out.cost[1];
         excursions.add(&rec, &phase.name);
+        drive.add(&rec, &phase.name);
         // contact points of the phase stay on the ground and at rest
         for s in &rec {
             for &pt in phase.contacts.points() {
@@ -272,6 +280,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
         by_kind,
         clearance,
         range_of_motion: excursions.report(problem.model.coordinate_names()),
+        drive: drive.report(),
         length_m,
         human,
         prosthesis: pros,
