@@ -9,7 +9,9 @@
 //! per-seed records. `tests/golden/opensim-non-amputee.json` is the non-amputee of
 //! `configs/sweeps/fig3a-non-amputee.toml` (16 starts, 4 seeds) and
 //! `tests/golden/opensim-passive.json` a passive prosthesis (`prosthesis.kind = "passive"`,
-//! stiffness 0.5, lambda 1, 30 sub-steps, one start), both stored the same way.
+//! stiffness 0.5, lambda 1, 30 sub-steps, started from the default case's solution), both
+//! stored the same way, the passive one with every third sample of each segment (its 30
+//! sub-steps sample it more than once a millisecond) to keep the file near 1 MB.
 
 mod common;
 use common::{gaitopt, repo, run};
