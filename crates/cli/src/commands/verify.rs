@@ -96,8 +96,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     }
     for d in &r.drive {
         crate::say!(
-            "  drive limit, {:<17} largest {:.1}% of it between the nodes ({}; reported, not \
-             checked: the problem limits the nodes)",
+            "  drive limit, {:<17} largest {:.1}% of it on the fine integration ({}; reported, \
+             not checked: the problem imposes it at its samples)",
             d.limit,
             100.0 * d.fraction,
             d.phase

@@ -1,6 +1,7 @@
 //! The prosthesis drive's limits (`prosthesis.limits`) on the fine integration. The
-//! problem imposes them at the nodes only, so between the nodes a solution may pass a
-//! limit; `verify` reports how far (it is not one of the checks).
+//! problem imposes them at its samples only (the speed and torque-speed rows at the nodes
+//! and RK4 sub-step boundaries, the peak and power rows at the nodes), so between them a
+//! solution may pass a limit; `verify` reports how far (it is not one of the checks).
 
 use gaitopt_transcription::integrate::Sample;
 use gaitopt_transcription::{DriveLimits, GaitProblem};
