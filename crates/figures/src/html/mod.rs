@@ -220,6 +220,8 @@ fn search_section(s: &Solution) -> String {
     );
     if !st.optima.is_empty() {
         let num = |v: Option<f64>| v.map_or("-".into(), fmt_num);
+        // a non-amputee has no prosthesis column (column 2)
+        let keep = |k: usize| s.is_amputee() || k != 2;
         let rows: Vec<Vec<String>> = st
             .optima
             .iter()
@@ -243,17 +245,27 @@ fn search_section(s: &Solution) -> String {
                         .collect::<Vec<_>>()
                         .join(", "),
                 ]
+                .into_iter()
+                .enumerate()
+                .filter(|(k, _)| keep(*k))
+                .map(|(_, c)| c)
+                .collect()
             })
             .collect();
-        let head = [
+        let head: Vec<String> = [
             "objective",
             "human",
             "prosthesis",
             "stride time",
             "duty factors",
             "seeds",
-        ];
-        o.push_str(&table(&head.map(String::from), &rows, |_| ""));
+        ]
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| keep(*k))
+        .map(|(_, h)| h.to_string())
+        .collect();
+        o.push_str(&table(&head, &rows, |_| ""));
     }
     o.push_str("</section>\n");
     o

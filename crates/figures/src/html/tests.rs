@@ -84,6 +84,23 @@ fn an_unconverged_solutions_page_says_so_first() {
 }
 
 #[test]
+fn a_non_amputees_search_table_has_no_prosthesis_column() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../cli/tests/golden/opensim-non-amputee.json"),
+    )
+    .unwrap();
+    let s = Solution::parse(&text, Path::new("s.json")).unwrap();
+    let html = solution_page(&s).unwrap();
+    let search = &html[html.find("id=\"search\"").unwrap()..html.find("id=\"walk\"").unwrap()];
+    assert!(
+        search.contains("<th>human</th>") && !search.contains("<th>prosthesis</th>"),
+        "{search}"
+    );
+    let amputee = solution_page(&fixture()).unwrap();
+    assert!(amputee.contains("<th>objective</th><th>human</th><th>prosthesis</th>"));
+}
+
+#[test]
 fn text_from_the_file_is_escaped() {
     let mut doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fixture_path()).unwrap()).unwrap();
