@@ -218,6 +218,22 @@ fn fig3a_from_a_hand_written_summary() {
 }
 
 #[test]
+fn a_front_grouped_by_another_key_says_so_in_its_title() {
+    let dir = tempfile::tempdir().unwrap();
+    let sweep = pareto_sweep(dir.path());
+    let s = sweep.to_str().unwrap();
+    plot(
+        dir.path(),
+        &[
+            "--figure", "fig3a", "--sweep", s, "--group", "extra", "--format", "svg",
+        ],
+    );
+    let svg = std::fs::read_to_string(dir.path().join("fig3a.svg")).unwrap();
+    assert_has(&svg, &["one line per extra"]);
+    assert!(!svg.contains("without and with symmetry"));
+}
+
+#[test]
 fn fig4b_and_s3_group_by_speed_and_panel_by_cost_model() {
     let dir = tempfile::tempdir().unwrap();
     let sweep = dir.path().join("fig4b");

@@ -341,7 +341,13 @@ pub fn make(kind: Option<FigureKind>, inputs: &Inputs, out: &Path) -> Result<Out
                 passive.as_ref(),
                 ParetoOptions {
                     name: name.into(),
-                    title: kind.title().into(),
+                    // another grouping than the paper's is another figure: say what it shows
+                    title: match &group {
+                        Some(g) if kind.default_group() != Some(g.as_str()) => format!(
+                            "Pareto fronts: human vs prosthesis cost rate, one line per {g}"
+                        ),
+                        _ => kind.title().into(),
+                    },
                     group,
                     panel,
                     references: load_references(&inputs.non_amputee)?,
