@@ -139,18 +139,6 @@ impl GaitNlp {
             sym_add(&mut acc.lower, np, a, b, wt);
         }
         let mut samples = self.swing_curvature(&at, &mut w, &mut acc);
-        // states at sub-step boundaries enter linearly: their weights are adjoints there
-        for &(k, i, wt) in &w.sub_states {
-            if k == self.problem.substeps {
-                w.mu_x[i] += wt;
-            } else if let Some(sw) = samples.iter_mut().find(|sw| sw.sample == k) {
-                sw.mu_x[i] += wt;
-            } else {
-                let mut mu_x = vec![0.0; nx];
-                mu_x[i] = wt;
-                samples.push(SampleWeight { sample: k, mu_x });
-            }
-        }
         for r in 0..np {
             for c in 0..=r {
                 let v = acc.lower[r * np + c];
@@ -406,7 +394,8 @@ impl GaitNlp {
     /// cross terms of `h(T)` with the boundary velocities; and the height's gradient,
     /// weighted, into the adjoints of the boundary states (returned per interior sample,
     /// the end's in `mu_x`), which the integration's second-order pass carries (the start
-    /// state is a parameter: its second derivatives are zero).
+    /// state is a parameter: its second derivatives are zero). The rows that use a
+    /// boundary state linearly (`Term::SubState`) add their weights to the same adjoints.
     fn swing_curvature(
         &self,
         at: &ElementAt,
@@ -484,6 +473,9 @@ impl GaitNlp {
                     }
                 }
             }
+        }
+        for &(k, i, wt) in &w.sub_states {
+            adjoint(k, i, wt, mu_x);
         }
         samples
     }
