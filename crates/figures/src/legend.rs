@@ -244,6 +244,23 @@ where
     Ok(())
 }
 
+/// Draws the thin grey line `y = 0` across `x0 ..= x1`.
+pub(crate) fn zero_line<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    (x0, x1): (f64, f64),
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    line(
+        chart,
+        vec![(x0, 0.0), (x1, 0.0)],
+        RGBColor(170, 170, 170),
+        1,
+        Dash::Solid,
+    )
+}
+
 /// Draws markers of one shape in chart coordinates (filled, with a white rim).
 pub(crate) fn markers<DB: DrawingBackend>(
     chart: &mut Chart<'_, DB>,

@@ -4,7 +4,8 @@
 use crate::canvas::{DrawResult, Figure};
 use crate::keys::{same_value, sorted_distinct, value_label};
 use crate::legend::{
-    chart, draw_legend, line, not_drawn, note, range, sequential, title_font, Axes, Dash, Entry,
+    chart, draw_legend, line, not_drawn, note, range, sequential, title_font, zero_line, Axes,
+    Dash, Entry,
 };
 use crate::solution::fmt_num;
 use crate::sweep::{SweepError, Sweeps};
@@ -161,13 +162,7 @@ impl Figure for TorqueFigure {
                     right: Some((self.units.torque_nm(), "prosthesis torque (N m)".into())),
                 },
             )?;
-            line(
-                &mut c,
-                vec![(0.0, 0.0), (100.0, 0.0)],
-                RGBColor(170, 170, 170),
-                1,
-                Dash::Solid,
-            )?;
+            zero_line(&mut c, (0.0, 100.0))?;
             for curve in &p.curves {
                 line(
                     &mut c,

@@ -9,14 +9,16 @@ mod series;
 
 use crate::canvas::{DrawResult, Figure};
 use crate::gait::{leg_label, not_converged_mark};
-use crate::legend::{chart, draw_legend, line, note, range, title_font, Axes, Dash, Entry, PROS};
+use crate::legend::{
+    chart, draw_legend, line, note, range, title_font, zero_line, Axes, Dash, Entry, BIO, PROS,
+};
 use crate::solution::{fmt_num, Solution};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use series::{
     ground_force, height, joint_moment, joint_power, muscle, muscle_kinds, stance, JOINTS,
 };
-pub(crate) use series::{integral, Trace};
+use series::{integral, Trace};
 
 /// Which kinetics a figure draws.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,7 +95,7 @@ const X_DESC: &str = "stride (%)";
 /// dashed (the prosthetic leg of an amputee, the left leg of a non-amputee).
 fn leg_style(k: usize) -> (RGBColor, Dash) {
     if k == 0 {
-        (RGBColor(34, 34, 34), Dash::Solid)
+        (BIO, Dash::Solid)
     } else {
         (PROS, Dash::Dashed)
     }
@@ -159,14 +161,19 @@ impl KineticsFigure {
                         );
                         continue;
                     }
-                    let powers: Vec<Panel> = JOINTS
+                    let powers: Vec<(&str, Vec<Trace>)> = JOINTS
                         .iter()
-                        .map(|j| {
+                        .map(|j| (*j, both(s, |k| joint_power(s, k, j))))
+                        .collect();
+                    let note = work_note(s, &powers);
+                    let powers: Vec<Panel> = powers
+                        .into_iter()
+                        .map(|(j, traces)| {
                             panel(
                                 format!("{j} power"),
                                 "power (M g^1.5 l^0.5)",
                                 Some((u.power_w(), "power (W)".into())),
-                                both(s, |k| joint_power(s, k, j)),
+                                traces,
                             )
                         })
                         .filter(|p| !p.traces.is_empty())
@@ -174,7 +181,7 @@ impl KineticsFigure {
                     rows.push(moments);
                     rows.push(powers);
                     notes.push("Joint moment: muscle force x moment arm, summed over the leg's muscles, plus the motor at the prosthetic ankle; positive = hip flexion, knee extension, ankle dorsiflexion.".into());
-                    notes.push("Joint power: moment x joint angular velocity; positive = generating. Hip, knee and ankle positive work per stride (J): ".to_string() + &work_note(s));
+                    notes.push("Joint power: moment x joint angular velocity; positive = generating. Hip, knee and ankle positive work per stride (J): ".to_string() + &note);
                 }
                 KineticsPart::Muscles => {
                     let kinds = muscle_kinds(s);
@@ -268,19 +275,19 @@ impl KineticsFigure {
     }
 }
 
-/// Positive work per stride at each joint of each leg, in J: `hip 12.3 / 4.5` (first leg
-/// / second leg).
-fn work_note(s: &Solution) -> String {
+/// Positive work per stride at each joint of each leg, in J, from the joints' power
+/// traces: `hip 12.3 / 4.5` (first leg / second leg; `-` for a leg without the trace).
+fn work_note(s: &Solution, powers: &[(&str, Vec<Trace>)]) -> String {
     let joules = s.units.torque_nm();
-    JOINTS
+    powers
         .iter()
-        .map(|j| {
+        .map(|(j, traces)| {
             let w: Vec<String> = (0..s.legs.len())
                 .map(|k| {
-                    joint_power(s, k, j).map_or("-".into(), |p| {
+                    traces.iter().find(|t| t.leg == k).map_or("-".into(), |p| {
                         format!(
                             "{:.1}",
-                            integral(&p, s.summary.stride_time, |v| v.max(0.0)) * joules
+                            integral(p, s.summary.stride_time, |v| v.max(0.0)) * joules
                         )
                     })
                 })
@@ -380,13 +387,7 @@ impl KineticsFigure {
                 Rectangle::new([(a, y0), (b.min(100.0), y1)], colour.mix(0.09).filled())
             }))?;
         }
-        line(
-            &mut c,
-            vec![(0.0, 0.0), (100.0, 0.0)],
-            RGBColor(170, 170, 170),
-            1,
-            Dash::Solid,
-        )?;
+        zero_line(&mut c, (0.0, 100.0))?;
         for t in &p.traces {
             let (colour, dash) = leg_style(t.leg);
             line(&mut c, t.points.clone(), colour, 2, dash)?;
