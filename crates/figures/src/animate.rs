@@ -8,6 +8,7 @@
 //! fixed; the ground has a tick every 0.5 m. Prosthetic leg blue, biological legs grey,
 //! trunk black. Browsers play it; a static viewer shows the first frame.
 
+use crate::markup::escape;
 use crate::solution::{fmt_num, is_prosthetic_leg, Solution};
 use std::fmt::Write;
 
@@ -200,12 +201,12 @@ fn write_header(o: &mut String, s: &Solution, title: &str, view: &View, real: f6
         o,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH:.0}" height="{height:.0}" viewBox="0 0 {WIDTH:.0} {height:.0}" font-family="sans-serif" font-size="15">"#
     );
-    let _ = writeln!(o, "<title>{}</title>", xml(title));
+    let _ = writeln!(o, "<title>{}</title>", escape(title));
     let _ = writeln!(o, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(
         o,
         r#"<text x="{PAD}" y="26" font-size="18">{}</text>"#,
-        xml(title)
+        escape(title)
     );
     let _ = writeln!(
         o,
@@ -308,11 +309,4 @@ fn write_animate(o: &mut String, attr: &str, dur: &str, values: impl Iterator<It
         r#"  <animate attributeName="{attr}" dur="{dur}" repeatCount="indefinite" values="{}"/>"#,
         values.join(";")
     );
-}
-
-/// `s` with `&`, `<` and `>` escaped for XML text.
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }

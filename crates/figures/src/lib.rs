@@ -33,6 +33,7 @@ pub mod html;
 mod keys;
 mod kinetics;
 mod legend;
+mod markup;
 mod mass;
 pub mod opensim;
 mod pareto;

@@ -15,6 +15,7 @@ use crate::animate::{animated_svg, STRIDES};
 use crate::canvas::{to_svg, DrawError};
 use crate::gait::{leg_label, GaitFigure};
 use crate::kinetics::{KineticsFigure, KineticsPart};
+use crate::markup::escape;
 use crate::solution::{fmt_num, Solution};
 use std::fmt::Write;
 
@@ -22,14 +23,6 @@ use std::fmt::Write;
 const STYLE: &str = include_str!("style.css");
 /// The walk player's script.
 const PLAYER: &str = include_str!("player.js");
-
-/// Text for HTML content and attribute values.
-pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// An SVG made for a file (`<?xml ...?>` prolog dropped) to put inside HTML.
 fn inline(svg: &str) -> &str {

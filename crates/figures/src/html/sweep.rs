@@ -2,8 +2,9 @@
 //! job's page (`report.html` in its folder, or its `solution.json` when it has no page),
 //! the certification, and the front when the sweep varies lambda.
 
-use super::{escape, inline, page, table};
+use super::{inline, page, table};
 use crate::canvas::to_svg;
+use crate::markup::escape;
 use crate::pareto::{ParetoFigure, ParetoOptions};
 use crate::sweep::Sweeps;
 use gaitopt_results::summary::SummaryFile;

@@ -3,6 +3,7 @@
 
 use super::biped::{Biped, Body};
 use super::tables::num;
+use crate::markup::escape;
 use std::fmt::Write;
 
 const HEAD: &str =
@@ -11,12 +12,6 @@ const TAIL: &str = "</OpenSimDocument>\n";
 
 fn vec3(v: [f64; 2]) -> String {
     format!("{} {} 0", num(v[0]), num(v[1]))
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 fn coordinate(out: &mut String, name: &str) {
