@@ -154,6 +154,23 @@ impl DriveLimits {
     pub fn any(&self) -> bool {
         self.speed.is_some() || self.power.is_some() || self.peak.is_some() || self.line.is_some()
     }
+
+    /// Each set limit's name and its measure at torque `tau` and ankle rate `w`: the value
+    /// that its rows keep within `[-1, 1]`. In the order speed, power, peak torque,
+    /// torque-speed line.
+    pub fn measures(&self, tau: f64, w: f64) -> impl Iterator<Item = (&'static str, f64)> {
+        [
+            ("speed", self.speed.map(|v| w / v)),
+            ("power", self.power.map(|v| tau * w / v)),
+            ("peak torque", self.peak.map(|v| tau / v)),
+            (
+                "torque-speed line",
+                self.line.map(|(stall, no_load)| tau / stall + w / no_load),
+            ),
+        ]
+        .into_iter()
+        .filter_map(|(name, m)| m.map(|m| (name, m)))
+    }
 }
 
 /// Approximate left-right symmetry: joint angles and rates of the first leg during one

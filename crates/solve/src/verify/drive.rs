@@ -35,20 +35,14 @@ impl DriveCheck {
             )
         });
         let d = problem.drive;
-        let worst = [
-            ("speed", d.speed.is_some()),
-            ("power", d.power.is_some()),
-            ("peak torque", d.peak.is_some()),
-            ("torque-speed line", d.line.is_some()),
-        ]
-        .into_iter()
-        .filter(|(_, set)| *set)
-        .map(|(limit, _)| DriveExcursion {
-            limit,
-            fraction: 0.0,
-            phase: String::new(),
-        })
-        .collect();
+        let worst = d
+            .measures(0.0, 0.0)
+            .map(|(limit, _)| DriveExcursion {
+                limit,
+                fraction: 0.0,
+                phase: String::new(),
+            })
+            .collect();
         Self {
             limits: d,
             at,
@@ -64,17 +58,9 @@ impl DriveCheck {
         let d = self.limits;
         for s in samples {
             let (tau, w) = (s.u[iu], s.x[iw]);
-            for e in &mut self.worst {
-                let f = match e.limit {
-                    "speed" => d.speed.map(|v| w / v),
-                    "power" => d.power.map(|v| tau * w / v),
-                    "peak torque" => d.peak.map(|v| tau / v),
-                    _ => d.line.map(|(stall, no_load)| tau / stall + w / no_load),
-                }
-                .unwrap_or(0.0)
-                .abs();
-                if f > e.fraction {
-                    e.fraction = f;
+            for (e, (_, m)) in self.worst.iter_mut().zip(d.measures(tau, w)) {
+                if m.abs() > e.fraction {
+                    e.fraction = m.abs();
                     e.phase = phase.to_string();
                 }
             }
