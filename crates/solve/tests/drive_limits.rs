@@ -108,6 +108,23 @@ fn each_limit_has_its_rows_in_the_problems_units() {
         stall / u.torque()
     );
     assert!(close(w0, no_load * u.time()));
+    // the measures verify reports: each limit's row value at a torque and a rate
+    let (tau, w) = (0.05, -3.0);
+    let m: Vec<(&str, f64)> = d.measures(tau, w).collect();
+    let names: Vec<&str> = m.iter().map(|x| x.0).collect();
+    assert_eq!(
+        names,
+        ["speed", "power", "peak torque", "torque-speed line"]
+    );
+    let want = [
+        w / d.speed.unwrap(),
+        tau * w / d.power.unwrap(),
+        tau / d.peak.unwrap(),
+        tau / s + w / w0,
+    ];
+    for ((name, got), want) in m.iter().zip(want) {
+        assert!(close(*got, want), "{name}: {got} against {want}");
+    }
 }
 
 #[test]
