@@ -105,6 +105,59 @@ fn both(s: &Solution, f: impl Fn(usize) -> Option<Trace>) -> Vec<Trace> {
     (0..s.legs.len()).filter_map(f).collect()
 }
 
+fn panel(caption: String, y_desc: &str, right: Option<(f64, String)>, traces: Vec<Trace>) -> Panel {
+    Panel {
+        caption,
+        y_desc: y_desc.into(),
+        right,
+        traces,
+        y: None,
+    }
+}
+
+/// The rows of joint moments and joint powers, and their notes; only a note when the file
+/// has no muscle forces.
+fn moment_rows(s: &Solution, rows: &mut Vec<Vec<Panel>>, notes: &mut Vec<String>) {
+    let u = s.units;
+    let moments: Vec<Panel> = JOINTS
+        .iter()
+        .map(|j| {
+            panel(
+                format!("{j} moment"),
+                "moment (M g l)",
+                Some((u.torque_nm(), "moment (N m)".into())),
+                both(s, |k| joint_moment(s, k, j)),
+            )
+        })
+        .filter(|p| !p.traces.is_empty())
+        .collect();
+    if moments.is_empty() {
+        notes.push("No muscle forces in the file: no joint moments or powers.".into());
+        return;
+    }
+    let powers: Vec<(&str, Vec<Trace>)> = JOINTS
+        .iter()
+        .map(|j| (*j, both(s, |k| joint_power(s, k, j))))
+        .collect();
+    let work = work_note(s, &powers);
+    let powers: Vec<Panel> = powers
+        .into_iter()
+        .map(|(j, traces)| {
+            panel(
+                format!("{j} power"),
+                "power (M g^1.5 l^0.5)",
+                Some((u.power_w(), "power (W)".into())),
+                traces,
+            )
+        })
+        .filter(|p| !p.traces.is_empty())
+        .collect();
+    rows.push(moments);
+    rows.push(powers);
+    notes.push("Joint moment: muscle force x moment arm, summed over the leg's muscles, plus the motor at the prosthetic ankle; positive = hip flexion, knee extension, ankle dorsiflexion.".into());
+    notes.push("Joint power: moment x joint angular velocity; positive = generating. Hip, knee and ankle positive work per stride (J): ".to_string() + &work);
+}
+
 impl KineticsFigure {
     /// The figure of `part` for solution `s`; `name` is the file stem. Parts the file has
     /// no data for (a file without muscles has no moments) are left out and named in
@@ -113,13 +166,6 @@ impl KineticsFigure {
         let u = s.units;
         let mut rows: Vec<Vec<Panel>> = Vec::new();
         let mut notes = Vec::new();
-        let panel = |caption: String, y_desc: &str, right: Option<(f64, String)>, traces| Panel {
-            caption,
-            y_desc: y_desc.into(),
-            right,
-            traces,
-            y: None,
-        };
         for p in part.parts() {
             match p {
                 KineticsPart::GroundForces => {
@@ -142,47 +188,7 @@ impl KineticsFigure {
                         notes.push("Ground reaction force: sum over a foot's heel and toe, forward and up positive; 1 body weight = M g.".into());
                     }
                 }
-                KineticsPart::Moments => {
-                    let moments: Vec<Panel> = JOINTS
-                        .iter()
-                        .map(|j| {
-                            panel(
-                                format!("{j} moment"),
-                                "moment (M g l)",
-                                Some((u.torque_nm(), "moment (N m)".into())),
-                                both(s, |k| joint_moment(s, k, j)),
-                            )
-                        })
-                        .filter(|p| !p.traces.is_empty())
-                        .collect();
-                    if moments.is_empty() {
-                        notes.push(
-                            "No muscle forces in the file: no joint moments or powers.".into(),
-                        );
-                        continue;
-                    }
-                    let powers: Vec<(&str, Vec<Trace>)> = JOINTS
-                        .iter()
-                        .map(|j| (*j, both(s, |k| joint_power(s, k, j))))
-                        .collect();
-                    let note = work_note(s, &powers);
-                    let powers: Vec<Panel> = powers
-                        .into_iter()
-                        .map(|(j, traces)| {
-                            panel(
-                                format!("{j} power"),
-                                "power (M g^1.5 l^0.5)",
-                                Some((u.power_w(), "power (W)".into())),
-                                traces,
-                            )
-                        })
-                        .filter(|p| !p.traces.is_empty())
-                        .collect();
-                    rows.push(moments);
-                    rows.push(powers);
-                    notes.push("Joint moment: muscle force x moment arm, summed over the leg's muscles, plus the motor at the prosthetic ankle; positive = hip flexion, knee extension, ankle dorsiflexion.".into());
-                    notes.push("Joint power: moment x joint angular velocity; positive = generating. Hip, knee and ankle positive work per stride (J): ".to_string() + &note);
-                }
+                KineticsPart::Moments => moment_rows(s, &mut rows, &mut notes),
                 KineticsPart::Muscles => {
                     let kinds = muscle_kinds(s);
                     if kinds.is_empty() {
