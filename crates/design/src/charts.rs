@@ -240,13 +240,45 @@ pub fn work_loop(profiles: &[(String, &Profile)], title: &str) -> Chart {
     }
 }
 
-/// The optimal torque against the fitted phase-based impedance torque.
-pub fn fit_chart(p: &Profile, f: &ImpedanceFit, title: &str) -> Chart {
+/// The prosthesis torque over the stride of several solutions, one curve each (e.g. an
+/// impedance prosthesis's optimum against the ideal-torque optimum at the same λ).
+pub fn torque_chart(profiles: &[(String, &Profile)], title: &str) -> Chart {
+    let series = profiles
+        .iter()
+        .enumerate()
+        .map(|(k, (label, p))| {
+            let pts = (0..p.len()).map(|i| (p.percent(i), p.tau[i])).collect();
+            line(label, pts, k)
+        })
+        .collect();
+    Chart {
+        name: "torque-compare".into(),
+        title: title.into(),
+        panels: vec![Panel {
+            caption: "prosthesis torque over the stride".into(),
+            x_desc: "stride (%), from the biological heel strike".into(),
+            y_desc: "ankle torque (N m, dorsiflexing +)".into(),
+            series,
+            legend_lower_right: false,
+        }],
+        note: vec!["Each solution's own stride: the events (heel strike, toe-off) fall at different percentages when the gaits differ.".into()],
+    }
+}
+
+/// The optimal torque against the fitted phase-based impedance torque (`law` = `fitted`),
+/// or an impedance prosthesis's applied torque against its optimised law at the
+/// solution's states (`optimised`).
+pub fn fit_chart(p: &Profile, f: &ImpedanceFit, law: &str, title: &str) -> Chart {
     let ideal = (0..p.len()).map(|i| (p.percent(i), p.tau[i])).collect();
     let fitted = (0..p.len())
         .map(|i| (p.percent(i), f.fitted_torque_nm[i]))
         .collect();
-    let mut fitted = line("fitted impedance law", fitted, 1);
+    let (applied, law_label) = if law == "optimised" {
+        ("applied torque", "optimised law at the states")
+    } else {
+        ("optimal torque", "fitted impedance law")
+    };
+    let mut fitted = line(law_label, fitted, 1);
     fitted.dashed = true;
     let phases: Vec<String> = f
         .phases
@@ -268,7 +300,7 @@ pub fn fit_chart(p: &Profile, f: &ImpedanceFit, title: &str) -> Chart {
             ),
             x_desc: "stride (%), from the biological heel strike".into(),
             y_desc: "ankle torque (N m, dorsiflexing +)".into(),
-            series: vec![line("optimal torque", ideal, 0), fitted],
+            series: vec![line(applied, ideal, 0), fitted],
             legend_lower_right: false,
         }],
         note: phases.chunks(2).map(|c| c.join("; ")).collect(),

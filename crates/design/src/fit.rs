@@ -118,13 +118,38 @@ fn describe(code: &str) -> (&'static str, &'static str) {
 
 /// Fits the law to the profile's torque, one law per controller phase.
 pub fn fit(p: &Profile) -> ImpedanceFit {
+    law_over(p, |_, w| solve(p, w))
+}
+
+/// The given law (per controller-phase code: stiffness N m/rad, equilibrium rad or `None`
+/// with zero stiffness, damping N m s/rad), e.g. an impedance prosthesis's optimised one,
+/// against the profile's torque: its torque at every sample's state, R² and RMS error per
+/// phase and over the stride. A phase whose code the law lacks gets zero torque.
+pub fn evaluate(p: &Profile, law: &[(String, f64, Option<f64>, f64)]) -> ImpedanceFit {
+    law_over(p, |g, _| {
+        let coef = law
+            .iter()
+            .find(|(code, ..)| *code == g.code)
+            .map_or([0.0; 3], |&(_, k, theta0, b)| {
+                [-k, k * theta0.unwrap_or(0.0), -b]
+            });
+        (coef, false)
+    })
+}
+
+/// One law per controller phase, `τ = a θ + b + c θ̇` with `([a, b, c], rank-deficient)`
+/// from `coefficients(phase, its time weights)`, and how well it matches the torque.
+fn law_over(
+    p: &Profile,
+    mut coefficients: impl FnMut(&ControllerPhase, &[f64]) -> ([f64; 3], bool),
+) -> ImpedanceFit {
     let groups = controller_phases(p);
     let mut fitted = vec![0.0; p.len()];
     let mut phases = Vec::new();
     for g in &groups {
         let in_group: Vec<bool> = p.phase.iter().map(|k| g.phases.contains(k)).collect();
         let w = weights(p, &in_group);
-        let (coef, deficient) = solve(p, &w);
+        let (coef, deficient) = coefficients(g, &w);
         for i in 0..p.len() {
             if in_group[i] {
                 fitted[i] = coef[0] * p.theta[i] + coef[1] + coef[2] * p.omega[i];

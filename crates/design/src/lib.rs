@@ -11,8 +11,10 @@
 //!   regeneration, the voltage/speed, peak-current and thermal limits) and the search for
 //!   the best ratio ([`sizing`]);
 //! - the battery for a day of walking ([`battery`]);
-//! - the fit of a phase-based impedance law ([`fit`]) and its export for firmware
-//!   ([`firmware`]);
+//! - the fit of a phase-based impedance law ([`fit`]), or an impedance prosthesis's
+//!   optimised law evaluated on its solution, and its export for firmware ([`firmware`]);
+//! - the comparison of a solution's human cost with other solutions' ([`compare`]: the
+//!   ideal torque, the best passive foot);
 //! - the design report (format `gaitopt-design/1`, JSON and Markdown: [`report`],
 //!   [`markdown`]), a front's design points ([`front`]) and the design figures
 //!   ([`charts`], drawn on `gaitopt-figures`' canvas).
@@ -25,6 +27,7 @@
 
 pub mod battery;
 pub mod charts;
+pub mod compare;
 pub mod error;
 pub mod firmware;
 pub mod fit;

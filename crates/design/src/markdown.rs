@@ -25,9 +25,48 @@ pub fn markdown(r: &DesignReport) -> String {
     }
     mechanics(&mut o, &r.mechanics);
     drives(&mut o, r);
-    fit(&mut o, &r.fit);
+    fit(&mut o, &r.fit, &r.law);
+    comparison(&mut o, r);
     assumptions(&mut o, r);
     o
+}
+
+fn comparison(o: &mut String, r: &DesignReport) {
+    if r.comparison.is_empty() {
+        return;
+    }
+    let _ = writeln!(o, "## Human cost against other prostheses\n");
+    let _ = writeln!(
+        o,
+        "This solution: human cost rate {:.3} W/kg. A positive difference: this solution costs \
+         the human more.\n",
+        r.human_cost_rate_w_per_kg
+    );
+    let _ = writeln!(o, "| solution | prosthesis | λ | human (W/kg) | prosthesis cost rate | this minus it (W/kg) | (%) |");
+    let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- |");
+    for c in &r.comparison {
+        let mut kind = c.kind.clone();
+        if let Some(k) = c.stiffness {
+            kind = format!("{kind}, K = {k}");
+        }
+        if c.best_of_kind {
+            kind = format!("{kind} (best of its kind)");
+        }
+        if !c.converged {
+            kind = format!("{kind}, NOT CONVERGED");
+        }
+        let _ = writeln!(
+            o,
+            "| `{}` | {kind} | {} | {:.3} | {:.4} | {:+.3} | {:+.1} |",
+            c.file,
+            c.lambda.map_or("-".into(), |l| l.to_string()),
+            c.human_w_per_kg,
+            c.prosthesis_cost_rate,
+            c.human_penalty_w_per_kg,
+            c.human_penalty_percent
+        );
+    }
+    o.push('\n');
 }
 
 fn mechanics(o: &mut String, m: &Mechanics) {
@@ -153,8 +192,18 @@ fn drive_row(o: &mut String, d: &Drive) {
     );
 }
 
-fn fit(o: &mut String, f: &ImpedanceFit) {
-    let _ = writeln!(o, "## Impedance controller fit `τ = -K (θ - θ0) - B θ̇`\n");
+fn fit(o: &mut String, f: &ImpedanceFit, law: &str) {
+    if law == "optimised" {
+        let _ = writeln!(
+            o,
+            "## Impedance controller (optimised with the gait) `τ = -K (θ - θ0) - B θ̇`\n\n\
+             The law's parameters are decision variables of the solve; the law holds at the \
+             nodes and the torque is interpolated between them. R² and RMS error: the law at \
+             the solution's states against the torque applied.\n"
+        );
+    } else {
+        let _ = writeln!(o, "## Impedance controller fit `τ = -K (θ - θ0) - B θ̇`\n");
+    }
     let _ = writeln!(o, "| phase | entered at | solution phases | stride % | K (N m/rad) | θ0 (rad) | θ0 (°) | B (N m s/rad) | R² | RMS error (N m) |");
     let _ = writeln!(
         o,

@@ -89,8 +89,14 @@ pub struct DesignReport {
     pub ideal: Drive,
     /// Each motor, in catalogue order.
     pub drives: Vec<Drive>,
-    /// The impedance fit.
+    /// The impedance law: fitted to the optimal torque, or, for an impedance prosthesis,
+    /// its optimised law evaluated at the solution's states.
     pub fit: ImpedanceFit,
+    /// Where [`Self::fit`] comes from: `fitted` or `optimised`.
+    pub law: String,
+    /// The solutions given to compare with (`gaitopt design --compare`), empty without.
+    #[serde(default)]
+    pub comparison: Vec<crate::compare::ComparedTo>,
 }
 
 /// Reads a solution (a `solution.json` or a folder holding one).
@@ -130,6 +136,25 @@ pub fn design(
         ));
     }
     let drives = motors.iter().map(|m| motor_drive(&profile, m, o)).collect();
+    let (fit, law) = match &sol.summary.impedance {
+        Some(imp) => {
+            let law: Vec<(String, f64, Option<f64>, f64)> = imp
+                .phases
+                .iter()
+                .map(|p| {
+                    let theta0 = p.equilibrium_rad;
+                    (
+                        p.code.clone(),
+                        p.stiffness_nm_per_rad,
+                        theta0,
+                        p.damping_nm_s_per_rad,
+                    )
+                })
+                .collect();
+            (crate::fit::evaluate(&profile, &law), "optimised")
+        }
+        None => (fit(&profile), "fitted"),
+    };
     let wkg = sol.units.gravity_m_s2.powf(1.5) * sol.units.length_m.sqrt();
     Ok(DesignReport {
         format: FORMAT.into(),
@@ -143,7 +168,9 @@ pub fn design(
         ideal: ideal_drive(&profile, &mechanics, o),
         mechanics,
         drives,
-        fit: fit(&profile),
+        fit,
+        law: law.into(),
+        comparison: Vec::new(),
     })
 }
 

@@ -123,6 +123,26 @@ pub fn text(s: &Solution) -> String {
             p.negative_work * u.energy_j(),
             p.net_work * u.energy_j()
         );
+        if let Some(imp) = &sm.impedance {
+            let _ = writeln!(
+                o,
+                "  impedance law (optimised), tau = -K (theta - theta0) - B thetadot; the continuous law \
+                 against the applied torque: RMS {:.2} N m, largest {:.2} N m",
+                imp.between_nodes_rms_nm, imp.between_nodes_max_nm
+            );
+            for ph in &imp.phases {
+                let _ = writeln!(
+                    o,
+                    "    {:<14} ({}) K {:>8.1} N m/rad  theta0 {:>7}  B {:>7.2} N m s/rad",
+                    ph.name,
+                    ph.solution_phases.join(" "),
+                    ph.stiffness_nm_per_rad,
+                    ph.equilibrium_deg
+                        .map_or("-".to_string(), |d| format!("{d:.1} deg")),
+                    ph.damping_nm_s_per_rad
+                );
+            }
+        }
     } else if let (Some(share), Some(c)) = (s.first_ankle_share(), s.replacement_cost()) {
         let leg = s.legs.first().map(String::as_str).unwrap_or("first");
         let _ = writeln!(

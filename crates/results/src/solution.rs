@@ -386,6 +386,55 @@ pub struct Summary {
     pub prosthesis: ProsthesisSummary,
     /// Swing clearance per leg (empty in files written before it existed).
     pub swing_clearance: BTreeMap<String, FootClearance>,
+    /// The optimised impedance law (`prosthesis.kind = "impedance"` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub impedance: Option<ImpedanceSummary>,
+}
+
+/// `summary.impedance`: the law `tau = -K (theta - theta0) - B theta_rate` of an impedance
+/// prosthesis, one set of parameters per controller phase.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(default)]
+pub struct ImpedanceSummary {
+    /// One law per controller phase, in parameter order (heel contact, flat foot, toe
+    /// contact, swing; the ones the contact sequence has).
+    pub phases: Vec<ImpedancePhase>,
+    /// RMS over the stride (time-weighted) of the law's torque at the dense samples'
+    /// states minus the torque applied there, N m: the law holds at the nodes, and the
+    /// torque is interpolated between them.
+    #[serde(deserialize_with = "nullable")]
+    #[schemars(with = "Option<f64>")]
+    pub between_nodes_rms_nm: f64,
+    /// Largest absolute such difference, N m.
+    #[serde(deserialize_with = "nullable")]
+    #[schemars(with = "Option<f64>")]
+    pub between_nodes_max_nm: f64,
+}
+
+/// One controller phase of [`ImpedanceSummary`].
+#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(default)]
+pub struct ImpedancePhase {
+    /// Contact code of the prosthetic foot (`H0`, `HT`, `0T`, `00`).
+    pub code: String,
+    /// Its name (`heel contact`, `flat foot`, `toe contact`, `swing`).
+    pub name: String,
+    /// The solution's contact phases it covers.
+    pub solution_phases: Vec<String>,
+    /// Stiffness `K`, `M g l` per rad.
+    pub stiffness: f64,
+    /// `K theta0`, `M g l`.
+    pub offset: f64,
+    /// Damping `B`, `M g l` per rad per time unit.
+    pub damping: f64,
+    /// Stiffness, N m/rad.
+    pub stiffness_nm_per_rad: f64,
+    /// Damping, N m s/rad.
+    pub damping_nm_s_per_rad: f64,
+    /// Equilibrium angle `theta0`, rad (`None` when `K` is 0).
+    pub equilibrium_rad: Option<f64>,
+    /// The same in degrees.
+    pub equilibrium_deg: Option<f64>,
 }
 
 impl Default for Summary {
@@ -403,6 +452,7 @@ impl Default for Summary {
             ankle_muscle_cost_share: BTreeMap::new(),
             prosthesis: ProsthesisSummary::default(),
             swing_clearance: BTreeMap::new(),
+            impedance: None,
         }
     }
 }
@@ -550,6 +600,14 @@ pub struct Layout {
     pub nx: usize,
     /// Controls per node.
     pub nu: usize,
+    /// Parameters after the nodes (the impedance law's `K`, `K theta0`, `B` per controller
+    /// phase); absent when there are none.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub params: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// `multipliers`: the best seed's multipliers, for warm starts.

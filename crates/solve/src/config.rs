@@ -7,7 +7,8 @@ use gaitopt_costs::{CostModel, Smoothing, Tendon};
 use gaitopt_model::{Model, Stabilization};
 pub use gaitopt_transcription::ProsthesisKind;
 use gaitopt_transcription::{
-    phase_sequence, DriveLimits, GaitProblem, HessianModel, Prosthesis, Symmetry, PAPER_PHASES,
+    phase_sequence, DriveLimits, GaitProblem, HessianModel, ImpedanceBounds, Prosthesis, Symmetry,
+    PAPER_PHASES,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -102,7 +103,8 @@ fn invalid(field: &str, value: impl ToString, allowed: &str) -> ConfigError {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct ProsthesisConfig {
-    /// `robotic` (ideal torque motor) or `passive` (spring-damper).
+    /// `robotic` (ideal torque motor), `passive` (spring-damper) or `impedance` (a motor
+    /// run by a phase-based impedance law whose parameters are optimised with the gait).
     pub kind: ProsthesisKind,
     /// Prosthetic foot mass and inertia as a multiple of the biological foot's.
     pub mass_factor: f64,
@@ -118,6 +120,52 @@ pub struct ProsthesisConfig {
     pub eps: f64,
     /// Optional limits on a robotic prosthesis's drive, imposed at every node.
     pub limits: DriveLimitsConfig,
+    /// Bounds on the impedance law's parameters (`kind = "impedance"`).
+    pub impedance: ImpedanceConfig,
+}
+
+/// `[prosthesis.impedance]`: bounds on the parameters of the impedance law
+/// `tau = -K_k (theta - theta0_k) - B_k theta_rate` of `prosthesis.kind = "impedance"`, the
+/// same for every controller phase, in SI units. The defaults admit the range of published
+/// powered-ankle impedance controllers with room to spare (a human ankle's quasi-stiffness
+/// in stance is about 5-10 N m/rad per kg of body mass).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(default, deny_unknown_fields)]
+pub struct ImpedanceConfig {
+    /// `[min, max]` stiffness `K`, N m/rad (`min >= 0`).
+    pub stiffness: [f64; 2],
+    /// `[min, max]` damping `B`, N m s/rad (a negative `min` lets the law add energy
+    /// within a phase, which a standard impedance controller does not).
+    pub damping: [f64; 2],
+    /// `[min, max]` equilibrium angle `theta0`, degrees (prosthetic ankle, dorsiflexion
+    /// positive).
+    pub equilibrium: [f64; 2],
+}
+
+impl Default for ImpedanceConfig {
+    fn default() -> Self {
+        Self {
+            stiffness: [0.0, 2000.0],
+            damping: [0.0, 20.0],
+            equilibrium: [-90.0, 90.0],
+        }
+    }
+}
+
+impl ImpedanceConfig {
+    /// The bounds in the problem's units.
+    fn resolve(&self, units: &gaitopt_model::Units) -> ImpedanceBounds {
+        let t = units.torque();
+        let [k0, k1] = self.stiffness;
+        let [b0, b1] = self.damping;
+        let [e0, e1] = self.equilibrium;
+        let damping = |b: f64| b / (t * units.time());
+        ImpedanceBounds {
+            stiffness: (k0 / t, k1 / t),
+            damping: (damping(b0), damping(b1)),
+            equilibrium: (e0.to_radians(), e1.to_radians()),
+        }
+    }
 }
 
 /// `[prosthesis.limits]`: limits on the robotic prosthesis's drive, each optional, imposed
@@ -181,6 +229,7 @@ impl Default for ProsthesisConfig {
             cost_moment_arm: gaitopt_costs::DEFAULT_R_METRES,
             eps: 0.01,
             limits: DriveLimitsConfig::default(),
+            impedance: ImpedanceConfig::default(),
         }
     }
 }
@@ -548,6 +597,16 @@ impl Config {
         let phases = phase_sequence(&model, &PAPER_PHASES)?;
         let prosthesis = match self.prosthesis.kind {
             ProsthesisKind::Robotic => Prosthesis::Robotic,
+            ProsthesisKind::Impedance => {
+                if model.actuators().is_empty() {
+                    return Err(invalid(
+                        "prosthesis.kind",
+                        "impedance",
+                        "a model with a prosthesis motor",
+                    ));
+                }
+                Prosthesis::Impedance(self.prosthesis.impedance.resolve(&units))
+            }
             ProsthesisKind::Passive => {
                 let foot = model
                     .legs()

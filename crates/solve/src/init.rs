@@ -132,9 +132,38 @@ pub fn read_init(
         start.source_lambda = crate::predict::same_but_lambda(&doc.problem, config);
         return Ok(start);
     }
+    if let Some(start) = other_params(&doc, &start.x, problem) {
+        return Ok(start);
+    }
     map_model(&doc, &start.x, problem).map_err(|reason| InitError::Unmappable {
         path: path.to_path_buf(),
         reason,
+    })
+}
+
+/// The nodes of `x` (a solution of the same model and grid) with the parameters after
+/// the nodes that `problem` has: an ideal-torque (robotic) solution as the start of an
+/// impedance problem gets the law fitted to its node torques, an impedance solution as
+/// the start of a robotic problem loses its law's parameters. The multipliers are
+/// dropped (the rows differ). `None` when the nodes do not fit.
+fn other_params(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Option<WarmStart> {
+    let layout = problem.layout();
+    let from = doc.layout.as_ref()?;
+    let same = from.phases == layout.phases
+        && from.segments == layout.segments
+        && from.nx == layout.nx
+        && from.nu == layout.nu;
+    let nodes = layout.params_start();
+    if !same || x.len() < nodes || doc.coordinates != problem.model.coordinate_names() {
+        return None;
+    }
+    let mut z = x[..nodes].to_vec();
+    z.resize(layout.len(), 0.0);
+    gaitopt_transcription::impedance::fill_initial_params(problem, &mut z);
+    Some(WarmStart {
+        x: z,
+        multipliers: None,
+        source_lambda: None,
     })
 }
 
@@ -155,6 +184,7 @@ fn map_model(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Result<War
         segments,
         nx,
         nu,
+        ..
     }) = doc.layout
     else {
         return Err(MapError::NoLayout);
@@ -253,6 +283,7 @@ fn map_model(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Result<War
             z[cs + model.muscles().len() + a_i] = (torque / a.torque_limit).clamp(-1.0, 1.0);
         }
     }
+    gaitopt_transcription::impedance::fill_initial_params(problem, &mut z);
     Ok(WarmStart {
         x: z,
         multipliers: None,

@@ -10,6 +10,7 @@
 
 pub mod clearance;
 pub mod config;
+pub mod impedance;
 pub mod init;
 pub mod optima;
 pub mod predict;

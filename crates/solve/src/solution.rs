@@ -278,6 +278,7 @@ pub fn summary(nlp: &GaitNlp, z: &[f64], samples: &[DenseSample]) -> Summary {
         ankle_muscle_cost_share: ankle_share,
         prosthesis,
         swing_clearance: clearance,
+        impedance: crate::impedance::summary(problem, z, samples),
     }
 }
 
@@ -462,6 +463,7 @@ pub fn document(
             segments: layout.segments,
             nx: layout.nx,
             nu: layout.nu,
+            params: layout.params,
         }),
         decision_vector: z.to_vec(),
         multipliers: multiplier_record(best.result.multipliers.as_ref(), z.len()),

@@ -291,6 +291,7 @@ pub fn guess_from(problem: &GaitProblem, layout: &Layout, params: &GuessParams) 
         }
     }
     z[layout.state(Node { phase: 0, seg: 0 }).start] = 0.0;
+    crate::impedance::fill_initial_params(problem, &mut z);
     z
 }
 

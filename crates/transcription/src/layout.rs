@@ -5,7 +5,9 @@
 //! controls there. Controls are piecewise linear and continuous, so a segment's end
 //! control is the next node's control (the last node wraps to the first: one stride is
 //! periodic). For the amputee default (P = 8, N = 6, nq = 9, nu = 14) this is
-//! `8 + 8 * 6 * 32 = 1544` unknowns.
+//! `8 + 8 * 6 * 32 = 1544` unknowns. Parameters that belong to no node (the impedance
+//! law's, [`crate::impedance`]) follow at the end, so the node indices do not depend on
+//! them.
 
 use std::ops::Range;
 
@@ -20,6 +22,8 @@ pub struct Layout {
     pub nx: usize,
     /// Control size (muscles + actuators).
     pub nu: usize,
+    /// Parameters after the nodes (0 for every prosthesis but the impedance one).
+    pub params: usize,
 }
 
 /// A shooting node: phase and segment within it.
@@ -34,7 +38,18 @@ pub struct Node {
 impl Layout {
     /// Total number of unknowns.
     pub fn len(&self) -> usize {
+        self.params_start() + self.params
+    }
+
+    /// Index of the first parameter after the nodes.
+    pub fn params_start(&self) -> usize {
         self.phases + self.nodes() * (self.nx + self.nu)
+    }
+
+    /// Index of parameter `k` after the nodes.
+    pub fn param(&self, k: usize) -> usize {
+        debug_assert!(k < self.params);
+        self.params_start() + k
     }
 
     /// Always false: a layout has at least its durations.
@@ -108,6 +123,7 @@ mod tests {
             segments: 6,
             nx: 18,
             nu: 14,
+            params: 0,
         };
         assert_eq!(l.len(), 1544);
     }
@@ -119,6 +135,7 @@ mod tests {
             segments: 2,
             nx: 4,
             nu: 2,
+            params: 0,
         };
         let mut seen = vec![false; l.len()];
         for p in 0..l.phases {
@@ -140,6 +157,7 @@ mod tests {
             segments: 2,
             nx: 1,
             nu: 1,
+            params: 0,
         };
         assert_eq!(l.next(Node { phase: 0, seg: 1 }), Node { phase: 1, seg: 0 });
         assert_eq!(l.next(Node { phase: 1, seg: 1 }), Node { phase: 0, seg: 0 });

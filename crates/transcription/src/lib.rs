@@ -20,6 +20,7 @@
 pub mod dynamics;
 pub mod guess;
 pub mod hessian;
+pub mod impedance;
 pub mod integrate;
 pub mod layout;
 pub mod nlp;
@@ -34,8 +35,8 @@ pub use hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
 pub use layout::{Layout, Node};
 pub use nlp::{EvalFailure, EvalStats, GaitNlp, HessianModel};
 pub use problem::{
-    lambda_allowed, phase_sequence, DriveLimits, GaitProblem, Phase, ProblemError, Prosthesis,
-    ProsthesisKind, Symmetry, PAPER_PHASES,
+    lambda_allowed, phase_sequence, DriveLimits, GaitProblem, ImpedanceBounds, Phase, ProblemError,
+    Prosthesis, ProsthesisKind, Symmetry, PAPER_PHASES,
 };
 pub use rows::{RowKind, RowMeta};
 pub use sensitivity::{SensitivityError, Tangent};

@@ -91,6 +91,8 @@ pub struct GaitNlp {
     hessian: HessianStrategy,
     /// Per segment, the nonlinear row terms `(row, term)` whose curvature it carries.
     seg_terms: Vec<Vec<(usize, Term)>>,
+    /// The impedance law, with an impedance prosthesis.
+    impedance: Option<crate::impedance::ImpedanceLaw>,
 }
 
 impl GaitNlp {
@@ -120,6 +122,7 @@ impl GaitNlp {
             start: initial.clone(),
             hessian: HessianStrategy::None,
             seg_terms: Vec::new(),
+            impedance: crate::impedance::ImpedanceLaw::of(&problem),
             problem,
         };
         nlp.evaluate(&initial, true)?;
@@ -219,15 +222,17 @@ impl GaitNlp {
         (cm, cp, t)
     }
 
-    /// Objective weights `(w_met, w_pros)`: `(lambda, 1 - lambda)` with a robotic
-    /// prosthesis; a passive one spends no energy and a model without an actuator has no
+    /// Objective weights `(w_met, w_pros)`: `(lambda, 1 - lambda)` with a motor (robotic
+    /// or impedance prosthesis); a passive one spends no energy and a model without an actuator has no
     /// prosthesis cost, so both weigh the human cost alone.
     pub fn weights(&self) -> (f64, f64) {
         match (
             &self.problem.prosthesis,
             self.problem.model.actuators().is_empty(),
         ) {
-            (Prosthesis::Robotic, false) => (self.problem.lambda, 1.0 - self.problem.lambda),
+            (Prosthesis::Robotic | Prosthesis::Impedance(_), false) => {
+                (self.problem.lambda, 1.0 - self.problem.lambda)
+            }
             _ => (1.0, 0.0),
         }
     }

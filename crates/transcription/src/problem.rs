@@ -104,6 +104,9 @@ pub enum ProsthesisKind {
     Robotic,
     /// Spring-damper.
     Passive,
+    /// A motor run by a phase-based impedance law whose parameters are optimised with
+    /// the gait ([`crate::impedance`]).
+    Impedance,
 }
 
 /// How the prosthetic ankle is actuated, with the parameters of its law.
@@ -118,6 +121,22 @@ pub enum Prosthesis {
         /// Damping, non-dimensional.
         damping: f64,
     },
+    /// A motor whose torque follows `tau = -K_k (theta - theta0_k) - B_k theta_rate` at
+    /// every node, with the parameters of each controller phase `k` decision variables
+    /// ([`crate::impedance`]); the bounds on them.
+    Impedance(ImpedanceBounds),
+}
+
+/// Bounds on the parameters of the impedance law, non-dimensional (torque `M g l`, time
+/// `sqrt(l/g)`), each `(lower, upper)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImpedanceBounds {
+    /// Stiffness `K`, per radian.
+    pub stiffness: (f64, f64),
+    /// Damping `B`, per radian per time unit.
+    pub damping: (f64, f64),
+    /// Equilibrium angle `theta0`, rad (held through `K theta_lo <= K theta0 <= K theta_hi`).
+    pub equilibrium: (f64, f64),
 }
 
 impl Prosthesis {
@@ -126,7 +145,15 @@ impl Prosthesis {
         match self {
             Prosthesis::Robotic => ProsthesisKind::Robotic,
             Prosthesis::Passive { .. } => ProsthesisKind::Passive,
+            Prosthesis::Impedance(_) => ProsthesisKind::Impedance,
         }
+    }
+
+    /// Whether the motor torque is a control of the problem (robotic and impedance; the
+    /// passive foot's torque follows from its state). The prosthesis cost is then that of
+    /// the control torque.
+    pub fn torque_is_control(&self) -> bool {
+        !matches!(self, Prosthesis::Passive { .. })
     }
 }
 
@@ -311,12 +338,44 @@ impl GaitProblem {
                 );
             }
         }
-        if self.drive.any() && self.prosthesis.kind() != ProsthesisKind::Robotic {
+        if self.drive.any() && self.prosthesis.kind() == ProsthesisKind::Passive {
             return Err(ProblemError::Invalid {
                 field: "prosthesis.limits",
                 value: "set".into(),
-                allowed: "drive limits only with prosthesis.kind = \"robotic\" (a motor)".into(),
+                allowed: "drive limits only with a motor (prosthesis.kind = \"robotic\" or \
+                          \"impedance\")"
+                    .into(),
             });
+        }
+        if let Prosthesis::Impedance(b) = self.prosthesis {
+            for (field, (lo, hi)) in [
+                ("prosthesis.impedance.stiffness", b.stiffness),
+                ("prosthesis.impedance.damping", b.damping),
+                ("prosthesis.impedance.equilibrium", b.equilibrium),
+            ] {
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                    return Err(ProblemError::Invalid {
+                        field,
+                        value: format!("[{lo}, {hi}]"),
+                        allowed: "[lower, upper], finite, lower <= upper".into(),
+                    });
+                }
+            }
+            if b.stiffness.0 < 0.0 {
+                return bad(
+                    "prosthesis.impedance.stiffness (lower bound)",
+                    b.stiffness.0,
+                    "a stiffness >= 0: the law's equilibrium is bounded through K theta0, \
+                     whose bounds keep their direction only for K >= 0",
+                );
+            }
+            if self.model.actuators().len() != 1 {
+                return Err(ProblemError::Invalid {
+                    field: "prosthesis.kind",
+                    value: "\"impedance\"".into(),
+                    allowed: "a model with one prosthesis actuator".into(),
+                });
+            }
         }
         let d = &self.drive;
         for (field, v) in [
@@ -346,6 +405,7 @@ impl GaitProblem {
             segments: self.segments,
             nx: self.nx(),
             nu: self.nu(),
+            params: crate::impedance::n_params(self),
         }
     }
 

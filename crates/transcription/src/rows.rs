@@ -34,6 +34,10 @@ pub enum RowKind {
     DriveEnvelope,
     /// The prosthesis power within `prosthesis.limits.power` (at the nodes).
     DrivePower,
+    /// The impedance prosthesis's torque equals its law at the node.
+    ImpedanceLaw,
+    /// The impedance law's equilibrium within its bounds (`K theta_lo <= K theta0 <= K theta_hi`).
+    ImpedanceEquilibrium,
 }
 
 impl RowKind {
@@ -54,6 +58,8 @@ impl RowKind {
             RowKind::DrivePeak => "drive_peak",
             RowKind::DriveEnvelope => "drive_envelope",
             RowKind::DrivePower => "drive_power",
+            RowKind::ImpedanceLaw => "impedance_law",
+            RowKind::ImpedanceEquilibrium => "impedance_equilibrium",
         }
     }
 }

@@ -145,7 +145,7 @@ pub fn evaluate(
         let c = act.coordinate;
         let k = nm + a;
         match problem.prosthesis {
-            Prosthesis::Robotic => {
+            Prosthesis::Robotic | Prosthesis::Impedance(_) => {
                 let r = prosthesis_rate(
                     problem,
                     Dual::<3>::variable(u[k], 0),
@@ -196,7 +196,7 @@ pub fn hessians(
     for (a, act) in model.actuators().iter().enumerate() {
         let k = nm + a;
         out.pros_hess[a] = match problem.prosthesis {
-            Prosthesis::Robotic => {
+            Prosthesis::Robotic | Prosthesis::Impedance(_) => {
                 prosthesis_rate(
                     problem,
                     Dual2::<3>::variable(u[k], 0),

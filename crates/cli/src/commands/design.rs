@@ -8,7 +8,7 @@
 use anyhow::Context;
 use clap::{Args as ClapArgs, ValueEnum};
 use gaitopt_design::battery::BatteryOptions;
-use gaitopt_design::charts::{fit_chart, front_chart, work_loop};
+use gaitopt_design::charts::{fit_chart, front_chart, torque_chart, work_loop};
 use gaitopt_design::firmware::Table;
 use gaitopt_design::front::{front_points, read_front};
 use gaitopt_design::markdown::markdown;
@@ -46,6 +46,13 @@ pub struct Args {
     /// `--where symmetry=false` (repeatable; compared with the summary's cells as text).
     #[arg(long = "where", value_name = "KEY=VALUE", value_parser = parse_where)]
     pub filters: Vec<(String, String)>,
+    /// Other solutions to compare the human cost with (repeatable; a folder stands for its
+    /// solution.json and every */solution.json), e.g. the ideal-torque optimum at the same
+    /// lambda and passive solutions: the report gives the human-cost difference against
+    /// each and marks the best of each prosthesis kind; their torques are drawn against
+    /// this solution's (torque-compare.svg).
+    #[arg(long, value_name = "FILE|DIR")]
+    pub compare: Vec<PathBuf>,
     /// Output folder (default: the solution's or the sweep's folder).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -77,7 +84,13 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         return front(&args, &motors, &options);
     }
     let (sol, path) = read_solution(&crate::files::solution(&args.input)?)?;
-    let report = design(&sol, &path, &motors, &options)?;
+    let mut report = design(&sol, &path, &motors, &options)?;
+    let others = compared(&args.compare)?;
+    let refs: Vec<(gaitopt_results::SolutionFile, &Path)> = others
+        .iter()
+        .map(|(s, p)| (s.clone(), p.as_path()))
+        .collect();
+    report.comparison = gaitopt_design::compare::compare(&sol, &refs);
     let out = args.out.clone().unwrap_or_else(|| folder_of(&path));
     let md = markdown(&report);
     let json = gaitopt_results::to_pretty_json(&report) + "\n";
@@ -96,25 +109,46 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         &[(label.clone(), &profile)],
         &format!("Prosthesis work loop and power, {label}"),
     );
-    let fitted = fit_chart(
-        &profile,
-        &report.fit,
-        &format!("Optimal against fitted impedance torque, {label}"),
-    );
+    let fit_title = if report.law == "optimised" {
+        format!("Applied torque against the optimised impedance law, {label}")
+    } else {
+        format!("Optimal against fitted impedance torque, {label}")
+    };
+    let fitted = fit_chart(&profile, &report.fit, &report.law, &fit_title);
+    let mut torques = vec![(
+        format!("this solution ({})", kind_label(&sol)),
+        profile.clone(),
+    )];
+    for ((o, p), c) in others.iter().zip(&report.comparison) {
+        if c.kind != "none" {
+            let lambda = c.lambda.map(|l| format!(", λ = {l}")).unwrap_or_default();
+            torques.push((format!("{}{lambda}", c.kind), Profile::from_solution(o, p)?));
+        }
+    }
     let texts = [
         ("design.md", md.clone()),
         ("design.json", json.clone()),
         ("impedance.json", table.to_json()),
         ("impedance.toml", table.to_toml()),
     ];
+    let mut charts = vec![loops, fitted];
+    if torques.len() > 1 {
+        let labelled: Vec<(String, &Profile)> =
+            torques.iter().map(|(l, p)| (l.clone(), p)).collect();
+        charts.push(torque_chart(
+            &labelled,
+            &format!("Prosthesis torque against the compared solutions, {label}"),
+        ));
+    }
     let mut names: Vec<String> = texts.iter().map(|(n, _)| n.to_string()).collect();
-    names.extend(figure_files(&[loops.name(), fitted.name()]));
+    let stems: Vec<&str> = charts.iter().map(|c| c.name()).collect();
+    names.extend(figure_files(&stems));
     claim_all(&out, &names, args.force)?;
     let mut written = Vec::new();
     for (name, text) in &texts {
         written.push(write(&out, name, text)?);
     }
-    for fig in [&loops, &fitted] {
+    for fig in &charts {
         written.extend(gaitopt_figures::save(
             fig,
             &out,
@@ -138,6 +172,55 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The solutions of `--compare`, each with its file: a file as it is, a folder as its
+/// solution.json and every */solution.json (sorted).
+fn compared(paths: &[PathBuf]) -> anyhow::Result<Vec<(gaitopt_results::SolutionFile, PathBuf)>> {
+    let mut files = Vec::new();
+    for p in paths {
+        if !p.is_dir() {
+            files.push(p.clone());
+            continue;
+        }
+        let own = p.join(gaitopt_results::SOLUTION_FILE);
+        let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+            .with_context(|| format!("--compare {}: cannot list the folder", p.display()))?
+            .filter_map(|e| {
+                e.ok()
+                    .map(|e| e.path().join(gaitopt_results::SOLUTION_FILE))
+            })
+            .filter(|f| f.is_file())
+            .collect();
+        found.sort();
+        if own.is_file() {
+            found.insert(0, own);
+        }
+        if found.is_empty() {
+            anyhow::bail!(
+                "--compare {}: the folder holds no solution.json (nor */solution.json)",
+                p.display()
+            );
+        }
+        files.extend(found);
+    }
+    files
+        .into_iter()
+        .map(|f| {
+            let (sol, path) =
+                read_solution(&f).with_context(|| format!("--compare {}", f.display()))?;
+            Ok((sol, path))
+        })
+        .collect()
+}
+
+/// `prosthesis.kind` of a solution as its file records it.
+fn kind_label(sol: &gaitopt_results::SolutionFile) -> String {
+    sol.problem
+        .pointer("/prosthesis/kind")
+        .and_then(|v| v.as_str())
+        .unwrap_or("robotic")
+        .to_string()
 }
 
 /// The motors and the options from the arguments.

@@ -103,6 +103,16 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             d.phase
         );
     }
+    if let Some(m) = &r.impedance {
+        crate::say!(
+            "  impedance law between nodes   RMS {:.2} N m, largest {:.2} N m in {} (the \
+             continuous law at the fine states minus the applied torque; reported, not checked: \
+             the problem holds the law at the nodes)",
+            m.rms_nm,
+            m.max_nm,
+            m.phase
+        );
+    }
     crate::say!(
         "  human cost rate               stored {:.6}  recomputed {:.6}",
         r.human.0,

@@ -98,7 +98,41 @@ impl ProsthesisConfig {
             "a length in (0, 2) m",
         )?;
         require(self.eps >= 0.0, "prosthesis.eps", self.eps, ">= 0")?;
+        self.impedance.validate()?;
         self.limits.validate(self.kind)
+    }
+}
+
+impl super::ImpedanceConfig {
+    /// Each range finite and ordered; the stiffness non-negative, the equilibrium within
+    /// a half turn.
+    fn validate(&self) -> Result<(), ConfigError> {
+        for (name, [lo, hi], allowed) in [
+            (
+                "prosthesis.impedance.stiffness",
+                self.stiffness,
+                "[min, max] N m/rad with 0 <= min <= max (finite)",
+            ),
+            (
+                "prosthesis.impedance.damping",
+                self.damping,
+                "[min, max] N m s/rad with min <= max (finite)",
+            ),
+            (
+                "prosthesis.impedance.equilibrium",
+                self.equilibrium,
+                "[min, max] degrees with -180 <= min <= max <= 180",
+            ),
+        ] {
+            let ordered = lo.is_finite() && hi.is_finite() && lo <= hi;
+            let ranged = match name {
+                "prosthesis.impedance.stiffness" => lo >= 0.0,
+                "prosthesis.impedance.equilibrium" => lo >= -180.0 && hi <= 180.0,
+                _ => true,
+            };
+            require(ordered && ranged, name, format!("[{lo}, {hi}]"), allowed)?;
+        }
+        Ok(())
     }
 }
 
@@ -108,11 +142,12 @@ impl super::DriveLimitsConfig {
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn validate(&self, kind: super::ProsthesisKind) -> Result<(), ConfigError> {
         let any = self.speed.is_some() || self.power.is_some() || self.motor.is_some();
-        if any && kind != super::ProsthesisKind::Robotic {
+        if any && kind == super::ProsthesisKind::Passive {
             return Err(invalid(
                 "prosthesis.limits",
                 "set",
-                "drive limits only with prosthesis.kind = \"robotic\" (a passive foot has no motor)",
+                "drive limits only with a motor, prosthesis.kind = \"robotic\" or \"impedance\" \
+                 (a passive foot has no motor)",
             ));
         }
         if let Some(w) = self.speed {

@@ -15,7 +15,9 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 mod drive;
+mod impedance;
 pub use drive::DriveExcursion;
+pub use impedance::LawMismatch;
 
 /// Why a solution file could not be verified (a failed check is not an error: it is in
 /// the [`Report`]).
@@ -132,6 +134,9 @@ pub struct Report {
     /// Each drive limit the problem sets (`prosthesis.limits`), with the largest fraction
     /// of it on the fine integration, largest first (empty without limits).
     pub drive: Vec<DriveExcursion>,
+    /// With an impedance prosthesis: its continuous law against the applied torque on the
+    /// fine integration.
+    pub impedance: Option<LawMismatch>,
     /// Metres per non-dimensional length (for reports in mm).
     pub length_m: f64,
     /// Human cost rate: stored, recomputed with the fine integrator.
@@ -178,6 +183,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
     let (mut drift, mut contact_drift, mut cm, mut cp) = (0.0_f64, 0.0_f64, 0.0, 0.0);
     let mut excursions = Excursions::new(&problem.model);
     let mut drive = drive::DriveCheck::new(&problem);
+    let mut law = impedance::LawCheck::new(&problem, &z);
     for node in layout.all_nodes() {
         let next = layout.next(node);
         let phase = &problem.phases[node.phase];
@@ -195,6 +201,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
         cp += out.cost[1];
         excursions.add(&rec, &phase.name);
         drive.add(&rec, &phase.name);
+        law.add(&rec, node.phase, &phase.name);
         // contact points of the phase stay on the ground and at rest
         for s in &rec {
             for &pt in phase.contacts.points() {
@@ -281,6 +288,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
         clearance,
         range_of_motion: excursions.report(problem.model.coordinate_names()),
         drive: drive.report(),
+        impedance: law.report(),
         length_m,
         human,
         prosthesis: pros,

@@ -41,13 +41,27 @@ pub(super) fn variable_bounds(p: &GaitProblem, l: &Layout) -> (Vec<f64>, Vec<f64
             if i < nm {
                 lo[cs + i] = 0.0;
                 hi[cs + i] = 1.0;
-            } else if p.prosthesis == Prosthesis::Robotic {
+            } else if p.prosthesis.torque_is_control() {
                 lo[cs + i] = -1.0;
                 hi[cs + i] = 1.0;
             } else {
                 lo[cs + i] = 0.0;
                 hi[cs + i] = 0.0;
             }
+        }
+    }
+    // the impedance law's parameters (K, K theta0, B) per controller phase; K theta0 is
+    // bounded by rows (its bounds move with K), here only by the widest it can be
+    if let (Some(law), Prosthesis::Impedance(b)) =
+        (crate::impedance::ImpedanceLaw::of(p), p.prosthesis)
+    {
+        let (lo_t, hi_t) = b.equilibrium;
+        let c_max = b.stiffness.1 * lo_t.abs().max(hi_t.abs());
+        for k in 0..law.phases() {
+            let [ck, cc, cb] = law.columns(l, k);
+            (lo[ck], hi[ck]) = b.stiffness;
+            (lo[cc], hi[cc]) = (-c_max, c_max);
+            (lo[cb], hi[cb]) = b.damping;
         }
     }
     // the stride starts with the hip at x = 0 (removes the free horizontal translation)

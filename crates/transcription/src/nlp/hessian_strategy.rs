@@ -39,6 +39,9 @@ pub(super) struct BlockPattern {
     pub blocks: PartitionedQuasiNewton,
     /// Positions in the pattern of the duration rows, `phases x unknowns`.
     pub duration_pos: Vec<usize>,
+    /// Per impedance-law row: the row, the positions of its two products `K theta` and
+    /// `B rate`, and their coefficient (`1 / S`).
+    pub impedance_pos: Vec<(usize, [usize; 2], f64)>,
     /// Buffers reused between evaluations.
     jac: Vec<f64>,
     extra: Vec<f64>,
@@ -218,12 +221,36 @@ impl GaitNlp {
             .element
             .iter()
             .zip(&self.meta.kind)
-            .map(|(&e, &k)| (k != RowKind::Symmetry).then_some(e))
+            .map(|(&e, &k)| {
+                let linear_here = matches!(
+                    k,
+                    RowKind::Symmetry | RowKind::ImpedanceLaw | RowKind::ImpedanceEquilibrium
+                );
+                (!linear_here).then_some(e)
+            })
             .collect();
         let n = l.len();
         let durations = 0..l.phases;
-        let extra = durations.flat_map(|p| (0..n).map(move |j| (j, l.duration(p))));
+        let impedance = self.impedance_products();
+        let extra = durations
+            .flat_map(|p| (0..n).map(move |j| (j, l.duration(p))))
+            .chain(
+                impedance
+                    .iter()
+                    .flat_map(|(_, pairs, _)| pairs.iter().copied()),
+            );
         let blocks = PartitionedQuasiNewton::new(kind, blocks, &self.pattern, &row_block, extra, 2);
+        let impedance_pos = impedance
+            .iter()
+            .map(|&(row, [a, b], coef)| {
+                let pos = |(i, j)| {
+                    blocks
+                        .position(i, j)
+                        .expect("the impedance products are in the pattern by construction")
+                };
+                (row, [pos(a), pos(b)], coef)
+            })
+            .collect();
         let duration_pos = (0..l.phases)
             .flat_map(|p| {
                 let blocks = &blocks;
@@ -237,10 +264,45 @@ impl GaitNlp {
         BlockPattern {
             blocks,
             duration_pos,
+            impedance_pos,
             jac: Vec::new(),
             extra: Vec::new(),
             exact: Vec::new(),
             grad: Vec::new(),
+        }
+    }
+
+    /// The products of the impedance-law rows: per row, its `(K, theta)` and `(B, rate)`
+    /// column pairs and their coefficient `1 / S` (none without an impedance prosthesis).
+    fn impedance_products(&self) -> Vec<(usize, [(usize, usize); 2], f64)> {
+        let Some(law) = &self.impedance else {
+            return Vec::new();
+        };
+        let l = self.layout;
+        let nq = self.problem.model.nq();
+        let mut nodes = l.all_nodes();
+        self.meta
+            .kind
+            .iter()
+            .enumerate()
+            .filter(|(_, &k)| k == RowKind::ImpedanceLaw)
+            .map(|(row, _)| {
+                let node = nodes.next().expect("one law row per node");
+                let [ck, _, cb] = law.columns(&l, law.group[node.phase]);
+                let xs = l.state(node).start;
+                let pairs = [(ck, xs + law.coordinate), (cb, xs + nq + law.coordinate)];
+                (row, pairs, 1.0 / law.torque_limit)
+            })
+            .collect()
+    }
+
+    /// Adds the impedance-law rows' curvature (`lambda_row / S` on each of its two
+    /// products) into `values`.
+    fn add_impedance_curvature(b: &BlockPattern, mult_g: &[f64], values: &mut [f64]) {
+        for &(row, pos, coef) in &b.impedance_pos {
+            for p in pos {
+                values[p] += mult_g[row] * coef;
+            }
         }
     }
 
@@ -364,6 +426,7 @@ impl GaitNlp {
         values.fill(0.0);
         b.blocks.add_to(1.0, values);
         self.add_duration_terms(b, sigma, values);
+        Self::add_impedance_curvature(b, mult_g, values);
         b.jac = jac;
     }
 
@@ -458,6 +521,7 @@ impl GaitNlp {
             s.pattern.blocks.add_dense_block(*k, dense, values);
         }
         self.add_duration_terms(&mut s.pattern, sigma, values);
+        Self::add_impedance_curvature(&s.pattern, mult_g, values);
         Ok(())
     }
 

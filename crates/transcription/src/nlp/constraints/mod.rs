@@ -5,10 +5,12 @@
 //! segments in node order and binds every kind to each, in a fixed order (the row order).
 //!
 //! Every row depends only on its segment's parameters `(x_k, s_k, s_{k+1}, T_p)`, the
-//! next node's state and, for the stride, the phase durations.
+//! next node's state and, for the stride, the phase durations; the impedance law's rows
+//! also on the law's parameters after the nodes.
 
 use super::cache::Cache;
 use super::GaitNlp;
+use crate::impedance::ImpedanceLaw;
 use crate::integrate::SegmentResult;
 use crate::layout::{Layout, Node};
 use crate::problem::{GaitProblem, Phase};
@@ -20,6 +22,7 @@ mod clearance;
 mod contact_force;
 mod continuity;
 mod drive;
+mod impedance;
 mod impulse;
 mod muscle;
 mod symmetry;
@@ -36,9 +39,10 @@ pub(super) trait SegmentConstraint {
 }
 
 /// Every kind, in the order its rows appear within a segment.
-const KINDS: [&dyn SegmentConstraint; 8] = [
+const KINDS: [&dyn SegmentConstraint; 9] = [
     &muscle::MuscleBounds,
     &drive::DriveRows,
+    &impedance::ImpedanceRows,
     &contact_force::ContactForces,
     &clearance::Clearance,
     &symmetry::Symmetry,
@@ -85,6 +89,8 @@ pub(super) struct Segment<'a> {
     pub jac: bool,
     /// Control scales of the problem.
     pub scales: &'a [f64],
+    /// The impedance law, with an impedance prosthesis.
+    pub impedance: Option<&'a ImpedanceLaw>,
 }
 
 impl Segment<'_> {
@@ -155,6 +161,7 @@ impl GaitNlp {
                 np,
                 jac,
                 scales: &scales,
+                impedance: self.impedance.as_ref(),
             };
             for kind in KINDS {
                 kind.bind(&s, rows, &mut e);
