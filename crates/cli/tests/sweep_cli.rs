@@ -388,6 +388,7 @@ fn every_shipped_sweep_file_checks_out() {
         ("fig3a.toml", 26, 2),
         ("fig3a-one-seed.toml", 20, 2),
         ("fig3a-speed-limit.toml", 10, 2),
+        ("impedance-front.toml", 8, 2),
         ("fig3a-passive.toml", 4, 1),
         ("fig3a-non-amputee.toml", 1, 1),
         ("fig4a.toml", 50, 5),
