@@ -127,8 +127,12 @@ pub fn text(s: &Solution) -> String {
             let _ = writeln!(
                 o,
                 "  impedance law (optimised), tau = -K (theta - theta0) - B thetadot; the continuous law \
-                 against the applied torque: RMS {:.2} N m, largest {:.2} N m",
-                imp.between_nodes_rms_nm, imp.between_nodes_max_nm
+                 against the applied torque: RMS {:.2} N m, largest {:.2} N m; away from the phase \
+                 switches RMS {:.2} N m, largest {:.2} N m",
+                imp.between_nodes_rms_nm,
+                imp.between_nodes_max_nm,
+                imp.away_from_switches_rms_nm,
+                imp.away_from_switches_max_nm
             );
             for ph in &imp.phases {
                 let _ = writeln!(

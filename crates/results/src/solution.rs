@@ -393,7 +393,7 @@ pub struct Summary {
 
 /// `summary.impedance`: the law `tau = -K (theta - theta0) - B theta_rate` of an impedance
 /// prosthesis, one set of parameters per controller phase.
-#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 #[serde(default)]
 pub struct ImpedanceSummary {
     /// One law per controller phase, in parameter order (heel contact, flat foot, toe
@@ -409,6 +409,28 @@ pub struct ImpedanceSummary {
     #[serde(deserialize_with = "nullable")]
     #[schemars(with = "Option<f64>")]
     pub between_nodes_max_nm: f64,
+    /// The RMS without the last segment before each switch of controller phase, N m: the
+    /// law switches at the gait event, while the applied torque, continuous, ramps into
+    /// the next phase's law over that segment.
+    #[serde(deserialize_with = "nullable")]
+    #[schemars(with = "Option<f64>")]
+    pub away_from_switches_rms_nm: f64,
+    /// Largest absolute difference there, N m.
+    #[serde(deserialize_with = "nullable")]
+    #[schemars(with = "Option<f64>")]
+    pub away_from_switches_max_nm: f64,
+}
+
+impl Default for ImpedanceSummary {
+    fn default() -> Self {
+        Self {
+            phases: Vec::new(),
+            between_nodes_rms_nm: nan(),
+            between_nodes_max_nm: nan(),
+            away_from_switches_rms_nm: nan(),
+            away_from_switches_max_nm: nan(),
+        }
+    }
 }
 
 /// One controller phase of [`ImpedanceSummary`].

@@ -42,25 +42,52 @@ pub fn summary(
             }
         })
         .collect();
-    let (rms, max) = mismatch(problem, &law, z, samples);
+    let all = mismatch(problem, &law, z, samples, |_| true);
+    let blends = blend_windows(problem, &law, z);
+    let away = mismatch(problem, &law, z, samples, |t| {
+        !blends.iter().any(|&(a, b)| t > a && t <= b)
+    });
     Some(ImpedanceSummary {
         phases,
-        between_nodes_rms_nm: rms * torque,
-        between_nodes_max_nm: max * torque,
+        between_nodes_rms_nm: all.0 * torque,
+        between_nodes_max_nm: all.1 * torque,
+        away_from_switches_rms_nm: away.0 * torque,
+        away_from_switches_max_nm: away.1 * torque,
     })
 }
 
+/// The stride times `(from, to]` of the last segment of every contact phase that is followed
+/// by another controller phase: there the applied torque, continuous, ramps from this
+/// phase's law to the next one's, which the law itself switches at the event.
+pub fn blend_windows(problem: &GaitProblem, law: &ImpedanceLaw, z: &[f64]) -> Vec<(f64, f64)> {
+    let layout = problem.layout();
+    let n = layout.phases;
+    let mut start = 0.0;
+    let mut out = Vec::new();
+    for p in 0..n {
+        let d = z[layout.duration(p)];
+        if law.group[p] != law.group[(p + 1) % n] {
+            out.push((start + d * (1.0 - 1.0 / layout.segments as f64), start + d));
+        }
+        start += d;
+    }
+    out
+}
+
 /// Time-weighted RMS and largest absolute value of the law's torque at each sample's state
-/// minus the applied torque, non-dimensional (trapezoid weights within each phase).
+/// minus the applied torque, non-dimensional (trapezoid weights within each phase), over
+/// the samples whose stride time `keep` accepts.
 pub fn mismatch(
     problem: &GaitProblem,
     law: &ImpedanceLaw,
     z: &[f64],
     samples: &[DenseSample],
+    keep: impl Fn(f64) -> bool,
 ) -> (f64, f64) {
+    let samples: Vec<&DenseSample> = samples.iter().filter(|s| keep(s.t)).collect();
     let layout = problem.layout();
     let nq = problem.model.nq();
-    let diff = |s: &DenseSample| {
+    let diff = |s: &&DenseSample| {
         let p = law.params(&layout, z, law.group[s.phase]);
         let c = law.coordinate;
         ImpedanceLaw::torque(p, s.x[c], s.x[nq + c]) - s.torque

@@ -246,3 +246,31 @@ fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
         assert!(c >= kk * b.equilibrium.0 - 1e-9 && c <= kk * b.equilibrium.1 + 1e-9);
     }
 }
+
+/// The torque ramps into the next controller phase's law over the last segment before
+/// each switch; those windows are where the paper's sequence changes the prosthetic foot's
+/// contact: toe-off (HT0T to HT00), heel strike (0T00 to 0TH0), toe-down (0TH0 to 0THT)
+/// and heel-off (00HT to 000T).
+#[test]
+fn the_blend_windows_are_the_last_segments_before_each_switch() {
+    let (nlp, z) = impedance_nlp();
+    let problem = &nlp.problem;
+    let law = ImpedanceLaw::of(problem).unwrap();
+    let windows = gaitopt_solve::impedance::blend_windows(problem, &law, &z);
+    let layout = nlp.layout;
+    let ends: Vec<f64> = (0..layout.phases)
+        .scan(0.0, |t, p| {
+            *t += z[layout.duration(p)];
+            Some(*t)
+        })
+        .collect();
+    let after = [1, 3, 4, 6];
+    assert_eq!(windows.len(), after.len());
+    for (&(a, b), &p) in windows.iter().zip(&after) {
+        let seg = z[layout.duration(p)] / layout.segments as f64;
+        assert!(
+            (b - ends[p]).abs() < 1e-12 && (b - a - seg).abs() < 1e-12,
+            "{a} {b}"
+        );
+    }
+}

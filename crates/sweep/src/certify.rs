@@ -16,7 +16,10 @@
 //! `strategy` (the model is compared by file name, as `--resume` does). A symmetric
 //! solution is feasible for the problem without the symmetry constraint, so a symmetric
 //! job may also beat a free one whose config is equal apart from `symmetry`,
-//! `symmetry_angle` and `symmetry_rate` besides those; never the other way round.
+//! `symmetry_angle` and `symmetry_rate` besides those; never the other way round. In the
+//! same way an impedance prosthesis's solution (`prosthesis.kind = "impedance"`) may beat
+//! the robotic job whose config is equal apart from `prosthesis.kind` and
+//! `prosthesis.impedance`: its torque is one the ideal motor can apply.
 //!
 //! **Repair.** A beaten job is re-solved with its own config from the solution that
 //! beats it most and that it has not yet been tried from (`gaitopt solve ... --init

@@ -105,13 +105,17 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     }
     if !args.quiet && args.only_seed.is_none() {
         eprintln!(
-            "gaitopt solve {}: {} unknowns ({} phases x {} segments x {} + {} durations), {} sub-steps, {} seeds{}",
+            "gaitopt solve {}: {} unknowns ({} phases x {} segments x {} + {} durations{}), {} sub-steps, {} seeds{}",
             args.config.display(),
             layout_len,
             problem.phases.len(),
             problem.segments,
             problem.nx() + problem.nu(),
             problem.phases.len(),
+            match problem.layout().params {
+                0 => String::new(),
+                n => format!(" + {n} impedance-law parameters"),
+            },
             problem.substeps,
             refine_n,
             if screen_n > 0 {

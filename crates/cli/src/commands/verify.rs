@@ -105,12 +105,16 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     }
     if let Some(m) = &r.impedance {
         crate::say!(
-            "  impedance law between nodes   RMS {:.2} N m, largest {:.2} N m in {} (the \
-             continuous law at the fine states minus the applied torque; reported, not checked: \
-             the problem holds the law at the nodes)",
+            "  impedance law between nodes   RMS {:.2} N m, largest {:.2} N m in {}; away from the \
+             phase switches RMS {:.2} N m, largest {:.2} N m (the continuous law at the fine \
+             states minus the applied torque, which ramps into the next phase's law over the \
+             last segment before a switch; reported, not checked: the problem holds the law at \
+             the nodes)",
             m.rms_nm,
             m.max_nm,
-            m.phase
+            m.phase,
+            m.away_rms_nm,
+            m.away_max_nm
         );
     }
     crate::say!(

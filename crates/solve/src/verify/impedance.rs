@@ -16,6 +16,11 @@ pub struct LawMismatch {
     pub max_nm: f64,
     /// The phase where it is largest.
     pub phase: String,
+    /// The RMS without the last segment before each switch of controller phase (where
+    /// the applied torque ramps into the next phase's law).
+    pub away_rms_nm: f64,
+    /// The largest difference there.
+    pub away_max_nm: f64,
 }
 
 /// The running sums of [`LawMismatch`] (inactive without an impedance prosthesis).
@@ -27,6 +32,8 @@ pub(super) struct LawCheck {
     sum: f64,
     span: f64,
     worst: (f64, String),
+    /// The same sums without the blend segments: `(sum, span, largest)`.
+    away: (f64, f64, f64),
 }
 
 impl LawCheck {
@@ -44,11 +51,21 @@ impl LawCheck {
             sum: 0.0,
             span: 0.0,
             worst: (0.0, String::new()),
+            away: (0.0, 0.0, 0.0),
         }
     }
 
-    /// Takes in the samples of one segment of phase `phase` (index `p`, name `name`).
-    pub(super) fn add(&mut self, samples: &[Sample], p: usize, name: &str) {
+    /// Whether segment `seg` of phase `p` is the last before a switch of controller phase.
+    pub(super) fn blends(&self, p: usize, seg: usize, segments: usize) -> bool {
+        self.law.as_ref().is_some_and(|law| {
+            let n = law.group.len();
+            seg + 1 == segments && law.group[p] != law.group[(p + 1) % n]
+        })
+    }
+
+    /// Takes in the samples of one segment of phase `phase` (index `p`, name `name`);
+    /// `blend`: the segment is the last before a switch ([`Self::blends`]).
+    pub(super) fn add(&mut self, samples: &[Sample], p: usize, name: &str, blend: bool) {
         let Some(law) = &self.law else {
             return;
         };
@@ -59,13 +76,21 @@ impl LawCheck {
         for w in samples.windows(2) {
             let (d0, d1) = (diff(&w[0]), diff(&w[1]));
             let h = w[1].t - w[0].t;
-            self.sum += 0.5 * h * (d0 * d0 + d1 * d1);
+            let e = 0.5 * h * (d0 * d0 + d1 * d1);
+            self.sum += e;
             self.span += h;
+            if !blend {
+                self.away.0 += e;
+                self.away.1 += h;
+            }
         }
         for s in samples {
             let d = diff(s).abs();
             if d > self.worst.0 {
                 self.worst = (d, name.to_string());
+            }
+            if !blend {
+                self.away.2 = self.away.2.max(d);
             }
         }
     }
@@ -73,15 +98,13 @@ impl LawCheck {
     /// The mismatch, `None` without an impedance prosthesis.
     pub(super) fn report(self) -> Option<LawMismatch> {
         self.law.as_ref()?;
-        let rms = if self.span > 0.0 {
-            (self.sum / self.span).sqrt()
-        } else {
-            0.0
-        };
+        let rms = |sum: f64, span: f64| if span > 0.0 { (sum / span).sqrt() } else { 0.0 };
         Some(LawMismatch {
-            rms_nm: rms * self.torque_nm,
+            rms_nm: rms(self.sum, self.span) * self.torque_nm,
             max_nm: self.worst.0 * self.torque_nm,
             phase: self.worst.1,
+            away_rms_nm: rms(self.away.0, self.away.1) * self.torque_nm,
+            away_max_nm: self.away.2 * self.torque_nm,
         })
     }
 }

@@ -201,7 +201,8 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
         cp += out.cost[1];
         excursions.add(&rec, &phase.name);
         drive.add(&rec, &phase.name);
-        law.add(&rec, node.phase, &phase.name);
+        let blend = law.blends(node.phase, node.seg, layout.segments);
+        law.add(&rec, node.phase, &phase.name, blend);
         // contact points of the phase stay on the ground and at rest
         for s in &rec {
             for &pt in phase.contacts.points() {

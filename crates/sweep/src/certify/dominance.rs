@@ -1,7 +1,9 @@
 //! The dominance check: job `i` is beaten by the solution of job `j` when `j`'s cost
 //! rates, weighed with `i`'s own weights, undercut `i`'s objective:
 //! `lambda_i h_j + (1 - lambda_i) p_j < J_i` (by more than a relative margin), for jobs of
-//! one decision space, or a symmetric solution against a free job of the same space.
+//! one decision space, or a solution of a more constrained problem against a job of the
+//! less constrained one: a symmetric solution against a free job, an impedance-controlled
+//! prosthesis's solution against the ideal-torque (robotic) job of the same config.
 
 use super::*;
 
@@ -16,6 +18,13 @@ pub struct Point {
     pub free_space: Value,
     /// Whether the solution satisfies the symmetry constraint.
     pub symmetric: bool,
+    /// [`Point::free_space`] without the prosthesis's kind and impedance bounds, for a
+    /// motor (`robotic` or `impedance`; `None` otherwise): an impedance solution is a
+    /// torque profile the ideal motor can apply too.
+    pub motor_space: Option<Value>,
+    /// Whether the solution's torque follows an impedance law (`prosthesis.kind =
+    /// "impedance"`).
+    pub impedance: bool,
     /// Weights of the human and the prosthesis cost rate in its objective.
     pub weights: (f64, f64),
     /// Human cost rate.
@@ -53,10 +62,22 @@ impl Point {
             known(s.total_cost_rate).unwrap_or(weights.0 * human + weights.1 * prosthesis);
         let mut free = SOLVE_KEYS.to_vec();
         free.extend(SYMMETRY_KEYS);
+        let free_space = problem_without(problem, &free);
+        let kind = problem["prosthesis"]["kind"].as_str().unwrap_or("robotic");
+        let motor_space = matches!(kind, "robotic" | "impedance").then(|| {
+            let mut v = free_space.clone();
+            if let Some(p) = v.get_mut("prosthesis").and_then(Value::as_object_mut) {
+                p.remove("kind");
+                p.remove("impedance");
+            }
+            v
+        });
         Some(Point {
             job: job.to_string(),
             space: decision_space(problem),
-            free_space: problem_without(problem, &free),
+            free_space,
+            motor_space,
+            impedance: kind == "impedance",
             symmetric: problem["symmetry"] == true,
             weights,
             human,
@@ -79,8 +100,14 @@ pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
     if i.job == j.job {
         return None;
     }
-    let comparable =
-        i.space == j.space || (!i.symmetric && j.symmetric && i.free_space == j.free_space);
+    // j's problem is i's with more constraints: its solutions are feasible for i
+    let restricts = (!i.symmetric || j.symmetric)
+        && (!i.impedance || j.impedance)
+        && i.motor_space.is_some()
+        && i.motor_space == j.motor_space;
+    let comparable = i.space == j.space
+        || (!i.symmetric && j.symmetric && i.free_space == j.free_space)
+        || restricts;
     if !comparable {
         return None;
     }

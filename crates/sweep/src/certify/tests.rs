@@ -51,6 +51,41 @@ fn a_symmetric_solution_may_beat_a_free_job_but_not_the_other_way_round() {
     assert!(beats(&sym_worse, &sym, DEFAULT_MARGIN).is_some());
 }
 
+/// A point of `kind` (`robotic` or `impedance`), free, otherwise as [`at`].
+fn of_kind(job: &str, kind: &str, lambda: f64, (h, p): (f64, f64)) -> Point {
+    let mut problem = config();
+    problem["lambda"] = json!(lambda);
+    problem["prosthesis"]["kind"] = json!(kind);
+    let doc = solution(json!({"summary": {
+        "human_cost_rate": h, "prosthesis_cost_rate": p,
+        "total_cost_rate": lambda * h + (1.0 - lambda) * p,
+        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}}));
+    Point::new(job, &problem, &doc).unwrap()
+}
+
+#[test]
+fn an_impedance_solution_may_beat_a_robotic_job_but_not_the_other_way_round() {
+    let robotic = of_kind("rob", "robotic", 0.5, (0.26, 0.006)); // J = 0.133
+    let imp = of_kind("imp", "impedance", 0.5, (0.258, 0.0055)); // 0.13175
+    assert!(beats(&robotic, &imp, DEFAULT_MARGIN).is_some());
+    let imp_worse = of_kind("imp2", "impedance", 0.5, (0.30, 0.01));
+    let rob_better = of_kind("rob2", "robotic", 0.5, (0.10, 0.001));
+    assert_eq!(beats(&imp_worse, &rob_better, DEFAULT_MARGIN), None);
+    // impedance jobs compare among themselves
+    assert!(beats(&imp_worse, &imp, DEFAULT_MARGIN).is_some());
+    // a passive solution is no motor's
+    let mut passive = config();
+    passive["prosthesis"]["kind"] = json!("passive");
+    passive["lambda"] = json!(1.0);
+    let doc = solution(
+        json!({"summary": {"human_cost_rate": 0.01, "prosthesis_cost_rate": 0.0,
+        "total_cost_rate": 0.01, "objective_weights": {"human": 1.0, "prosthesis": 0.0}}}),
+    );
+    let p = Point::new("passive", &passive, &doc).unwrap();
+    assert_eq!(p.motor_space, None);
+    assert_eq!(beats(&robotic, &p, DEFAULT_MARGIN), None);
+}
+
 #[test]
 fn different_decision_spaces_are_never_compared() {
     let i = at("i", 0.9, false, (0.30, 0.50));
