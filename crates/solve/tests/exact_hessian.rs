@@ -137,7 +137,10 @@ fn shared_stage_curvature_error_falls_with_the_step_squared() {
 }
 
 /// The same check on the problem variants: passive prosthesis, non-amputee model, the two
-/// other cost models, the symmetry rows, a heavier prosthesis, another speed.
+/// other cost models, the symmetry rows, a heavier prosthesis, another speed, the
+/// impedance prosthesis (its law's parameters at the guess's fit, the law rows' products
+/// in the Hessian outside the segment blocks; `tests/impedance.rs` checks them at random
+/// parameters).
 #[test]
 fn exact_hessian_matches_on_every_variant() {
     let model = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -145,8 +148,9 @@ fn exact_hessian_matches_on_every_variant() {
         .to_string_lossy()
         .into_owned();
     let non_amputee = format!("model={model:?}");
-    let cases: [&[&str]; 6] = [
+    let cases: [&[&str]; 7] = [
         &["prosthesis.kind=\"passive\"", "lambda=1.0", "substeps=30"],
+        &["prosthesis.kind=\"impedance\"", "substeps=1", "segments=2"],
         &[non_amputee.as_str(), "substeps=1", "segments=2"],
         &["cost_model=\"work\"", "substeps=1", "segments=2"],
         &["cost_model=\"force-squared\"", "substeps=1", "segments=2"],

@@ -100,6 +100,7 @@ fn different_decision_spaces_are_never_compared() {
         problem[key] = value;
         j.space = decision_space(&problem);
         j.free_space = j.space.clone();
+        j.motor_space = Some(j.space.clone());
         assert_eq!(beats(&i, &j, DEFAULT_MARGIN), None, "{key}");
     }
     // the solve settings and lambda do not change the decision space
