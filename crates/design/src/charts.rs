@@ -261,7 +261,7 @@ pub fn torque_chart(profiles: &[(String, &Profile)], title: &str) -> Chart {
             series,
             legend_lower_right: false,
         }],
-        note: vec!["Each solution's own stride: the events (heel strike, toe-off) fall at different percentages when the gaits differ.".into()],
+        note: vec!["Each curve over its own stride: the gait events fall at other percentages when the gaits differ.".into()],
     }
 }
 
