@@ -121,7 +121,10 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     )];
     for ((o, p), c) in others.iter().zip(&report.comparison) {
         if c.kind != "none" {
-            let stiffness = c.stiffness.map(|k| format!(", K = {k}")).unwrap_or_default();
+            let stiffness = c
+                .stiffness
+                .map(|k| format!(", K = {k}"))
+                .unwrap_or_default();
             let lambda = c.lambda.map(|l| format!(", λ = {l}")).unwrap_or_default();
             let label = format!("{}{stiffness}{lambda}", c.kind);
             torques.push((label, Profile::from_solution(o, p)?));

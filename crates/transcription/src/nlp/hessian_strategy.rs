@@ -32,6 +32,10 @@ pub enum HessianModel {
     BlockSr1,
 }
 
+/// One impedance-law row's curvature: the row, its `(K, theta)` and `(B, rate)` column
+/// pairs, and their coefficient.
+type LawProducts = (usize, [(usize, usize); 2], f64);
+
 /// The block pattern of the Hessian (segment blocks plus the duration rows), with the
 /// partitioned quasi-Newton state of the block strategies (unused by the others).
 pub(super) struct BlockPattern {
@@ -274,7 +278,7 @@ impl GaitNlp {
 
     /// The products of the impedance-law rows: per row, its `(K, theta)` and `(B, rate)`
     /// column pairs and their coefficient `1 / S` (none without an impedance prosthesis).
-    fn impedance_products(&self) -> Vec<(usize, [(usize, usize); 2], f64)> {
+    fn impedance_products(&self) -> Vec<LawProducts> {
         let Some(law) = &self.impedance else {
             return Vec::new();
         };
