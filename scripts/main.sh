@@ -14,7 +14,12 @@ cargo build --release -p gaitopt-cli
 bin=${CARGO_TARGET_DIR:-target}/release/gaitopt
 out=results/amputee
 status=0
-"$bin" solve configs/paper/amputee.toml --out "$out" --jobs 2 || status=$?
+# each refined seed's full-problem stage is capped at 800 iterations (the config's own cap is
+# 3000): the refinements that reach the best optimum take 300-730, and the one that took
+# 2044 ended at the worst of the four optima and made the job miss its 10 minutes; a seed
+# stopped by the cap is reported as not converged. Without the cap: the same command
+# without `--set solver.max_iter=800` (docs/solve.md, "Searching")
+"$bin" solve configs/paper/amputee.toml --out "$out" --jobs 2 --set solver.max_iter=800 || status=$?
 vstatus=0
 "$bin" verify "$out/solution.json" || vstatus=$?
 [ "$status" -ne 0 ] || status=$vstatus

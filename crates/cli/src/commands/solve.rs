@@ -120,8 +120,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             refine_n,
             if screen_n > 0 {
                 format!(
-                    " refined from {screen_n} screened starts of the guess family ({} iterations each, 1 sub-step)",
-                    config.strategy.screen_max_iter
+                    " refined from {screen_n} screened starts of the guess family (at most {} iterations each, 1 sub-step)",
+                    config.strategy.screen_max_iter.min(config.solver.max_iter)
                 )
             } else if inits.is_empty() {
                 " (members of the guess family, unscreened)".to_string()
@@ -375,8 +375,14 @@ fn run_jobs(
     };
     run_all(jobs, at_once, worker, |job, outcome| {
         let log = job.dir.join(gaitopt_results::LOG_FILE);
+        // a seed that did not converge exits NOT_CONVERGED with its result written: its
+        // `done` line says how it ended
+        let unconverged = |status: &std::process::ExitStatus| {
+            status.code() == Some(i32::from(crate::exit::NOT_CONVERGED))
+                && job.dir.join(gaitopt_results::SOLUTION_FILE).is_file()
+        };
         match outcome {
-            Ok(status) if status.success() => {}
+            Ok(status) if status.success() || unconverged(&status) => {}
             Ok(status) if !args.quiet => eprintln!(
                 "{} ended with {status} ({}); see {}",
                 job.label,
