@@ -33,14 +33,9 @@ pub struct ComparedTo {
     pub best_of_kind: bool,
 }
 
-/// W/kg per non-dimensional cost rate of `sol`.
-fn w_per_kg(sol: &SolutionFile) -> f64 {
-    sol.units.gravity_m_s2.powf(1.5) * sol.units.length_m.sqrt()
-}
-
 /// `prosthesis.kind` of `sol`; `none` for a model without a prosthesis (its torque samples
 /// are all zero and its objective has no prosthesis weight).
-fn kind_of(sol: &SolutionFile) -> String {
+pub fn kind_of(sol: &SolutionFile) -> String {
     let kind = sol
         .problem
         .pointer("/prosthesis/kind")
@@ -56,11 +51,11 @@ fn kind_of(sol: &SolutionFile) -> String {
 /// `sol` (at `path`) against each of `others`, in the order given; the converged solution
 /// with the lowest human cost of each kind is marked `best_of_kind`.
 pub fn compare(sol: &SolutionFile, others: &[(SolutionFile, &Path)]) -> Vec<ComparedTo> {
-    let this = sol.summary.human_cost_rate * w_per_kg(sol);
+    let this = sol.summary.human_cost_rate * sol.units.power_w_per_kg();
     let mut rows: Vec<ComparedTo> = others
         .iter()
         .map(|(o, file)| {
-            let human = o.summary.human_cost_rate * w_per_kg(o);
+            let human = o.summary.human_cost_rate * o.units.power_w_per_kg();
             let kind = kind_of(o);
             ComparedTo {
                 file: file.display().to_string(),

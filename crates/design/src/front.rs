@@ -125,7 +125,7 @@ pub fn front_points(
         .iter()
         .map(|j| {
             let u = j.solution.units;
-            j.solution.summary.human_cost_rate * u.gravity_m_s2.powf(1.5) * u.length_m.sqrt()
+            j.solution.summary.human_cost_rate * u.power_w_per_kg()
         })
         .collect();
     let worst = human.iter().copied().fold(f64::NEG_INFINITY, f64::max);

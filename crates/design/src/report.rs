@@ -155,7 +155,7 @@ pub fn design(
         }
         None => (fit(&profile), "fitted"),
     };
-    let wkg = sol.units.gravity_m_s2.powf(1.5) * sol.units.length_m.sqrt();
+    let wkg = sol.units.power_w_per_kg();
     Ok(DesignReport {
         format: FORMAT.into(),
         solution: path.display().to_string(),

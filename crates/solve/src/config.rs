@@ -597,14 +597,8 @@ impl Config {
         let phases = phase_sequence(&model, &PAPER_PHASES)?;
         let prosthesis = match self.prosthesis.kind {
             ProsthesisKind::Robotic => Prosthesis::Robotic,
+            // a model without a motor is refused by `GaitProblem::validate`
             ProsthesisKind::Impedance => {
-                if model.actuators().is_empty() {
-                    return Err(invalid(
-                        "prosthesis.kind",
-                        "impedance",
-                        "a model with a prosthesis motor",
-                    ));
-                }
                 Prosthesis::Impedance(self.prosthesis.impedance.resolve(&units))
             }
             ProsthesisKind::Passive => {

@@ -42,17 +42,15 @@ pub fn summary(
             }
         })
         .collect();
-    let all = mismatch(problem, &law, z, samples, |_| true);
     let blends = blend_windows(problem, &law, z);
-    let away = mismatch(problem, &law, z, samples, |t| {
-        !blends.iter().any(|&(a, b)| t > a && t <= b)
-    });
+    let in_blend = |t: f64| blends.iter().any(|&(a, b)| t > a && t <= b);
+    let (all, away) = mismatch(problem, &law, z, samples, in_blend);
     Some(ImpedanceSummary {
         phases,
-        between_nodes_rms_nm: all.0 * torque,
-        between_nodes_max_nm: all.1 * torque,
-        away_from_switches_rms_nm: away.0 * torque,
-        away_from_switches_max_nm: away.1 * torque,
+        between_nodes_rms_nm: all.rms() * torque,
+        between_nodes_max_nm: all.max * torque,
+        away_from_switches_rms_nm: away.rms() * torque,
+        away_from_switches_max_nm: away.max * torque,
     })
 }
 
@@ -66,7 +64,7 @@ pub fn blend_windows(problem: &GaitProblem, law: &ImpedanceLaw, z: &[f64]) -> Ve
     let mut out = Vec::new();
     for p in 0..n {
         let d = z[layout.duration(p)];
-        if law.group[p] != law.group[(p + 1) % n] {
+        if law.switches_after(p) {
             out.push((start + d * (1.0 - 1.0 / layout.segments as f64), start + d));
         }
         start += d;
@@ -74,39 +72,75 @@ pub fn blend_windows(problem: &GaitProblem, law: &ImpedanceLaw, z: &[f64]) -> Ve
     out
 }
 
-/// Time-weighted RMS and largest absolute value of the law's torque at each sample's state
-/// minus the applied torque, non-dimensional (trapezoid weights within each phase), over
-/// the samples whose stride time `keep` accepts.
+/// A running time-weighted RMS (trapezoid rule) and largest absolute value of a
+/// difference along a trajectory, non-dimensional.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spread {
+    /// Integral of the squared difference.
+    sum: f64,
+    /// Time covered.
+    span: f64,
+    /// Largest absolute difference.
+    pub max: f64,
+}
+
+impl Spread {
+    /// Takes in an interval of length `h` with the differences `d0`, `d1` at its ends.
+    pub fn interval(&mut self, h: f64, d0: f64, d1: f64) {
+        self.sum += 0.5 * h * (d0 * d0 + d1 * d1);
+        self.span += h;
+    }
+
+    /// Takes in the difference at one sample.
+    pub fn point(&mut self, d: f64) {
+        self.max = self.max.max(d.abs());
+    }
+
+    /// The RMS over the time taken in (0 when none).
+    pub fn rms(&self) -> f64 {
+        if self.span > 0.0 {
+            (self.sum / self.span).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The law's torque at each sample's state minus the applied torque, over the stride and
+/// over the samples whose stride time `in_blend` rejects: `(all, away)` (trapezoid weights
+/// within each phase).
 pub fn mismatch(
     problem: &GaitProblem,
     law: &ImpedanceLaw,
     z: &[f64],
     samples: &[DenseSample],
-    keep: impl Fn(f64) -> bool,
-) -> (f64, f64) {
-    let samples: Vec<&DenseSample> = samples.iter().filter(|s| keep(s.t)).collect();
+    in_blend: impl Fn(f64) -> bool,
+) -> (Spread, Spread) {
     let layout = problem.layout();
     let nq = problem.model.nq();
-    let diff = |s: &&DenseSample| {
-        let p = law.params(&layout, z, law.group[s.phase]);
-        let c = law.coordinate;
-        ImpedanceLaw::torque(p, s.x[c], s.x[nq + c]) - s.torque
-    };
-    let (mut sum, mut span, mut max) = (0.0, 0.0, 0.0_f64);
-    for w in samples.windows(2) {
-        let d0 = diff(&w[0]);
-        max = max.max(d0.abs());
-        if w[0].phase != w[1].phase {
-            continue;
+    let c = law.coordinate;
+    let diffs: Vec<f64> = samples
+        .iter()
+        .map(|s| {
+            let p = law.params(&layout, z, law.group[s.phase]);
+            ImpedanceLaw::torque(p, s.x[c], s.x[nq + c]) - s.torque
+        })
+        .collect();
+    let blend: Vec<bool> = samples.iter().map(|s| in_blend(s.t)).collect();
+    let (mut all, mut away) = (Spread::default(), Spread::default());
+    for (i, (s, &d)) in samples.iter().zip(&diffs).enumerate() {
+        all.point(d);
+        if !blend[i] {
+            away.point(d);
         }
-        let h = w[1].t - w[0].t;
-        let d1 = diff(&w[1]);
-        sum += 0.5 * h * (d0 * d0 + d1 * d1);
-        span += h;
+        let Some(next) = samples.get(i + 1).filter(|n| n.phase == s.phase) else {
+            continue;
+        };
+        let (h, d1) = (next.t - s.t, diffs[i + 1]);
+        all.interval(h, d, d1);
+        if !blend[i] && !blend[i + 1] {
+            away.interval(h, d, d1);
+        }
     }
-    if let Some(last) = samples.last() {
-        max = max.max(diff(last).abs());
-    }
-    let rms = if span > 0.0 { (sum / span).sqrt() } else { 0.0 };
-    (rms, max)
+    (all, away)
 }

@@ -100,6 +100,13 @@ impl ImpedanceLaw {
             .map_or("?", |(_, n)| n)
     }
 
+    /// Whether contact phase `p` is followed by another controller phase (the next contact
+    /// phase, cyclically, switches the law).
+    pub fn switches_after(&self, p: usize) -> bool {
+        let n = self.group.len();
+        self.group[p] != self.group[(p + 1) % n]
+    }
+
     /// Columns of `(K, c, B)` of controller phase `k`.
     pub fn columns(&self, layout: &Layout, k: usize) -> [usize; 3] {
         let b = layout.param(PER_PHASE * k);

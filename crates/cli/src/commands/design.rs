@@ -115,10 +115,8 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
         format!("Optimal against fitted impedance torque, {label}")
     };
     let fitted = fit_chart(&profile, &report.fit, &report.law, &fit_title);
-    let mut torques = vec![(
-        format!("this solution ({})", kind_label(&sol)),
-        profile.clone(),
-    )];
+    let this = format!("this solution ({})", gaitopt_design::compare::kind_of(&sol));
+    let mut torques = vec![(this, profile.clone())];
     for ((o, p), c) in others.iter().zip(&report.comparison) {
         if c.kind != "none" {
             let stiffness = c
@@ -180,52 +178,14 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
 }
 
 /// The solutions of `--compare`, each with its file: a file as it is, a folder as its
-/// solution.json and every */solution.json (sorted).
+/// solution.json and every */solution.json (sorted), as `--init` reads folders.
 fn compared(paths: &[PathBuf]) -> anyhow::Result<Vec<(gaitopt_results::SolutionFile, PathBuf)>> {
-    let mut files = Vec::new();
-    for p in paths {
-        if !p.is_dir() {
-            files.push(p.clone());
-            continue;
-        }
-        let own = p.join(gaitopt_results::SOLUTION_FILE);
-        let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-            .with_context(|| format!("--compare {}: cannot list the folder", p.display()))?
-            .filter_map(|e| {
-                e.ok()
-                    .map(|e| e.path().join(gaitopt_results::SOLUTION_FILE))
-            })
-            .filter(|f| f.is_file())
-            .collect();
-        found.sort();
-        if own.is_file() {
-            found.insert(0, own);
-        }
-        if found.is_empty() {
-            anyhow::bail!(
-                "--compare {}: the folder holds no solution.json (nor */solution.json)",
-                p.display()
-            );
-        }
-        files.extend(found);
-    }
+    let files =
+        gaitopt_solve::init::expand(paths).map_err(|e| anyhow::anyhow!("--compare: {e}"))?;
     files
         .into_iter()
-        .map(|f| {
-            let (sol, path) =
-                read_solution(&f).with_context(|| format!("--compare {}", f.display()))?;
-            Ok((sol, path))
-        })
+        .map(|f| read_solution(&f).with_context(|| format!("--compare {}", f.display())))
         .collect()
-}
-
-/// `prosthesis.kind` of a solution as its file records it.
-fn kind_label(sol: &gaitopt_results::SolutionFile) -> String {
-    sol.problem
-        .pointer("/prosthesis/kind")
-        .and_then(|v| v.as_str())
-        .unwrap_or("robotic")
-        .to_string()
 }
 
 /// The motors and the options from the arguments.

@@ -107,30 +107,29 @@ impl super::ImpedanceConfig {
     /// Each range finite and ordered; the stiffness non-negative, the equilibrium within
     /// a half turn.
     fn validate(&self) -> Result<(), ConfigError> {
-        for (name, [lo, hi], allowed) in [
+        let ([k_min, _], [e_min, e_max]) = (self.stiffness, self.equilibrium);
+        for (name, [lo, hi], in_range, allowed) in [
             (
                 "prosthesis.impedance.stiffness",
                 self.stiffness,
+                k_min >= 0.0,
                 "[min, max] N m/rad with 0 <= min <= max (finite)",
             ),
             (
                 "prosthesis.impedance.damping",
                 self.damping,
+                true,
                 "[min, max] N m s/rad with min <= max (finite)",
             ),
             (
                 "prosthesis.impedance.equilibrium",
                 self.equilibrium,
+                e_min >= -180.0 && e_max <= 180.0,
                 "[min, max] degrees with -180 <= min <= max <= 180",
             ),
         ] {
             let ordered = lo.is_finite() && hi.is_finite() && lo <= hi;
-            let ranged = match name {
-                "prosthesis.impedance.stiffness" => lo >= 0.0,
-                "prosthesis.impedance.equilibrium" => lo >= -180.0 && hi <= 180.0,
-                _ => true,
-            };
-            require(ordered && ranged, name, format!("[{lo}, {hi}]"), allowed)?;
+            require(ordered && in_range, name, format!("[{lo}, {hi}]"), allowed)?;
         }
         Ok(())
     }

@@ -3,6 +3,7 @@
 //! the torque applied differs from the continuous law at the state the foot is in;
 //! `verify` reports how much (it is not one of the checks).
 
+use crate::impedance::Spread;
 use gaitopt_transcription::impedance::ImpedanceLaw;
 use gaitopt_transcription::integrate::Sample;
 use gaitopt_transcription::GaitProblem;
@@ -29,11 +30,11 @@ pub(super) struct LawCheck {
     params: Vec<[f64; 3]>,
     nq: usize,
     torque_nm: f64,
-    sum: f64,
-    span: f64,
-    worst: (f64, String),
-    /// The same sums without the blend segments: `(sum, span, largest)`.
-    away: (f64, f64, f64),
+    all: Spread,
+    /// The phase of the largest difference.
+    worst_phase: String,
+    /// Without the blend segments.
+    away: Spread,
 }
 
 impl LawCheck {
@@ -48,19 +49,17 @@ impl LawCheck {
             params,
             nq: problem.model.nq(),
             torque_nm: problem.model.units().torque(),
-            sum: 0.0,
-            span: 0.0,
-            worst: (0.0, String::new()),
-            away: (0.0, 0.0, 0.0),
+            all: Spread::default(),
+            worst_phase: String::new(),
+            away: Spread::default(),
         }
     }
 
     /// Whether segment `seg` of phase `p` is the last before a switch of controller phase.
     pub(super) fn blends(&self, p: usize, seg: usize, segments: usize) -> bool {
-        self.law.as_ref().is_some_and(|law| {
-            let n = law.group.len();
-            seg + 1 == segments && law.group[p] != law.group[(p + 1) % n]
-        })
+        self.law
+            .as_ref()
+            .is_some_and(|law| seg + 1 == segments && law.switches_after(p))
     }
 
     /// Takes in the samples of one segment of phase `phase` (index `p`, name `name`);
@@ -74,23 +73,20 @@ impl LawCheck {
         let diff =
             |s: &Sample| ImpedanceLaw::torque(params, s.x[c], s.x[nq + c]) - s.u[law.control];
         for w in samples.windows(2) {
-            let (d0, d1) = (diff(&w[0]), diff(&w[1]));
-            let h = w[1].t - w[0].t;
-            let e = 0.5 * h * (d0 * d0 + d1 * d1);
-            self.sum += e;
-            self.span += h;
+            let (h, d0, d1) = (w[1].t - w[0].t, diff(&w[0]), diff(&w[1]));
+            self.all.interval(h, d0, d1);
             if !blend {
-                self.away.0 += e;
-                self.away.1 += h;
+                self.away.interval(h, d0, d1);
             }
         }
         for s in samples {
-            let d = diff(s).abs();
-            if d > self.worst.0 {
-                self.worst = (d, name.to_string());
+            let d = diff(s);
+            if d.abs() > self.all.max {
+                self.worst_phase = name.to_string();
             }
+            self.all.point(d);
             if !blend {
-                self.away.2 = self.away.2.max(d);
+                self.away.point(d);
             }
         }
     }
@@ -98,13 +94,12 @@ impl LawCheck {
     /// The mismatch, `None` without an impedance prosthesis.
     pub(super) fn report(self) -> Option<LawMismatch> {
         self.law.as_ref()?;
-        let rms = |sum: f64, span: f64| if span > 0.0 { (sum / span).sqrt() } else { 0.0 };
         Some(LawMismatch {
-            rms_nm: rms(self.sum, self.span) * self.torque_nm,
-            max_nm: self.worst.0 * self.torque_nm,
-            phase: self.worst.1,
-            away_rms_nm: rms(self.away.0, self.away.1) * self.torque_nm,
-            away_max_nm: self.away.2 * self.torque_nm,
+            rms_nm: self.all.rms() * self.torque_nm,
+            max_nm: self.all.max * self.torque_nm,
+            phase: self.worst_phase,
+            away_rms_nm: self.away.rms() * self.torque_nm,
+            away_max_nm: self.away.max * self.torque_nm,
         })
     }
 }
