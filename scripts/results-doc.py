@@ -32,8 +32,9 @@ SWEEPS = [
     ("figS3-non-amputee", "Table S5: non-amputee per cost model"),
     ("tableS5-amputee", "Table S5: amputee at lambda = 0.95 per cost model"),
 ]
-# every sweep above is one of all.sh's (tableS5-amputee: Table S5's cold amputee solves)
-ALL_SH = [name for name, _ in SWEEPS]
+# the sweeps of all.sh: every one above but tableS5-amputee (Table S5's cold amputee
+# solves, one command more, read when present)
+ALL_SH = [name for name, _ in SWEEPS if name != "tableS5-amputee"]
 # the lambdas of the end of the front where the paper's headline comparison is made
 HIGH_LAMBDAS = [0.95, 0.99, 0.995, 0.999]
 # relative margin of the monotonicity checks: the dominance margin of the certification

@@ -7,12 +7,14 @@
 # first; the jobs other sweeps share with Fig. 3A's are copied as soon as Fig. 3A has
 # solved them; each sweep is certified as soon as its own jobs are done, its re-solves in
 # the same queue. A slot is idle only when no job is ready. Each figure script then finds its
-# sweeps finished and only draws. Table S5's cold amputee solves (tableS5-amputee) run in the
-# same queue. Last, docs/results.md is written from the run (scripts/results-doc.py).
+# sweeps finished and only draws. Table S5's amputee column comes from Fig. S3's chains at
+# lambda = 0.95 (its cold solves, configs/sweeps/tableS5-amputee.toml, are one command
+# more, not part of this run: three more cold searches). Last, docs/results.md is written
+# from the run (scripts/results-doc.py).
 source "$(dirname "$0")/_common.sh"
 here=scripts/figures
 t0=$(date +%s)
-sweeps fig3a fig3a-passive fig3a-non-amputee figS3-non-amputee fig4a figS3 fig4b tableS5-amputee
+sweeps fig3a fig3a-passive fig3a-non-amputee figS3-non-amputee fig4a figS3 fig4b
 for s in fig3a fig3b fig2 fig4a fig4b figS3 figS5; do
     "$here/$s.sh"
 done

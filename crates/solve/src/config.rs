@@ -286,6 +286,11 @@ pub struct StrategyConfig {
     pub starts: u32,
     /// Iteration limit of each screening solve (one RK4 sub-step).
     pub screen_max_iter: u32,
+    /// Tendon model of the screening solves: absent, the problem's own `tendon`;
+    /// `"rigid"` screens the starts on the rigid-tendon problem, whose cost is smoother
+    /// (no `Fdot / k` term), and refines the best of them in the problem's own (the
+    /// rigid-to-elastic homotopy of docs/solve.md, for every refined seed).
+    pub screen_tendon: Option<Tendon>,
     /// Screened points violating the constraints by at most this much rank by
     /// objective, ahead of the others (which rank by violation).
     pub screen_violation: f64,
@@ -335,6 +340,7 @@ impl Default for StrategyConfig {
             lambda_predictor: false,
             starts: 16,
             screen_max_iter: 1000,
+            screen_tendon: None,
             screen_violation: 1e-3,
             optimum_tolerance: OptimumTolerance::default(),
         }

@@ -197,16 +197,20 @@ pub struct Screened {
     pub result: StageResult,
 }
 
-/// Screens the family members `seeds` on the one-sub-step problem, each for at most
-/// `strategy.screen_max_iter` iterations (and at most `solver.max_iter`), from its guess
-/// with the solver's own options.
+/// Screens the family members `seeds` on the one-sub-step problem (with the tendon of
+/// `strategy.screen_tendon`, when given), each for at most `strategy.screen_max_iter`
+/// iterations (and at most `solver.max_iter`), from its guess with the solver's own
+/// options.
 pub fn screen(
     config: &Config,
     problem: &GaitProblem,
     seeds: &[u32],
     progress: &mut dyn Progress,
 ) -> Result<Vec<Screened>, RunError> {
-    let coarse = stage_problem(problem, 1);
+    let coarse = GaitProblem {
+        tendon: config.strategy.screen_tendon.unwrap_or(problem.tendon),
+        ..stage_problem(problem, 1)
+    };
     let mut out = Vec::with_capacity(seeds.len());
     let mut nlp: Option<GaitNlp> = None;
     for &seed in seeds {

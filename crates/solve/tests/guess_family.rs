@@ -216,3 +216,38 @@ fn draws_are_deterministic_and_cover_the_box() {
     assert!(a.iter().any(|p| p.duty[0] - p.duty[1] > 0.12));
     assert!(a.iter().any(|p| p.duty[1] - p.duty[0] > 0.12));
 }
+
+/// `strategy.screen_tendon = "rigid"` screens on the rigid-tendon problem: a start screened
+/// that way ends where the same start of the rigid-tendon problem ends (same point, same
+/// objective), and not where the elastic problem's screening ends.
+#[test]
+fn the_screening_tendon_is_the_rigid_one_when_asked() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+    let screen = |sets: &[&str]| {
+        let mut all = vec!["segments=2", "substeps=2", "strategy.screen_max_iter=6"];
+        all.extend_from_slice(sets);
+        let sets: Vec<String> = all.iter().map(|s| s.to_string()).collect();
+        let config = gaitopt_solve::load(&path, &sets).unwrap();
+        let problem = config.problem().unwrap();
+        let mut quiet = gaitopt_solve::run::Quiet;
+        let s = gaitopt_solve::search::screen(&config, &problem, &[1], &mut quiet).unwrap();
+        (s[0].result.objective, s[0].result.x.clone())
+    };
+    let homotopy = screen(&["strategy.screen_tendon=\"rigid\""]);
+    let rigid = screen(&["tendon=\"rigid\""]);
+    let elastic = screen(&[]);
+    assert!(homotopy.0.is_finite(), "{homotopy:?}");
+    assert_eq!(homotopy, rigid);
+    let moved = homotopy
+        .1
+        .iter()
+        .zip(&elastic.1)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        moved > 1e-6 && (homotopy.0 - elastic.0).abs() > 1e-6 * elastic.0.abs(),
+        "screened the same as the elastic problem: {} against {}, largest difference {moved:e}",
+        homotopy.0,
+        elastic.0
+    );
+}

@@ -120,8 +120,15 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             refine_n,
             if screen_n > 0 {
                 format!(
-                    " refined from {screen_n} screened starts of the guess family (at most {} iterations each, 1 sub-step)",
-                    config.strategy.screen_max_iter.min(config.solver.max_iter)
+                    " refined from {screen_n} screened starts of the guess family (at most {} iterations each, 1 sub-step{})",
+                    config.strategy.screen_max_iter.min(config.solver.max_iter),
+                    match config.strategy.screen_tendon {
+                        Some(t) if t != problem.tendon => format!(
+                            ", {} tendon",
+                            serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
+                        ),
+                        _ => String::new(),
+                    }
                 )
             } else if inits.is_empty() {
                 " (members of the guess family, unscreened)".to_string()
