@@ -424,6 +424,15 @@ fn every_shipped_sweep_file_checks_out() {
                 assert!(stdout.contains(line), "{line}: {stdout}");
             }
         }
+        if name == "figS3-non-amputee.toml" {
+            // both other cost models start from the Alexander-Minetti optimum
+            for line in [
+                "chain 1: cost_model=alexander-minetti => cost_model=force-squared\n",
+                "chain 3: cost_model=alexander-minetti => cost_model=work\n",
+            ] {
+                assert!(stdout.contains(line), "{line}: {stdout}");
+            }
+        }
     }
 }
 
