@@ -33,7 +33,7 @@ pub mod testing;
 
 pub use hessian::{BlockUpdate, PartitionedQuasiNewton, UpdateStats};
 pub use layout::{Layout, Node};
-pub use nlp::{EvalFailure, EvalStats, GaitNlp, HessianModel};
+pub use nlp::{EvalFailure, EvalStats, GaitNlp, HessianModel, IMPULSE_FLOOR};
 pub use problem::{
     lambda_allowed, phase_sequence, DriveLimits, GaitProblem, ImpedanceBounds, Phase, ProblemError,
     Prosthesis, ProsthesisKind, Symmetry, PAPER_PHASES,

@@ -20,6 +20,7 @@ use std::time::{Duration, Instant};
 mod bounds;
 mod cache;
 mod constraints;
+pub use constraints::IMPULSE_FLOOR;
 mod exact;
 mod hessian_strategy;
 mod swing;

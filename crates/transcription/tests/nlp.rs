@@ -11,7 +11,7 @@ use gaitopt_transcription::guess::{initial_guess, perturb};
 use gaitopt_transcription::testing::{check_first_derivatives, PatternCheck};
 use gaitopt_transcription::{
     phase_sequence, DriveLimits, GaitNlp, GaitProblem, HessianModel, Node, Prosthesis, RowKind,
-    Symmetry, PAPER_PHASES,
+    Symmetry, IMPULSE_FLOOR, PAPER_PHASES,
 };
 use std::collections::{BTreeMap, HashSet};
 use std::path::Path;
@@ -159,6 +159,23 @@ fn every_kind_has_the_rows_its_definition_gives() {
     for ((&lo, &hi), &k) in meta.lower.iter().zip(&meta.upper).zip(&meta.kind) {
         let equality = [RowKind::Continuity, RowKind::Impact, RowKind::Touchdown];
         assert_eq!(lo == hi, equality.contains(&k), "{k:?} rows: [{lo}, {hi}]");
+    }
+}
+
+#[test]
+fn impulse_rows_stop_just_below_zero() {
+    // a soft landing (every impulse of the collision zero) leaves the rows inactive:
+    // at zero they would be active together with parallel gradients (see `IMPULSE_FLOOR`)
+    let (nlp, _) = nlp_at(0);
+    let meta = nlp.rows();
+    let impulse: Vec<usize> = (0..nlp.num_rows())
+        .filter(|&r| meta.kind[r] == RowKind::Impulse)
+        .collect();
+    assert!(!impulse.is_empty());
+    assert!(IMPULSE_FLOOR < 0.0 && IMPULSE_FLOOR > -1e-5);
+    for r in impulse {
+        assert_eq!(meta.lower[r], IMPULSE_FLOOR, "row {r}");
+        assert_eq!(meta.upper[r], f64::INFINITY, "row {r}");
     }
 }
 

@@ -1,9 +1,24 @@
 //! Impulse rows (last segment of a phase followed by a collision): every normal impulse
-//! of the collision into the next phase is compressive, `Lambda_y(Phi) >= 0`.
+//! of the collision into the next phase is compressive, `Lambda_y(Phi) >= IMPULSE_FLOOR`.
+//!
+//! Why the floor sits just below zero: the points of the new contact set that were already
+//! on the ground arrive with zero velocity, so every impulse of the collision is the
+//! landing point's approach speed times a factor of the posture alone. At a soft landing
+//! (approach speed zero, which the optima favour: a collision costs energy) all the
+//! impulses of that collision vanish together and their gradients are parallel; with the
+//! bound at zero they would all be active at once, no step could raise them all (the
+//! factors differ in sign), and the multipliers of the solve would be unbounded. Measured
+//! on the symmetric lambda = 0.1 head: from its one-sub-step optimum the finer stages
+//! took the dual infeasibility from 1e0 to 1e13 with the bound at zero; with the floor the
+//! same path converged in 39 and 79 iterations (`docs/solve.md`, "Soft landings").
 
 use super::{Segment, SegmentConstraint};
 use crate::rows::{RowKind, Rows, Term};
 use gaitopt_model::Axis;
+
+/// Lower bound of every normal impulse (non-dimensional, `M sqrt(g l)`; 1e-6 is about
+/// 2e-4 N s for a 70 kg, 1 m leg walker, far below what a force plate resolves).
+pub const IMPULSE_FLOOR: f64 = -1e-6;
 
 /// The [`RowKind::Impulse`] rows.
 pub(super) struct Impulses;
@@ -29,7 +44,7 @@ impl SegmentConstraint for Impulses {
                 s.chain(e, &grad, &s.seg.sens, 1.0);
             }
             let value = c.impact_impulses[phase][r];
-            rows.push(RowKind::Impulse, 0.0, f64::INFINITY, value, e);
+            rows.push(RowKind::Impulse, IMPULSE_FLOOR, f64::INFINITY, value, e);
         }
     }
 }

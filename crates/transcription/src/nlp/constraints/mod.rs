@@ -24,6 +24,7 @@ mod continuity;
 mod drive;
 mod impedance;
 mod impulse;
+pub use impulse::IMPULSE_FLOOR;
 mod muscle;
 mod symmetry;
 mod touchdown;
