@@ -502,7 +502,8 @@ pub fn forward_dynamics<S: Scalar>(
 /// Solves `[M J^T; J 0] [qd+; -Lambda] = [M qd-; 0]`; results go to `data.qd_plus`
 /// and `data.impulses` (ground on body, in row order). Positions are unchanged. This
 /// map does not check that the normal impulses are compressive: the caller
-/// constrains `impulses` of `Y` rows to be non-negative.
+/// constrains `impulses` of `Y` rows (the NLP: at least a floor just below zero, so
+/// that a landing at zero approach speed stays a regular point).
 ///
 /// # Errors
 /// As [`forward_dynamics`].

@@ -89,3 +89,43 @@ fn empty_contact_set_leaves_velocities_unchanged() {
     assert_eq!(data.qd_plus, qd);
     assert!(data.impulses.is_empty());
 }
+
+/// The part of `b` not along `a`, relative to `|b|`.
+fn off_parallel(a: &[f64], b: &[f64]) -> f64 {
+    let dot = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(x, y)| x * y).sum::<f64>();
+    let k = dot(a, b) / dot(a, a);
+    let rest: Vec<f64> = b.iter().zip(a).map(|(y, x)| y - k * x).collect();
+    dot(&rest, &rest).sqrt() / dot(b, b).sqrt()
+}
+
+#[test]
+fn a_toe_landing_scales_one_impulse_pattern_by_the_approach_speed() {
+    // The points already on the ground arrive at rest, so the impulses of a collision
+    // that adds one normal row (a toe, foot flat) are that toe's approach speed times a
+    // pattern of the posture alone: at a soft landing they all vanish together with
+    // parallel gradients (why the NLP's impulse rows stop just below zero). A heel
+    // strike adds two rows (heel x and y): its impulses span two directions.
+    let model = amputee();
+    let mut data = Data::new(&model);
+    let mut r = rng(47);
+    for (before, after, parallel) in [("H00T", "HT0T", true), ("0T00", "0TH0", false)] {
+        let old = ContactSet::from_phase_name(&model, before).unwrap();
+        let new = ContactSet::from_phase_name(&model, after).unwrap();
+        let (q, _) = random_state(&model, &mut r);
+        let mut patterns = Vec::new();
+        for _ in 0..2 {
+            let (_, qd) = random_state(&model, &mut r);
+            // a velocity at which the old contact set is at rest
+            impact(&model, &mut data, &q, &qd, &old).unwrap();
+            let at_rest = data.qd_plus.clone();
+            impact(&model, &mut data, &q, &at_rest, &new).unwrap();
+            patterns.push(data.impulses.clone());
+        }
+        let off = off_parallel(&patterns[0], &patterns[1]);
+        if parallel {
+            assert!(off < 1e-9, "{before} -> {after}: {off}");
+        } else {
+            assert!(off > 1e-3, "{before} -> {after}: {off}");
+        }
+    }
+}

@@ -2,12 +2,12 @@
 //! of the collision into the next phase is compressive, `Lambda_y(Phi) >= IMPULSE_FLOOR`.
 //!
 //! Why the floor sits just below zero: the points of the new contact set that were already
-//! on the ground arrive with zero velocity, so every impulse of the collision is the
-//! landing point's approach speed times a factor of the posture alone. At a soft landing
-//! (approach speed zero, which the optima favour: a collision costs energy) all the
-//! impulses of that collision vanish together and their gradients are parallel; with the
-//! bound at zero they would all be active at once, no step could raise them all (the
-//! factors differ in sign), and the multipliers of the solve would be unbounded. Measured
+//! on the ground arrive with zero velocity, so the impulses of a toe landing (one new
+//! normal row) are the toe's approach speed times a pattern of the posture alone. At a
+//! soft landing (approach speed zero, which the optima favour: a collision costs energy)
+//! they vanish together with parallel gradients; with the bound at zero they would all be
+//! active at once, no step could raise them all (the pattern's entries differ in sign),
+//! and the multipliers of the solve would be unbounded. Measured
 //! on the symmetric lambda = 0.1 head: from its one-sub-step optimum the finer stages
 //! took the dual infeasibility from 1e0 to 1e13 with the bound at zero; with the floor the
 //! same path converged in 39 and 79 iterations (`docs/solve.md`, "Soft landings").
