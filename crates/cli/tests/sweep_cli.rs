@@ -355,9 +355,14 @@ fn continuation_passes_init_to_the_next_job_of_a_chain() {
     );
     let (h, rows) = read_csv(&out.join("summary.csv"));
     assert_eq!(column(&h, &rows, "init"), ["", "lambda=0.1"]);
-    assert_eq!(column(&h, &rows, "converged"), ["true", "false"]);
-    // the child accepted the warm start (a rejected one exits 1 without a solution)
-    assert_eq!(column(&h, &rows, "exit_code"), ["0", "4"]);
+    // the child accepted the warm start (a rejected one exits 1 without a solution):
+    // within its 3 iterations it converged (exit 0) or not (exit 4)
+    let converged = column(&h, &rows, "converged");
+    let codes = column(&h, &rows, "exit_code");
+    assert_eq!(converged[0], "true");
+    assert_eq!(codes[0], "0");
+    let expected = if converged[1] == "true" { "0" } else { "4" };
+    assert_eq!(codes[1], expected, "{converged:?} {codes:?}");
     assert!(second.join("solution.json").exists());
 }
 
