@@ -172,9 +172,9 @@ fn impulse_rows_stop_just_below_zero() {
         .filter(|&r| meta.kind[r] == RowKind::Impulse)
         .collect();
     assert!(!impulse.is_empty());
-    assert!(IMPULSE_FLOOR < 0.0 && IMPULSE_FLOOR > -1e-5);
     for r in impulse {
         assert_eq!(meta.lower[r], IMPULSE_FLOOR, "row {r}");
+        assert!(meta.lower[r] < 0.0 && meta.lower[r] > -1e-5, "row {r}");
         assert_eq!(meta.upper[r], f64::INFINITY, "row {r}");
     }
 }
