@@ -495,7 +495,8 @@ fn warm_stage(
 
 /// The path without the neighbour's multipliers: the (perturbed) start, the stages before
 /// the full problem (`pre`: one sub-step, then the intermediate resolution, each warm from
-/// the one before), then the full problem. Returns the full stage with the iterations and
+/// the one before; skipped for an unperturbed solved start without multipliers), then the
+/// full problem. Returns the full stage with the iterations and
 /// wall time of all stages.
 fn cold_path(
     config: &Config,
@@ -538,6 +539,15 @@ fn cold_path(
         None => None,
     };
     full.reset_hessian();
+    // an unperturbed start from a solution without multipliers that fit (an ideal-torque
+    // optimum starting an impedance problem, a solution of another model or symmetry) is
+    // already a point of the full grid: a one-sub-step stage would first move it to the
+    // coarse grid's integration error and lose it there
+    let on_full_grid = start.warm_started
+        && start.perturbation == 0
+        && start.multipliers.is_none()
+        && start.screened.is_none();
+    let pre = if on_full_grid { &mut [][..] } else { pre };
     for (i, c) in pre.iter_mut().enumerate() {
         c.reset_hessian();
         c.set_start(from.clone());

@@ -4,7 +4,8 @@
 //! at every node and costs the human something against the ideal torque.
 
 use gaitopt_ipopt::Problem;
-use gaitopt_solve::{solve, Quiet};
+use gaitopt_solve::run::StageResult;
+use gaitopt_solve::{solve, Progress, Quiet};
 use gaitopt_transcription::guess::{initial_guess, perturb};
 use gaitopt_transcription::impedance::{ImpedanceLaw, PER_PHASE};
 use gaitopt_transcription::testing::{check_first_derivatives, PatternCheck};
@@ -185,6 +186,17 @@ fn bad_impedance_bounds_are_refused_by_name() {
 /// A coarse ideal-torque solve, then the impedance problem started from it (the law fitted
 /// to its node torques): the law holds at every node of the impedance optimum, within the
 /// parameters' bounds.
+/// The stages a solve went through, in order.
+#[derive(Default)]
+struct Stages(Vec<String>);
+
+impl Progress for Stages {
+    fn iteration(&mut self, _: u32, _: &str, _: &gaitopt_ipopt::IterationInfo) {}
+    fn stage_done(&mut self, _: u32, stage: &str, _: &StageResult) {
+        self.0.push(stage.to_string());
+    }
+}
+
 #[test]
 fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
     let ideal_cfg = config(&COARSE);
@@ -207,9 +219,13 @@ fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
         multipliers: None,
         source_lambda: None,
     };
-    let out = solve(&cfg, Some(start), &mut Quiet).unwrap();
+    let mut stages = Stages::default();
+    let out = solve(&cfg, Some(start), &mut stages).unwrap();
     let best = out.best();
     assert!(best.converged, "{}", best.result.status);
+    // a solved start without multipliers that fit goes straight to the full problem: a
+    // one-sub-step stage would first move it to that grid's integration error
+    assert_eq!(stages.0, ["full"], "{:?}", stages.0);
     let z = &best.result.x;
     let law = ImpedanceLaw::of(&problem).unwrap();
     let nq = problem.model.nq();
