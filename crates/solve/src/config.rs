@@ -14,7 +14,9 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
+mod substeps;
 mod validate;
+pub use substeps::{Substeps, DEFAULT_SUBSTEPS};
 
 /// Errors reading or validating a config.
 #[derive(Debug, Error)]
@@ -373,8 +375,8 @@ pub struct Config {
     pub seeds: u32,
     /// Shooting segments per phase.
     pub segments: usize,
-    /// RK4 sub-steps per segment.
-    pub substeps: usize,
+    /// RK4 sub-steps per segment, or `"auto"`: the fewest stable ones, at least 4.
+    pub substeps: Substeps,
     /// Baumgarte stabilisation rate of contact constraints, non-dimensional (1/time unit).
     pub stabilization: f64,
     /// Bound on normalised fibre shortening velocity at the samples.
@@ -441,7 +443,7 @@ impl Default for Config {
             tendon: Tendon::Elastic,
             seeds: 4,
             segments: 6,
-            substeps: 4,
+            substeps: Substeps::default(),
             stabilization: 4.0,
             vbar_max: 0.95,
             friction: 0.0,
@@ -630,10 +632,10 @@ impl Config {
         };
         let time = units.time();
         let length = units.length;
-        let problem = GaitProblem {
+        let mut problem = GaitProblem {
             phases,
             segments: self.segments,
-            substeps: self.substeps,
+            substeps: self.substeps.count().unwrap_or(DEFAULT_SUBSTEPS),
             lambda: self.lambda,
             speed: self.speed / units.speed(),
             cost: self.cost_model,
@@ -658,6 +660,10 @@ impl Config {
             drive: self.prosthesis.limits.resolve(&units)?,
             model,
         };
+        if self.substeps == Substeps::Auto {
+            problem.substeps = self.substeps.resolve(problem.fewest_substeps());
+            self.strategy.validate_substeps(problem.substeps)?;
+        }
         problem.validate()?;
         Ok(problem)
     }

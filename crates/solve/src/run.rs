@@ -575,7 +575,10 @@ fn cold_path(
     }
     full.set_start(from);
     let warm = adapt(full, warm);
-    let mut opts = if warm.is_some() || start.warm_started {
+    // without multipliers, a start taken straight to the full problem gets the solver's own
+    // barrier and bound push: the warm ones (barrier 1e-6, push 1e-8) with zero multipliers
+    // send Ipopt into restoration from a solution at a neighbouring lambda
+    let mut opts = if warm.is_some() || (start.warm_started && !on_full_grid) {
         warm_options(&config.solver, warm.is_some())
     } else {
         config.solver.clone()

@@ -146,3 +146,46 @@ fn clearance_rows_between_the_nodes_follow_the_samples_per_substep() {
     assert_eq!(default - boundaries, 4 * per_segment);
     assert!(per_segment >= nodes);
 }
+
+#[test]
+fn auto_substeps_take_the_fewest_a_stiff_passive_foot_allows() {
+    let passive = |k: &str, substeps: &str| {
+        gaitopt_solve::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml"),
+            &[
+                "prosthesis.kind=\"passive\"".to_string(),
+                "lambda=1.0".to_string(),
+                format!("prosthesis.stiffness={k}"),
+                format!("substeps={substeps}"),
+            ],
+        )
+        .unwrap()
+        .problem()
+    };
+    // a motor has no stiff foot: "auto" is the default 4
+    assert_eq!(
+        config(&["substeps=\"auto\""]).problem().unwrap().substeps,
+        4
+    );
+    let mut last = 0;
+    for k in ["0.1", "0.5", "1.0", "1.5"] {
+        let p = passive(k, "auto").unwrap();
+        let fewest = p.fewest_substeps();
+        assert_eq!(p.substeps, fewest.max(4), "K = {k}");
+        // stiffer feet need more, and one fewer is refused by name, pointing to "auto"
+        assert!(fewest >= last, "K = {k}: {fewest} after {last}");
+        last = fewest;
+        if fewest > 1 {
+            let err = passive(k, &(fewest - 1).to_string())
+                .err()
+                .unwrap()
+                .to_string();
+            assert!(err.contains("substeps") && err.contains("auto"), "{err}");
+            passive(k, &fewest.to_string()).unwrap();
+        }
+    }
+    assert!(
+        last > 4,
+        "the stiffest foot needs more than the default: {last}"
+    );
+}

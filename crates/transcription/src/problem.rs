@@ -265,7 +265,48 @@ pub struct GaitProblem {
     pub drive: DriveLimits,
 }
 
+/// The largest `|lambda_fast| h` allowed to the RK4 integrator (its stability limit on the
+/// real axis is about 2.785).
+const STABLE_RK4_STEP: f64 = 2.5;
+
 impl GaitProblem {
+    /// The fastest rate of the passive spring-damper foot about its ankle (1 / time unit;
+    /// 0 without a passive prosthesis).
+    pub fn fastest_foot_rate(&self) -> f64 {
+        let Prosthesis::Passive { stiffness, damping } = self.prosthesis else {
+            return 0.0;
+        };
+        let inertia = self
+            .model
+            .segments()
+            .iter()
+            .find(|s| s.prosthesis)
+            .map_or(f64::INFINITY, |s| s.inertia);
+        let disc = damping * damping - 4.0 * inertia * stiffness;
+        if disc > 0.0 {
+            (damping + disc.sqrt()) / (2.0 * inertia)
+        } else {
+            (stiffness / inertia).sqrt()
+        }
+    }
+
+    /// The fewest RK4 sub-steps per segment that keep the integration stable: explicit RK4
+    /// is stable only for `|lambda_fast| h` below about 2.7, and the check keeps 2.5 with
+    /// `h` from the longest phase `duration_bounds.1`. 1 unless the prosthesis is passive
+    /// (the light, stiff spring-damper foot).
+    pub fn fewest_substeps(&self) -> usize {
+        let fast = self.fastest_foot_rate();
+        if fast == 0.0 || self.segments == 0 {
+            return 1;
+        }
+        let needed = self.duration_bounds.1 * fast / (STABLE_RK4_STEP * self.segments as f64);
+        if needed.is_finite() {
+            (needed.ceil() as usize).max(1)
+        } else {
+            usize::MAX
+        }
+    }
+
     /// Checks the ranges that the transcription relies on.
     // `!(x > a)` also rejects NaN, which `x <= a` would let through
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -308,35 +349,19 @@ impl GaitProblem {
                 return bad("friction", mu, "a positive coefficient, or none");
             }
         }
-        if let Prosthesis::Passive { stiffness, damping } = self.prosthesis {
-            // the spring-damper foot is a light, stiff system: explicit RK4 is stable only
-            // for |lambda_fast| h below about 2.7, with lambda_fast its fastest eigenvalue
-            let inertia = self
-                .model
-                .segments()
-                .iter()
-                .find(|s| s.prosthesis)
-                .map_or(f64::INFINITY, |s| s.inertia);
-            let disc = damping * damping - 4.0 * inertia * stiffness;
-            let fast = if disc > 0.0 {
-                (damping + disc.sqrt()) / (2.0 * inertia)
-            } else {
-                (stiffness / inertia).sqrt()
-            };
-            let h = self.duration_bounds.1 / (self.segments * self.substeps) as f64;
-            if fast * h > 2.5 {
-                let needed = (self.duration_bounds.1 * fast / (2.5 * self.segments as f64)).ceil();
-                return bad(
-                    "substeps",
-                    self.substeps as f64,
-                    &format!(
-                        "at least {needed} sub-steps with this passive prosthesis and {} segments: \
-                         its spring-damper foot (fastest rate {fast:.0} per time unit) makes the \
-                         explicit RK4 integrator unstable with longer steps",
-                        self.segments
-                    ),
-                );
-            }
+        let fewest = self.fewest_substeps();
+        if self.substeps < fewest {
+            return bad(
+                "substeps",
+                self.substeps as f64,
+                &format!(
+                    "at least {fewest} sub-steps with this passive prosthesis and {} segments \
+                     (or `substeps = \"auto\"`): its spring-damper foot (fastest rate {:.0} per \
+                     time unit) makes the explicit RK4 integrator unstable with longer steps",
+                    self.segments,
+                    self.fastest_foot_rate()
+                ),
+            );
         }
         if self.drive.any() && self.prosthesis.kind() == ProsthesisKind::Passive {
             return Err(ProblemError::Invalid {

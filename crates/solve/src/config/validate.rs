@@ -14,20 +14,29 @@ fn require(ok: bool, field: &str, value: impl ToString, allowed: &str) -> Result
 }
 
 impl StrategyConfig {
-    /// Checks the search and staging settings (`substeps`: the problem's own).
-    fn validate(&self, substeps: usize) -> Result<(), ConfigError> {
+    /// Checks the settings that depend on the problem's sub-steps (`"auto"` ones are
+    /// known only with the model).
+    pub(super) fn validate_substeps(&self, substeps: usize) -> Result<(), ConfigError> {
+        require(
+            self.hessian_substeps <= substeps,
+            "strategy.hessian_substeps",
+            self.hessian_substeps,
+            &format!("0 (the problem's own) ..= substeps = {substeps}"),
+        )
+    }
+
+    /// Checks the search and staging settings (`substeps`: the problem's own, when given
+    /// as a count).
+    fn validate(&self, substeps: Option<usize>) -> Result<(), ConfigError> {
         require(
             (1..=1024).contains(&self.starts),
             "strategy.starts",
             self.starts,
             "1 ..= 1024 (at most `seeds`: no screening)",
         )?;
-        require(
-            self.hessian_substeps <= substeps,
-            "strategy.hessian_substeps",
-            self.hessian_substeps,
-            &format!("0 (the problem's own) ..= substeps = {substeps}"),
-        )?;
+        if let Some(n) = substeps {
+            self.validate_substeps(n)?;
+        }
         require(
             self.middle_substeps != 1 && self.middle_substeps <= 100,
             "strategy.middle_substeps",
@@ -223,7 +232,7 @@ impl Config {
             self.seeds,
             "1 ..= 64",
         )?;
-        self.strategy.validate(self.substeps)?;
+        self.strategy.validate(self.substeps.count())?;
         self.validate_transcription()?;
         self.prosthesis.validate()?;
         self.smoothing
@@ -243,12 +252,14 @@ impl Config {
             self.segments,
             "1 ..= 50 per phase",
         )?;
-        require(
-            (1..=100).contains(&self.substeps),
-            "substeps",
-            self.substeps,
-            "1 ..= 100 per segment",
-        )?;
+        if let Some(n) = self.substeps.count() {
+            require(
+                (1..=100).contains(&n),
+                "substeps",
+                n,
+                "1 ..= 100 per segment, or \"auto\" (the fewest stable ones, at least 4)",
+            )?;
+        }
         require(
             self.stabilization >= 0.0 && self.stabilization <= 1e3,
             "stabilization",
