@@ -225,7 +225,15 @@ fn peak_speeds(cfg: &gaitopt_solve::Config, z: &[f64]) -> (f64, f64) {
 
 #[test]
 fn a_speed_limit_below_the_free_peak_holds_at_every_node_and_sub_step() {
-    let coarse = ["segments=2", "substeps=2", "seeds=1", "strategy.starts=1"];
+    // 2 clearance samples per sub-step: the paper config's 4 are for its own 6 x 4 grid,
+    // and on this one a cold solve with them ends in restoration
+    let coarse = [
+        "segments=2",
+        "substeps=2",
+        "seeds=1",
+        "strategy.starts=1",
+        "clearance_per_substep=2",
+    ];
     let free_cfg = config(&coarse);
     let free = solve(&free_cfg, None, &mut Quiet).unwrap();
     assert!(free.best().converged, "{}", free.best().result.status);

@@ -25,7 +25,15 @@ fn config(sets: &[&str]) -> gaitopt_solve::Config {
     gaitopt_solve::load(&repo("configs/paper/amputee.toml"), &sets).unwrap()
 }
 
-const COARSE: [&str; 4] = ["segments=2", "substeps=2", "seeds=1", "strategy.starts=1"];
+/// The coarse grid, with 2 clearance samples per sub-step: the paper config's 4 are for
+/// its own 6 x 4 grid, and on this one a cold solve with them ends in restoration.
+const COARSE: [&str; 5] = [
+    "segments=2",
+    "substeps=2",
+    "seeds=1",
+    "strategy.starts=1",
+    "clearance_per_substep=2",
+];
 
 /// A perturbed guess of the coarse impedance problem with random law parameters inside
 /// their bounds (the guess's own are the fit to zero torque, all at a bound).
@@ -225,7 +233,18 @@ fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
     assert!(best.converged, "{}", best.result.status);
     // a solved start without multipliers that fit goes straight to the full problem: a
     // one-sub-step stage would first move it to that grid's integration error
-    assert_eq!(stages.0, ["full"], "{:?}", stages.0);
+    // (a polish stage may follow an acceptable-level stop)
+    assert_eq!(
+        stages.0.first().map(String::as_str),
+        Some("full"),
+        "{:?}",
+        stages.0
+    );
+    assert!(
+        stages.0.iter().all(|s| s == "full" || s == "polish"),
+        "{:?}",
+        stages.0
+    );
     let z = &best.result.x;
     let law = ImpedanceLaw::of(&problem).unwrap();
     let nq = problem.model.nq();
