@@ -191,9 +191,6 @@ fn bad_impedance_bounds_are_refused_by_name() {
     assert!(e.contains("gain"), "an unknown key is named: {e}");
 }
 
-/// A coarse ideal-torque solve, then the impedance problem started from it (the law fitted
-/// to its node torques): the law holds at every node of the impedance optimum, within the
-/// parameters' bounds.
 /// The stages a solve went through, in order.
 #[derive(Default)]
 struct Stages(Vec<String>);
@@ -205,6 +202,9 @@ impl Progress for Stages {
     }
 }
 
+/// A coarse ideal-torque solve, then the impedance problem started from it (the law fitted
+/// to its node torques): the law holds at every node of the impedance optimum, within the
+/// parameters' bounds.
 #[test]
 fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
     let ideal_cfg = config(&COARSE);

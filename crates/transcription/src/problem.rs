@@ -272,7 +272,7 @@ const STABLE_RK4_STEP: f64 = 2.5;
 impl GaitProblem {
     /// The fastest rate of the passive spring-damper foot about its ankle (1 / time unit;
     /// 0 without a passive prosthesis).
-    pub fn fastest_foot_rate(&self) -> f64 {
+    fn fastest_foot_rate(&self) -> f64 {
         let Prosthesis::Passive { stiffness, damping } = self.prosthesis else {
             return 0.0;
         };

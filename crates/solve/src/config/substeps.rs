@@ -40,15 +40,6 @@ impl Substeps {
     }
 }
 
-impl std::fmt::Display for Substeps {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Substeps::Count(n) => write!(f, "{n}"),
-            Substeps::Auto => f.write_str("\"auto\""),
-        }
-    }
-}
-
 impl Serialize for Substeps {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
