@@ -390,15 +390,15 @@ fn a_model_override_is_relative_to_the_sweep_file() {
 fn every_shipped_sweep_file_checks_out() {
     let expected = [
         ("design-front.toml", 3, 1),
-        ("fig3a.toml", 26, 2),
+        ("fig3a.toml", 26, 4),
         ("fig3a-one-seed.toml", 20, 2),
         ("fig3a-speed-limit.toml", 10, 2),
         ("impedance-front.toml", 8, 2),
         ("fig3a-passive.toml", 4, 1),
         ("fig3a-non-amputee.toml", 1, 1),
-        ("fig4a.toml", 50, 5),
+        ("fig4a.toml", 50, 10),
         ("fig4b.toml", 45, 5),
-        ("figS3.toml", 39, 3),
+        ("figS3.toml", 39, 6),
         ("figS3-non-amputee.toml", 3, 3),
         ("tableS5-amputee.toml", 3, 3),
     ];
@@ -425,6 +425,15 @@ fn every_shipped_sweep_file_checks_out() {
                 "chain 1: speed=0.9_lambda=0.1 => speed=0.7_lambda=0.1 -> ",
                 "chain 4: speed=1.3_lambda=0.1 -> ",
                 "chain 5: speed=1.3_lambda=0.1 => speed=1.5_lambda=0.1 -> ",
+            ] {
+                assert!(stdout.contains(line), "{line}: {stdout}");
+            }
+        }
+        if name == "fig3a.toml" {
+            // a second chain starts at lambda 0.95 (split_at), on its own search
+            for line in [
+                "chain 1: lambda=0.1_symmetry=false -> lambda=0.2_symmetry=false -> ",
+                "chain 2: lambda=0.95_symmetry=false -> lambda=0.99_symmetry=false -> ",
             ] {
                 assert!(stdout.contains(line), "{line}: {stdout}");
             }

@@ -296,6 +296,11 @@ pub struct StrategyConfig {
     /// Screened points violating the constraints by at most this much rank by
     /// objective, ahead of the others (which rank by violation).
     pub screen_violation: f64,
+    /// Seeds refined when the solve starts from `--init` files: each file at least once,
+    /// then perturbed copies up to this many. Absent: `seeds`. A sweep that searches its
+    /// chain heads with several seeds sets 1 here, so that its warm-started jobs refine
+    /// their neighbour's solution once instead of `seeds` times.
+    pub init_seeds: Option<u32>,
     /// Two converged seeds are the same optimum when their objectives agree within
     /// `reach_tolerance` (relative) and their signatures within these: stride time
     /// (relative), duty factor of each leg (absolute), peak prosthesis torque (fraction
@@ -344,6 +349,7 @@ impl Default for StrategyConfig {
             screen_max_iter: 1000,
             screen_tendon: None,
             screen_violation: 1e-3,
+            init_seeds: None,
             optimum_tolerance: OptimumTolerance::default(),
         }
     }

@@ -129,9 +129,14 @@ impl ScreenInfo {
     }
 }
 
-/// Number of refined seeds: `seeds`, or every `--init` file when there are more.
+/// Number of refined seeds: `seeds` (`strategy.init_seeds` when it is given and there are
+/// `--init` files), or every `--init` file when there are more.
 pub fn refined_count(config: &Config, n_init: usize) -> u32 {
-    config.seeds.max(n_init as u32)
+    let wanted = match config.strategy.init_seeds {
+        Some(k) if n_init > 0 => k,
+        _ => config.seeds,
+    };
+    wanted.max(n_init as u32)
 }
 
 /// Number of family members screened before `refined_count` of them are refined; 0 when
@@ -294,10 +299,44 @@ pub fn run(
     Ok(outcome)
 }
 
-/// The `n` best screened starts by [`rank`], with their screening results.
+/// Two feasible screened points whose objectives agree within this (relative) are taken
+/// for one basin when choosing the starts to refine.
+pub const SAME_SCREENED_BASIN: f64 = 1e-3;
+
+/// The `n` screened starts to refine, with their screening results: in [`rank`] order,
+/// one start per basin first (a feasible screened point whose objective is within
+/// [`SAME_SCREENED_BASIN`] of one already chosen is the same basin, and waits), then the
+/// waiting ones in rank order. Refining three starts of one screened basin mostly refines
+/// one gait three times; the next basin down may hold the better optimum.
 pub fn choose(screened: &[Screened], config: &Config, n: u32) -> Vec<(u32, Option<StageResult>)> {
-    rank(screened, config.strategy.screen_violation)
+    let order = rank(screened, config.strategy.screen_violation);
+    let result = |k: u32| screened.iter().find(|s| s.seed == k).map(|s| &s.result);
+    let feasible_objective = |k: u32| {
+        result(k)
+            .filter(|r| {
+                r.usable()
+                    && r.objective.is_finite()
+                    && r.violation <= config.strategy.screen_violation
+            })
+            .map(|r| r.objective)
+    };
+    let mut picked: Vec<u32> = Vec::new();
+    let mut waiting: Vec<u32> = Vec::new();
+    for &k in &order {
+        let same_basin = feasible_objective(k).is_some_and(|f| {
+            picked.iter().filter_map(|&p| feasible_objective(p)).any(|g| {
+                (f - g).abs() <= SAME_SCREENED_BASIN * f.abs().max(g.abs())
+            })
+        });
+        if same_basin {
+            waiting.push(k);
+        } else {
+            picked.push(k);
+        }
+    }
+    picked
         .into_iter()
+        .chain(waiting)
         .take(n as usize)
         .map(|k| {
             let s = screened
@@ -386,6 +425,49 @@ mod tests {
         assert_eq!(rank(&s, 1e-4), vec![2, 0, 3, 1, 4]);
         // a looser threshold lets the cheaper, less feasible starts in
         assert_eq!(rank(&s, 0.2), vec![3, 1, 2, 0, 4]);
+    }
+
+    #[test]
+    fn the_refined_starts_take_one_screened_basin_each_before_a_second_of_any() {
+        // the screening of the default case (2026-12-24): the three lowest screened
+        // points are one basin (they refine to 0.1771), the next ones lead elsewhere
+        let s = vec![
+            screened(0, 0.158366, 1e-8),
+            screened(2, 0.171500, 1e-8),
+            screened(3, 0.171465, 1e-8),
+            screened(5, 0.163017, 1e-8),
+            screened(6, 0.169895, 1e-8),
+            screened(11, 0.158382, 1e-8),
+            screened(13, 0.171560, 1e-8),
+            screened(15, 0.158365, 1e-8),
+            screened(7, 0.150000, 1e-1),
+        ];
+        let config = Config::default();
+        let chosen = |n| {
+            choose(&s, &config, n)
+                .into_iter()
+                .map(|(k, _)| k)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(rank(&s, 1e-3), vec![15, 0, 11, 5, 6, 3, 2, 13, 7]);
+        // 15, 5, 6 and 3 are four basins; 7 is infeasible, a basin of its own
+        assert_eq!(chosen(4), vec![15, 5, 6, 3]);
+        assert_eq!(chosen(6), vec![15, 5, 6, 3, 7, 0]);
+        assert_eq!(chosen(9), vec![15, 5, 6, 3, 7, 0, 11, 2, 13]);
+    }
+
+    #[test]
+    fn warm_started_solves_refine_init_seeds_when_given() {
+        let mut config = Config {
+            seeds: 4,
+            ..Config::default()
+        };
+        assert_eq!(refined_count(&config, 0), 4);
+        assert_eq!(refined_count(&config, 1), 4);
+        config.strategy.init_seeds = Some(1);
+        assert_eq!(refined_count(&config, 0), 4);
+        assert_eq!(refined_count(&config, 1), 1);
+        assert_eq!(refined_count(&config, 3), 3);
     }
 
     #[test]

@@ -26,7 +26,11 @@
 //! <j>/solution.json`, as the chains warm-start). In sweeps that vary a numeric key
 //! besides the continuation key (`prosthesis.mass_factor`, `speed`), every job is also
 //! tried from the solutions of its neighbours along that key (the adjacent values in
-//! its list, every other value equal): other problems, so only extra starts. Each
+//! its list, every other value equal): other problems, so only extra starts. Every job
+//! is tried in the same way from its neighbours along the continuation key unless the two
+//! are one branch already (one started from the other's current solution): across a
+//! `split_at` cut, and next to a job that a re-solve moved, so that a better branch
+//! spreads along the front one job per round. Each
 //! re-solve goes into `DIR/<job>/attempts/<n>/` (`solution.json`, `solve.log`,
 //! `command.txt`, `job.json`) and is never deleted. The job keeps the better of its
 //! current and new solutions: a re-solve is kept when it converged and its objective is
@@ -372,7 +376,11 @@ impl Certifier<'_> {
                     add(Reason::Beaten, j, &mut planned);
                 }
             }
-            for n in self.neighbours(job) {
+            let along = self
+                .continuation_neighbours(job)
+                .into_iter()
+                .filter(|&n| !self.same_branch(summary, job, &state, n));
+            for n in self.neighbours(job).into_iter().chain(along) {
                 let Some(p) = pts.iter().find(|p| p.job == self.jobs[n].name) else {
                     continue;
                 };
@@ -385,11 +393,63 @@ impl Certifier<'_> {
         planned
     }
 
+    /// The jobs next to `job` along the continuation key (the adjacent values in its
+    /// list, every other value equal), across a `split_at` cut too.
+    fn continuation_neighbours(&self, job: usize) -> Vec<usize> {
+        let Some(a) = self
+            .sweep
+            .continuation
+            .as_ref()
+            .and_then(|key| self.sweep.vary.iter().position(|axis| &axis.key == key))
+        else {
+            return Vec::new();
+        };
+        self.adjacent(job, a)
+    }
+
+    /// Whether a start of job `i` from its continuation neighbour `n`'s current solution
+    /// would only walk along a branch already walked: `i` was started from that very
+    /// solution (by the chain, or by a re-solve kept after `n`'s last change), or `n`'s
+    /// solution descends from one of `i`'s (whose current one is at least as good). A
+    /// neighbour on another branch (across a `split_at` cut, or one that a re-solve
+    /// moved) is a start worth trying.
+    fn same_branch(&self, summary: &Summary, i: usize, state_i: &CertifyRecord, n: usize) -> bool {
+        let name = |k: usize| self.jobs[k].name.as_str();
+        let init = |k: usize| {
+            summary
+                .rows
+                .iter()
+                .find(|r| r.job == name(k))
+                .and_then(|r| r.get("init"))
+                .and_then(Value::as_str)
+                .map(str::to_string)
+        };
+        // the round in which a job's current solution was set (0: the chain's own)
+        let stamp = |record: &CertifyRecord| {
+            record
+                .current
+                .and_then(|c| record.attempts.iter().find(|a| a.number == c))
+                .map_or(0, |a| a.round)
+        };
+        let dir_i = job_dir(summary, self.out, name(i));
+        let state_n = CertifyRecord::read_in(&job_dir(summary, self.out, name(n)));
+        let (si, sn) = (stamp(state_i), stamp(&state_n));
+        // the job the chain's own solution of `i` started from, once a re-solve replaced it
+        let chain_init = gaitopt_results::JobRecord::read(
+            &dir_i.join(ATTEMPTS_DIR).join(ORIGINAL_DIR).join(JOB_FILE),
+        )
+        .ok()
+        .and_then(|r| r.init);
+        let from_n = Some(name(n));
+        let started_from_current = (init(i).as_deref() == from_n && (sn == 0 || sn < si))
+            || (chain_init.as_deref() == from_n && sn == 0);
+        started_from_current || init(n).as_deref() == Some(name(i))
+    }
+
     /// The jobs next to `job` along a varied numeric key other than the continuation key
     /// (and other than the keys of [`NOT_NEIGHBOURS`]), every other value equal.
     fn neighbours(&self, job: usize) -> Vec<usize> {
         let mut out = Vec::new();
-        let values = &self.jobs[job].values;
         for (a, axis) in self.sweep.vary.iter().enumerate() {
             let numeric = axis
                 .values
@@ -401,14 +461,25 @@ impl Certifier<'_> {
             {
                 continue;
             }
-            let Some(at) = axis.values.iter().position(|v| *v == values[a].1) else {
-                continue;
-            };
-            for adjacent in [at.checked_sub(1), Some(at + 1)].into_iter().flatten() {
-                let Some(want) = axis.values.get(adjacent) else {
-                    continue;
-                };
-                let found = self.jobs.iter().position(|o| {
+            out.extend(self.adjacent(job, a));
+        }
+        out
+    }
+
+    /// The jobs next to `job` along axis `a` (an index into `[vary]`): the adjacent values
+    /// in its list, every other value equal.
+    fn adjacent(&self, job: usize, a: usize) -> Vec<usize> {
+        let values = &self.jobs[job].values;
+        let axis = &self.sweep.vary[a];
+        let Some(at) = axis.values.iter().position(|v| *v == values[a].1) else {
+            return Vec::new();
+        };
+        [at.checked_sub(1), Some(at + 1)]
+            .into_iter()
+            .flatten()
+            .filter_map(|adjacent| axis.values.get(adjacent))
+            .filter_map(|want| {
+                self.jobs.iter().position(|o| {
                     o.values.iter().enumerate().all(|(k, (_, v))| {
                         if k == a {
                             v == want
@@ -416,11 +487,9 @@ impl Certifier<'_> {
                             *v == values[k].1
                         }
                     })
-                });
-                out.extend(found);
-            }
-        }
-        out
+                })
+            })
+            .collect()
     }
 
     /// Records a finished re-solve in the job's `certify.json` and, when it is better

@@ -7,8 +7,8 @@
 //! stem. A sweep without `[vary]` is one job named `base`.
 //!
 //! A chain is the jobs on one line of the continuation key (all other varied values
-//! equal), in the order of that key's list; without continuation each job is its own
-//! chain. Chains are numbered by their first job in grid order, and shard `K/N` takes the
+//! equal), in the order of that key's list, cut before each value of `split_at` (each
+//! piece a chain of its own); without continuation each job is its own chain. Chains are numbered by their first job in grid order, and shard `K/N` takes the
 //! chains `K-1`, `K-1+N`, `K-1+2N`, ... so that continuation stays inside a shard.
 //!
 //! With `heads_along` (see [`crate::spec::Heads`]) the chains form trees: a chain's first
@@ -157,13 +157,19 @@ pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
             None => lines.push((others, vec![i])),
         }
     }
-    lines
-        .into_iter()
-        .map(|(_, mut members)| {
-            members.sort_by_key(|&i| value_index(sweep, &jobs[i], along));
-            members
-        })
-        .collect()
+    let mut out = Vec::with_capacity(lines.len());
+    for (_, mut members) in lines {
+        members.sort_by_key(|&i| value_index(sweep, &jobs[i], along));
+        let mut piece = Vec::new();
+        for i in members {
+            if !piece.is_empty() && sweep.split_at.contains(&value_index(sweep, &jobs[i], along)) {
+                out.push(std::mem::take(&mut piece));
+            }
+            piece.push(i);
+        }
+        out.push(piece);
+    }
+    out
 }
 
 /// The parent of every chain (indices into `chains`): the chain whose first job its first
@@ -179,15 +185,10 @@ pub fn head_parents(sweep: &Sweep, jobs: &[Job], chains: &[Vec<usize>]) -> Vec<O
         .iter()
         .position(|a| a.key == heads.along)
         .expect("heads_along is a varied key (checked when parsing)");
-    // a chain is named by its values other than the continuation key's; its parent's
-    // differ from them in `along` alone
-    let mut skip = vec![along];
-    skip.extend(
-        sweep
-            .continuation
-            .as_ref()
-            .and_then(|key| sweep.vary.iter().position(|a| &a.key == key)),
-    );
+    // a chain is named by its first job's values; its parent's differ from them in
+    // `along` alone (the continuation value too is the same: the first of the list, or
+    // the same `split_at` value)
+    let skip = vec![along];
     let index_of = |job: &Job| value_index(sweep, job, along);
     chains
         .iter()
@@ -355,6 +356,43 @@ mod tests {
         let s = sweep("continuation = \"none\"\n[vary]\nlambda = [0.1, 0.2]\n");
         let jobs = expand(&s).unwrap();
         assert_eq!(chains(&s, &jobs), [vec![0], vec![1]]);
+    }
+
+    #[test]
+    fn split_at_cuts_each_line_into_chains_that_start_at_the_cut() {
+        let s = sweep(
+            "continuation = \"lambda\"\nsplit_at = [0.95]\n[vary]\nsymmetry = [false, true]\n\
+             lambda = [0.1, 0.5, 0.95, 0.99]\n",
+        );
+        let jobs = expand(&s).unwrap();
+        assert_eq!(
+            chains(&s, &jobs),
+            [vec![0, 1], vec![2, 3], vec![4, 5], vec![6, 7]]
+        );
+        assert_eq!(jobs[2].name, "symmetry=false_lambda=0.95");
+        // heads_along: a piece's first job starts from the piece at the same cut
+        let s = sweep(
+            "continuation = \"lambda\"\nsplit_at = [0.95]\nheads_along = \"speed\"\n\
+             heads_from = 1.3\n[vary]\nspeed = [1.1, 1.3]\nlambda = [0.1, 0.95]\n",
+        );
+        let jobs = expand(&s).unwrap();
+        let c = chains(&s, &jobs);
+        assert_eq!(c, [vec![0], vec![1], vec![2], vec![3]]);
+        assert_eq!(head_parents(&s, &jobs, &c), [Some(2), Some(3), None, None]);
+        // only values of the continuation key other than its first, each once
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/sweeps/t.toml");
+        for (bad, said) in [
+            ("split_at = [0.1]", "other than its first"),
+            ("split_at = [0.3]", "0.5, 0.95"),
+            ("split_at = [0.5, 0.5]", "each once"),
+            ("continuation = \"none\"\nsplit_at = [0.5]", "only with a continuation key"),
+        ] {
+            let text = format!(
+                "base = \"../paper/amputee.toml\"\n{bad}\n[vary]\nlambda = [0.1, 0.5, 0.95]\n"
+            );
+            let err = Sweep::parse(&text, &path).unwrap_err().to_string();
+            assert!(err.contains("split_at") && err.contains(said), "{bad}: {err}");
+        }
     }
 
     #[test]

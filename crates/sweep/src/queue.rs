@@ -68,9 +68,16 @@ mod core;
 /// median warm-started job of its sweep.
 pub const COLD_WEIGHT: usize = 10;
 
-/// A job's `seeds` (every seed is refined, warm-started or not), at least 1.
-fn seeds(problem: &Value) -> usize {
-    problem["seeds"]
+/// The seeds a job refines (every seed is refined, warm-started or not), at least 1:
+/// `seeds`, or `strategy.init_seeds` when it is `warm`-started and that is given.
+fn seeds(problem: &Value, warm: bool) -> usize {
+    let init_seeds = &problem["strategy"]["init_seeds"];
+    let count = if warm && !init_seeds.is_null() {
+        init_seeds
+    } else {
+        &problem["seeds"]
+    };
+    count
         .as_u64()
         .and_then(|s| usize::try_from(s).ok())
         .unwrap_or(1)
@@ -308,12 +315,9 @@ impl<'a> Unit<'a> {
                 let node = &mut nodes[id];
                 if node.phase != Phase::Resumed {
                     left += 1;
-                    let cold = if node.pos == 0 && plan.parents[c].is_none() {
-                        COLD_WEIGHT
-                    } else {
-                        1
-                    };
-                    work += cold * seeds(&plan.problems[node.job]);
+                    let head = node.pos == 0 && plan.parents[c].is_none();
+                    let weight = if head { COLD_WEIGHT } else { 1 };
+                    work += weight * seeds(&plan.problems[node.job], !head);
                 }
                 node.rank = work;
             }

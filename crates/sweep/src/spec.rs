@@ -9,6 +9,8 @@
 //! heads_along = "prosthesis.mass_factor"  # optional: each chain's first job starts from
 //! heads_from = 1.0                 # the first job of its neighbour along this key, nearer
 //!                                  # to this value; the chain at the value starts cold
+//! split_at = [0.95]                # optional: a new chain starts at these values of the
+//!                                  # continuation key, as at its first (a search, or heads_along)
 //! [set]                            # optional overrides applied to every job
 //! seeds = 4
 //! [vary]                           # the grid: every combination, lists in their order
@@ -111,6 +113,12 @@ pub struct Sweep {
     /// How the chains' first jobs start: cold (`None`), or from a neighbouring chain's
     /// first job ([`Heads`]).
     pub heads: Option<Heads>,
+    /// Where the continuation key's list is cut into separate chains (`split_at`): the
+    /// indices, into that key's list, of the values at which a new chain starts, each as
+    /// the list's first value does (a search, or from its `heads_along` parent). Empty:
+    /// one chain per line. Certification then carries the better of two branches across
+    /// the cut ([`crate::certify`], continuation neighbours).
+    pub split_at: Vec<usize>,
 }
 
 /// Chain heads that start from each other (`heads_along`, `heads_from`): a homotopy
@@ -171,6 +179,7 @@ struct RawSweep {
     certify_margin: Option<f64>,
     heads_along: Option<String>,
     heads_from: Option<toml::Value>,
+    split_at: Option<Vec<toml::Value>>,
     #[serde(default)]
     set: Ordered,
     #[serde(default)]
@@ -541,6 +550,46 @@ fn chain_heads(
     Ok(Some(Heads { along, from: index }))
 }
 
+/// `split_at`: values of the continuation key's list other than its first, each once.
+fn split_points(
+    written: Option<Vec<toml::Value>>,
+    vary: &[Axis],
+    continuation: Option<&str>,
+) -> Result<Vec<usize>, SpecError> {
+    let Some(values) = written else {
+        return Ok(Vec::new());
+    };
+    let shown = || {
+        let items: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        format!("[{}]", items.join(", "))
+    };
+    let Some(key) = continuation else {
+        return Err(invalid(
+            "split_at",
+            shown(),
+            "only with a continuation key (the chains it cuts run along that)",
+        ));
+    };
+    let axis = vary
+        .iter()
+        .find(|a| a.key == key)
+        .expect("the continuation key is a varied key (checked before)");
+    let listed: Vec<String> = axis.values.iter().skip(1).map(|v| v.to_string()).collect();
+    let allowed = format!(
+        "values of vary.{key} other than its first ({}), each once",
+        listed.join(", ")
+    );
+    let mut out = Vec::with_capacity(values.len());
+    for v in &values {
+        match axis.values.iter().position(|a| same_value(a, v)) {
+            Some(i) if i > 0 && !out.contains(&i) => out.push(i),
+            _ => return Err(invalid("split_at", v, &allowed)),
+        }
+    }
+    out.sort_unstable();
+    Ok(out)
+}
+
 impl Sweep {
     /// Reads and validates a sweep file (not yet the jobs' configs: see
     /// [`Sweep::check_jobs`]).
@@ -571,6 +620,7 @@ impl Sweep {
             &vary,
             continuation.as_deref(),
         )?;
+        let split_at = split_points(raw.split_at, &vary, continuation.as_deref())?;
         Ok(Sweep {
             file: path.to_path_buf(),
             base,
@@ -579,6 +629,7 @@ impl Sweep {
             continuation,
             certify,
             heads,
+            split_at,
         })
     }
 

@@ -431,3 +431,81 @@ fn merge_recomputes_certified_across_shards_and_certify_only_repairs_the_merged_
     assert_eq!(text(&s, "symmetry=false_lambda=0.9", "certified"), "false");
     assert_eq!(text(&s, "symmetry=false_lambda=0.9", "attempts"), "1");
 }
+
+/// Two branches of local optima on one front: every solve lands on the lambda's optimum of
+/// the front `h = (1 - t)^2 + 0.1`, `p = t`, on the good branch, or `0.001` higher in `h`
+/// on the bad one. A warm solve stays on its start's branch (the second entry of the
+/// decision vector: 1 good, 0 bad); a cold one lands on the bad branch unless a
+/// `cold-good-<lambda>` file is beside the script. The bad branch's points are so close to
+/// the good ones that no solution of another lambda beats them: only a start from a
+/// neighbour on the good branch moves a job there.
+const FAKE_BRANCHES: &str = r#"#!/bin/sh
+out=""; init=""; lambda=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift ;;
+    --init) init="$2"; shift ;;
+    --set) case "$2" in lambda=*) lambda="${2#lambda=}" ;; esac; shift ;;
+  esac
+  shift
+done
+here="$(dirname "$0")"
+echo "$out init=$init" >> "$here/runs.txt"
+good=0
+if [ -n "$init" ]; then
+  if grep -q ', 1\]' "$init"; then good=1; fi
+elif [ -f "$here/cold-good-$lambda" ]; then good=1; fi
+awk -v l="$lambda" -v good="$good" 'BEGIN {
+  t = 1 - (1 - l) / (2 * l); if (t < 0) t = 0
+  h = (1 - t) ^ 2 + 0.1; if (good == 0) h += 0.001
+  p = t; J = l * h + (1 - l) * p
+  printf "{\"decision_vector\": [%.17g, %d], \"status\": {\"solver_status\": \"Solve_Succeeded\", \"converged\": true, \"iterations\": 5, \"constraint_violation\": 1e-9, \"seeds_tried\": 1, \"seeds_reaching_best\": 1, \"wall_seconds\": 0.1}, \"summary\": {\"human_cost_rate\": %.17g, \"prosthesis_cost_rate\": %.17g, \"total_cost_rate\": %.17g, \"objective_weights\": {\"human\": %.17g, \"prosthesis\": %.17g}}}\n", t, good, h, p, J, l, 1 - l
+}' > "$out/solution.json"
+"#;
+
+#[test]
+fn a_better_branch_across_a_split_spreads_down_the_front_one_job_per_round() {
+    let f = stand_in(FAKE_BRANCHES);
+    std::fs::write(f.root.join("cold-good-0.9"), "").unwrap();
+    let line = "lambda = [0.5, 0.6, 0.7, 0.8, 0.9]\n";
+    // one chain from 0.5 walks up the bad branch, a second one starts at 0.9, on the good
+    let sweep = f.sweep("split_at = [0.9]\n", line);
+    let opts = f.options("out");
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    let s = &outcome.summary;
+    // nothing beats the bad branch's jobs: the check alone would certify them as they are
+    assert!(report.repaired.iter().all(|j| j != "lambda=0.9"));
+    assert_eq!(
+        report.repaired,
+        ["lambda=0.8", "lambda=0.7", "lambda=0.6", "lambda=0.5"]
+    );
+    // round 1 tries both sides of the cut; then each repaired job offers its solution to
+    // the next one down, and to nobody it came from
+    assert_eq!((report.rounds, report.attempts, report.capped), (4, 5, false));
+    assert_eq!(report.certified, 5);
+    for (job, from) in [
+        ("lambda=0.8", "lambda=0.9"),
+        ("lambda=0.7", "lambda=0.8"),
+        ("lambda=0.6", "lambda=0.7"),
+        ("lambda=0.5", "lambda=0.6"),
+    ] {
+        assert_eq!(text(s, job, "repaired_from"), from);
+        let l: f64 = job["lambda=".len()..].parse().unwrap();
+        let t = optimum(l);
+        let good = l * ((1.0 - t).powi(2) + 0.1) + (1.0 - l) * t;
+        assert!((num(s, job, "total_cost_rate") - good).abs() < 1e-12, "{job}");
+    }
+    let top = CertifyRecord::read_in(&opts.out.join("lambda=0.9"));
+    assert_eq!(top.attempts.len(), 1);
+    assert_eq!(
+        (top.attempts[0].reason, top.attempts[0].from.as_str(), top.attempts[0].kept),
+        (Reason::Neighbour, "lambda=0.8", false)
+    );
+
+    // without the cut one chain walks the bad branch, and nothing is re-solved
+    let plain = f.sweep("", line);
+    let outcome = run(&plain, &f.options("plain"), &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.attempts, report.certified), (0, 5));
+}

@@ -55,6 +55,14 @@ impl StrategyConfig {
             self.warm_mu_init,
             "0 < warm_mu_init <= 1",
         )?;
+        if let Some(k) = self.init_seeds {
+            require(
+                (1..=64).contains(&k),
+                "strategy.init_seeds",
+                k,
+                "1 ..= 64 (or leave it out: `seeds`)",
+            )?;
+        }
         require(
             self.screen_violation > 0.0,
             "strategy.screen_violation",
