@@ -614,6 +614,30 @@ def monotone(pts):
     return bad
 
 
+def search_of(doc):
+    """How a solution's own search went: 'S starts screened, R refined' (or 'R refined')."""
+    st = (doc or {}).get("status", {})
+    screened, refined = st.get("starts_screened") or 0, st.get("seeds_tried") or 0
+    return f"{screened} starts screened, {refined} refined" if screened else f"{refined} refined"
+
+
+def head_searches(results):
+    """The searches of the cold chain heads solved in this run (no warm start, not copied),
+    as 'S starts screened, R refined (N jobs)', one entry per kind."""
+    kinds = {}
+    for name in ALL_SH:
+        s = load(results, name)
+        if s is None:
+            continue
+        for r in s["rows"]:
+            if r.get("init") or r.get("_reused"):
+                continue
+            doc = job_file(results, name, s, r["job"], "solution.json")
+            if doc:
+                kinds.setdefault(search_of(doc), []).append(f"{name}/{r['job']}")
+    return "; ".join(f"{k} ({len(v)} jobs)" for k, v in sorted(kinds.items()))
+
+
 def search(results, verified):
     """The search behind the fronts: distinct optima per job, certification, the fronts'
     monotonicity, and the verification of every converged solution."""
@@ -646,9 +670,11 @@ def search(results, verified):
         )
     out += [
         "",
-        "A job's solves are the seeds of its own solve (each cold chain head screens 16 "
-        "starts and refines one; a lone job refines 4 or 2 of 16) and the re-solves of the "
-        "certification (from the solutions that beat it and, in the mass and speed sweeps, "
+        "A job's solves are the seeds of its own solve (the cold jobs' searches in this run: "
+        + head_searches(results) + "; a warm-started job refines its neighbour's solution "
+        "once) and the re-solves of the "
+        "certification (from the solutions that beat it, from its neighbours along lambda "
+        "on another branch and, in the mass and speed sweeps, "
         "from its neighbours at the same lambda); their end points are merged when their "
         "objectives agree within 1e-3 (relative). `certified`: converged and beaten by no other "
         "converged solution of its decision space under its own weights (`docs/sweeps.md`, "
@@ -754,18 +780,23 @@ def default_case(results):
     if fig3a:
         r = rows_by(fig3a, "lambda", "symmetry").get((0.95, False))
         if ok(r):
-            rows.append(("`fig3a` lambda = 0.95 (chain point, certified)" if r.get("certified") else "`fig3a` lambda = 0.95 (chain point)", r))
+            how = ("repaired from " + r["repaired_from"]) if r.get("repaired_from") else (
+                "warm from " + r["init"] if r.get("init") else "its own search: "
+                + search_of(job_file(results, "fig3a", fig3a, r["job"], "solution.json")))
+            cert = ", certified" if r.get("certified") else ""
+            rows.append((f"`fig3a` lambda = 0.95 ({how}{cert})", r))
     cold = load(results, "tableS5-amputee")
     if cold:
         r = rows_by(cold, "cost_model").get(("alexander-minetti",))
         if ok(r):
-            rows.append(("`tableS5-amputee` alexander-minetti (cold: 16 starts screened, 2 refined)", r))
+            doc = job_file(results, "tableS5-amputee", cold, r["job"], "solution.json")
+            rows.append((f"`tableS5-amputee` alexander-minetti (cold: {search_of(doc)})", r))
     main_job = results / "amputee" / "solution.json"
     if main_job.exists():
         doc = json.loads(main_job.read_text())
         if doc["status"]["converged"]:
             sm = doc["summary"]
-            rows.append(("`scripts/main.sh` (16 starts screened, 4 refined)", {
+            rows.append((f"`scripts/main.sh` ({search_of(doc)})", {
                 "total_cost_rate": sm["total_cost_rate"], "human_cost_rate": sm["human_cost_rate"],
                 "prosthesis_cost_rate": sm["prosthesis_cost_rate"],
                 "duty_factor_bio": sm["duty_factor"]["bio"], "duty_factor_pros": sm["duty_factor"]["pros"]}))
