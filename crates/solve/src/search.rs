@@ -246,6 +246,13 @@ pub fn screen(
     Ok(out)
 }
 
+/// The objective of a screened point that ranks by objective: usable, finite, violating
+/// the constraints by at most `screen_violation`.
+fn feasible_objective(r: &StageResult, screen_violation: f64) -> Option<f64> {
+    (r.usable() && r.objective.is_finite() && r.violation <= screen_violation)
+        .then_some(r.objective)
+}
+
 /// The order in which screened starts are refined, best first: first the starts whose
 /// screened point violates the constraints by at most `strategy.screen_violation`, by
 /// objective; then the others by violation; starts whose evaluation failed last. Ties
@@ -253,12 +260,12 @@ pub fn screen(
 pub fn rank(screened: &[Screened], screen_violation: f64) -> Vec<u32> {
     let key = |s: &Screened| {
         let r = &s.result;
-        if !(r.usable() && r.objective.is_finite()) {
-            (2, f64::INFINITY)
-        } else if r.violation <= screen_violation {
-            (0, r.objective)
-        } else {
+        if let Some(objective) = feasible_objective(r, screen_violation) {
+            (0, objective)
+        } else if r.usable() && r.objective.is_finite() {
             (1, r.violation)
+        } else {
+            (2, f64::INFINITY)
         }
     };
     let mut order: Vec<&Screened> = screened.iter().collect();
@@ -309,42 +316,30 @@ pub const SAME_SCREENED_BASIN: f64 = 1e-3;
 /// waiting ones in rank order. Refining three starts of one screened basin mostly refines
 /// one gait three times; the next basin down may hold the better optimum.
 pub fn choose(screened: &[Screened], config: &Config, n: u32) -> Vec<(u32, Option<StageResult>)> {
-    let order = rank(screened, config.strategy.screen_violation);
     let result = |k: u32| screened.iter().find(|s| s.seed == k).map(|s| &s.result);
-    let feasible_objective = |k: u32| {
-        result(k)
-            .filter(|r| {
-                r.usable()
-                    && r.objective.is_finite()
-                    && r.violation <= config.strategy.screen_violation
-            })
-            .map(|r| r.objective)
-    };
     let mut picked: Vec<u32> = Vec::new();
+    let mut basins: Vec<f64> = Vec::new();
     let mut waiting: Vec<u32> = Vec::new();
-    for &k in &order {
-        let same_basin = feasible_objective(k).is_some_and(|f| {
-            picked.iter().filter_map(|&p| feasible_objective(p)).any(|g| {
-                (f - g).abs() <= SAME_SCREENED_BASIN * f.abs().max(g.abs())
-            })
-        });
-        if same_basin {
-            waiting.push(k);
-        } else {
-            picked.push(k);
+    for k in rank(screened, config.strategy.screen_violation) {
+        match result(k).and_then(|r| feasible_objective(r, config.strategy.screen_violation)) {
+            Some(f)
+                if basins
+                    .iter()
+                    .any(|&g| (f - g).abs() <= SAME_SCREENED_BASIN * f.abs().max(g.abs())) =>
+            {
+                waiting.push(k)
+            }
+            found => {
+                basins.extend(found);
+                picked.push(k);
+            }
         }
     }
     picked
         .into_iter()
         .chain(waiting)
         .take(n as usize)
-        .map(|k| {
-            let s = screened
-                .iter()
-                .find(|s| s.seed == k)
-                .map(|s| s.result.clone());
-            (k, s)
-        })
+        .map(|k| (k, result(k).cloned()))
         .collect()
 }
 
