@@ -396,15 +396,9 @@ impl Certifier<'_> {
     /// The jobs next to `job` along the continuation key (the adjacent values in its
     /// list, every other value equal), across a `split_at` cut too.
     fn continuation_neighbours(&self, job: usize) -> Vec<usize> {
-        let Some(a) = self
-            .sweep
-            .continuation
-            .as_ref()
-            .and_then(|key| self.sweep.vary.iter().position(|axis| &axis.key == key))
-        else {
-            return Vec::new();
-        };
-        self.adjacent(job, a)
+        self.sweep
+            .continuation_axis()
+            .map_or_else(Vec::new, |a| self.adjacent(job, a))
     }
 
     /// Whether a start of job `i` from its continuation neighbour `n`'s current solution

@@ -8,8 +8,9 @@
 //!
 //! A chain is the jobs on one line of the continuation key (all other varied values
 //! equal), in the order of that key's list, cut before each value of `split_at` (each
-//! piece a chain of its own); without continuation each job is its own chain. Chains are numbered by their first job in grid order, and shard `K/N` takes the
-//! chains `K-1`, `K-1+N`, `K-1+2N`, ... so that continuation stays inside a shard.
+//! piece a chain of its own); without continuation each job is its own chain. Chains are
+//! numbered by their first job in grid order, and shard `K/N` takes the chains `K-1`,
+//! `K-1+N`, `K-1+2N`, ... so that continuation stays inside a shard.
 //!
 //! With `heads_along` (see [`crate::spec::Heads`]) the chains form trees: a chain's first
 //! job starts from its parent chain's first job. A tree is then one unit of sharding: its
@@ -141,13 +142,11 @@ fn value_index(sweep: &Sweep, job: &Job, a: usize) -> usize {
 
 /// The continuation chains: each a list of indices into `jobs`, in the order they run.
 pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
-    let Some(key) = &sweep.continuation else {
+    if sweep.continuation.is_none() {
         return (0..jobs.len()).map(|i| vec![i]).collect();
-    };
+    }
     let along = sweep
-        .vary
-        .iter()
-        .position(|a| &a.key == key)
+        .continuation_axis()
         .expect("continuation is a varied key (checked when parsing)");
     let mut lines: Vec<(Vec<&toml::Value>, Vec<usize>)> = Vec::new();
     for (i, job) in jobs.iter().enumerate() {
@@ -162,7 +161,11 @@ pub fn chains(sweep: &Sweep, jobs: &[Job]) -> Vec<Vec<usize>> {
         members.sort_by_key(|&i| value_index(sweep, &jobs[i], along));
         let mut piece = Vec::new();
         for i in members {
-            if !piece.is_empty() && sweep.split_at.contains(&value_index(sweep, &jobs[i], along)) {
+            if !piece.is_empty()
+                && sweep
+                    .split_at
+                    .contains(&value_index(sweep, &jobs[i], along))
+            {
                 out.push(std::mem::take(&mut piece));
             }
             piece.push(i);
@@ -188,7 +191,7 @@ pub fn head_parents(sweep: &Sweep, jobs: &[Job], chains: &[Vec<usize>]) -> Vec<O
     // a chain is named by its first job's values; its parent's differ from them in
     // `along` alone (the continuation value too is the same: the first of the list, or
     // the same `split_at` value)
-    let skip = vec![along];
+    let skip = [along];
     let index_of = |job: &Job| value_index(sweep, job, along);
     chains
         .iter()
@@ -385,13 +388,19 @@ mod tests {
             ("split_at = [0.1]", "other than its first"),
             ("split_at = [0.3]", "0.5, 0.95"),
             ("split_at = [0.5, 0.5]", "each once"),
-            ("continuation = \"none\"\nsplit_at = [0.5]", "only with a continuation key"),
+            (
+                "continuation = \"none\"\nsplit_at = [0.5]",
+                "only with a continuation key",
+            ),
         ] {
             let text = format!(
                 "base = \"../paper/amputee.toml\"\n{bad}\n[vary]\nlambda = [0.1, 0.5, 0.95]\n"
             );
             let err = Sweep::parse(&text, &path).unwrap_err().to_string();
-            assert!(err.contains("split_at") && err.contains(said), "{bad}: {err}");
+            assert!(
+                err.contains("split_at") && err.contains(said),
+                "{bad}: {err}"
+            );
         }
     }
 

@@ -68,19 +68,14 @@ mod core;
 /// median warm-started job of its sweep.
 pub const COLD_WEIGHT: usize = 10;
 
-/// The seeds a job refines (every seed is refined, warm-started or not), at least 1:
-/// `seeds`, or `strategy.init_seeds` when it is `warm`-started and that is given.
+/// The seeds a job refines (every seed is refined, warm-started or not), at least 1: what
+/// `gaitopt solve` refines with one `--init` file when it is `warm`-started
+/// (`strategy.init_seeds` when given), and without one otherwise.
 fn seeds(problem: &Value, warm: bool) -> usize {
-    let init_seeds = &problem["strategy"]["init_seeds"];
-    let count = if warm && !init_seeds.is_null() {
-        init_seeds
-    } else {
-        &problem["seeds"]
-    };
-    count
-        .as_u64()
-        .and_then(|s| usize::try_from(s).ok())
-        .unwrap_or(1)
+    serde_json::from_value::<gaitopt_solve::Config>(problem.clone())
+        .map_or(1, |config| {
+            gaitopt_solve::search::refined_count(&config, usize::from(warm)) as usize
+        })
         .max(1)
 }
 
@@ -642,4 +637,23 @@ fn same_dir(a: &Path, b: &Path) -> bool {
         out
     };
     normal(a) == normal(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::seeds;
+
+    #[test]
+    fn a_job_weighs_the_seeds_its_solve_refines() {
+        let mut config = gaitopt_solve::Config {
+            seeds: 4,
+            ..gaitopt_solve::Config::default()
+        };
+        let value = |c: &gaitopt_solve::Config| serde_json::to_value(c).unwrap();
+        assert_eq!(seeds(&value(&config), false), 4);
+        assert_eq!(seeds(&value(&config), true), 4);
+        config.strategy.init_seeds = Some(1);
+        assert_eq!(seeds(&value(&config), false), 4);
+        assert_eq!(seeds(&value(&config), true), 1);
+    }
 }

@@ -633,6 +633,12 @@ impl Sweep {
         })
     }
 
+    /// The index into `[vary]` of the continuation key's axis, when there is one.
+    pub fn continuation_axis(&self) -> Option<usize> {
+        let key = self.continuation.as_ref()?;
+        self.vary.iter().position(|a| &a.key == key)
+    }
+
     /// The varied keys, in file order.
     pub fn varied_keys(&self) -> Vec<String> {
         self.vary.iter().map(|a| a.key.clone()).collect()

@@ -482,7 +482,10 @@ fn a_better_branch_across_a_split_spreads_down_the_front_one_job_per_round() {
     );
     // round 1 tries both sides of the cut; then each repaired job offers its solution to
     // the next one down, and to nobody it came from
-    assert_eq!((report.rounds, report.attempts, report.capped), (4, 5, false));
+    assert_eq!(
+        (report.rounds, report.attempts, report.capped),
+        (4, 5, false)
+    );
     assert_eq!(report.certified, 5);
     for (job, from) in [
         ("lambda=0.8", "lambda=0.9"),
@@ -494,12 +497,19 @@ fn a_better_branch_across_a_split_spreads_down_the_front_one_job_per_round() {
         let l: f64 = job["lambda=".len()..].parse().unwrap();
         let t = optimum(l);
         let good = l * ((1.0 - t).powi(2) + 0.1) + (1.0 - l) * t;
-        assert!((num(s, job, "total_cost_rate") - good).abs() < 1e-12, "{job}");
+        assert!(
+            (num(s, job, "total_cost_rate") - good).abs() < 1e-12,
+            "{job}"
+        );
     }
     let top = CertifyRecord::read_in(&opts.out.join("lambda=0.9"));
     assert_eq!(top.attempts.len(), 1);
     assert_eq!(
-        (top.attempts[0].reason, top.attempts[0].from.as_str(), top.attempts[0].kept),
+        (
+            top.attempts[0].reason,
+            top.attempts[0].from.as_str(),
+            top.attempts[0].kept
+        ),
         (Reason::Neighbour, "lambda=0.8", false)
     );
 
