@@ -9,27 +9,14 @@
 
 mod common;
 
-use common::{repo, stand_in, StandIn};
+use common::{repo, solver_script, stand_in, StandIn};
 
 use gaitopt_sweep::certify::{certify_folder, CertifyRecord, Reason, ATTEMPTS_DIR, ORIGINAL_DIR};
 use gaitopt_sweep::{merge, recheck, run, RunOptions, Shard, Silent, Summary, Sweep};
 use serde_json::{json, Value};
 use std::path::Path;
 
-const FAKE_SOLVE: &str = r#"#!/bin/sh
-out=""; init=""; lambda=""; sym="false"
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift ;;
-    --init) init="$2"; shift ;;
-    --set) case "$2" in
-        lambda=*) lambda="${2#lambda=}" ;;
-        symmetry=*) sym="${2#symmetry=}" ;;
-      esac; shift ;;
-  esac
-  shift
-done
-here="$(dirname "$0")"
+const FAKE_SOLVE: &str = r#"here="$(dirname "$0")"
 echo "$out init=$init" >> "$here/runs.txt"
 stuck=0
 if [ "$sym" = "false" ] && [ -f "$here/stuck-$lambda" ]; then stuck=1; fi
@@ -43,7 +30,7 @@ awk -v l="$lambda" -v stuck="$stuck" 'BEGIN {
 type Fixture = StandIn;
 
 fn fixture() -> Fixture {
-    stand_in(FAKE_SOLVE)
+    stand_in(&solver_script(FAKE_SOLVE))
 }
 
 impl Fixture {
@@ -439,17 +426,7 @@ fn merge_recomputes_certified_across_shards_and_certify_only_repairs_the_merged_
 /// `cold-good-<lambda>` file is beside the script. The bad branch's points are so close to
 /// the good ones that no solution of another lambda beats them: only a start from a
 /// neighbour on the good branch moves a job there.
-const FAKE_BRANCHES: &str = r#"#!/bin/sh
-out=""; init=""; lambda=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift ;;
-    --init) init="$2"; shift ;;
-    --set) case "$2" in lambda=*) lambda="${2#lambda=}" ;; esac; shift ;;
-  esac
-  shift
-done
-here="$(dirname "$0")"
+const FAKE_BRANCHES: &str = r#"here="$(dirname "$0")"
 echo "$out init=$init" >> "$here/runs.txt"
 good=0
 if [ -n "$init" ]; then
@@ -465,7 +442,7 @@ awk -v l="$lambda" -v good="$good" 'BEGIN {
 
 #[test]
 fn a_better_branch_across_a_split_spreads_down_the_front_one_job_per_round() {
-    let f = stand_in(FAKE_BRANCHES);
+    let f = stand_in(&solver_script(FAKE_BRANCHES));
     std::fs::write(f.root.join("cold-good-0.9"), "").unwrap();
     let line = "lambda = [0.5, 0.6, 0.7, 0.8, 0.9]\n";
     // one chain from 0.5 walks up the bad branch, a second one starts at 0.9, on the good

@@ -12,7 +12,7 @@
 
 mod common;
 
-use common::{repo, stand_in, StandIn};
+use common::{repo, solver_script, stand_in, StandIn};
 
 use gaitopt_sweep::certify::AttemptEvent;
 use gaitopt_sweep::{
@@ -22,20 +22,7 @@ use gaitopt_sweep::{
 use std::collections::BTreeMap;
 use std::path::Path;
 
-const FAKE_SOLVE: &str = r#"#!/bin/sh
-out=""; init=""; lambda=""; speed=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift ;;
-    --init) init="$2"; shift ;;
-    --set) case "$2" in
-        lambda=*) lambda="${2#lambda=}" ;;
-        speed=*) speed="${2#speed=}" ;;
-      esac; shift ;;
-  esac
-  shift
-done
-here="$(dirname "$0")"
+const FAKE_SOLVE: &str = r#"here="$(dirname "$0")"
 job_dir="$out"
 case "$out" in */attempts/*) job_dir="${out%/attempts/*}" ;; esac
 key="$(basename "$(dirname "$job_dir")")/$(basename "$job_dir")"
@@ -66,7 +53,7 @@ exit $code
 type Fixture = StandIn;
 
 fn fixture() -> Fixture {
-    stand_in(FAKE_SOLVE)
+    stand_in(&solver_script(FAKE_SOLVE))
 }
 
 /// Sweep `a`: two chains along lambda (speed 1.1 and 1.3). Sweep `b`: speed 1.3 (lambda

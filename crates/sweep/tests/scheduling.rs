@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{repo, stand_in, StandIn};
+use common::{repo, solver_script, stand_in, StandIn};
 
 use gaitopt_sweep::{merge, plan, run, RunOptions, Shard, Silent, Summary, Sweep};
 use std::path::{Path, PathBuf};
@@ -14,17 +14,7 @@ use std::path::{Path, PathBuf};
 /// Converges (exit 0) except at lambda = 0.3 (not converged, exit 4 as `gaitopt solve`) and lambda = 0.5
 /// (killed by a signal, no solution.json). Appends its --out folder to ../runs.txt. Its
 /// decision vector is `[lambda, 1 if warm-started else 0]`.
-const FAKE_SOLVE: &str = r#"#!/bin/sh
-out=""; init=""; lambda=""
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --out) out="$2"; shift ;;
-    --init) init="$2"; shift ;;
-    --set) case "$2" in lambda=*) lambda="${2#lambda=}" ;; esac; shift ;;
-  esac
-  shift
-done
-echo "$out" >> "$(dirname "$out")/runs.txt"
+const FAKE_SOLVE: &str = r#"echo "$out" >> "$(dirname "$out")/runs.txt"
 echo "init=$init"
 echo "workers=$GAITOPT_WORKERS"
 if [ "$lambda" = "0.5" ]; then kill -9 $$; fi
@@ -49,7 +39,7 @@ struct Fixture {
 }
 
 fn fixture(vary: &str) -> Fixture {
-    let stand = stand_in(FAKE_SOLVE);
+    let stand = stand_in(&solver_script(FAKE_SOLVE));
     let base = repo().join("configs/paper/amputee.toml");
     let text = format!(
         "base = {:?}\ncontinuation = \"lambda\"\n[vary]\n{vary}",

@@ -30,3 +30,27 @@ pub fn stand_in(script: &str) -> StandIn {
         program,
     }
 }
+
+/// The start of every stand-in solver script: the shebang and the parsing of the arguments
+/// `gaitopt solve` gets from a sweep into `out`, `init`, `lambda`, `sym` (`symmetry`,
+/// default `false`) and `speed`.
+const SOLVER_ARGS: &str = r#"#!/bin/sh
+out=""; init=""; lambda=""; sym="false"; speed=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift ;;
+    --init) init="$2"; shift ;;
+    --set) case "$2" in
+        lambda=*) lambda="${2#lambda=}" ;;
+        symmetry=*) sym="${2#symmetry=}" ;;
+        speed=*) speed="${2#speed=}" ;;
+      esac; shift ;;
+  esac
+  shift
+done
+"#;
+
+/// A stand-in solver script: [`SOLVER_ARGS`], then `body`.
+pub fn solver_script(body: &str) -> String {
+    format!("{SOLVER_ARGS}{body}")
+}
