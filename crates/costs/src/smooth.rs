@@ -66,6 +66,16 @@ impl Smoothing {
         force_velocity_floor: 0.01,
     };
 
+    /// The same smoothing with both widths multiplied by `factor` (the floor unchanged): the
+    /// smoother problem of a homotopy stage, whose optimum the narrow problem starts from.
+    pub fn widened(&self, factor: f64) -> Self {
+        Self {
+            velocity_width: self.velocity_width * factor,
+            power_width: self.power_width * factor,
+            ..*self
+        }
+    }
+
     /// Checks every field: widths finite and `>= 0`, floor finite and in `(0, 1)`.
     pub fn validate(&self) -> Result<(), SmoothingError> {
         let check_width = |field: &'static str, value: f64| {

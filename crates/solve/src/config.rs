@@ -277,6 +277,14 @@ pub struct StrategyConfig {
     /// this resolution, warm, then the full problem from that. Skipped unless it is below
     /// `substeps`.
     pub middle_substeps: usize,
+    /// Factor (>= 1) on both smoothing widths of every stage before the full problem: the
+    /// screening, the one-sub-step and the intermediate stage solve a smoother problem, and
+    /// only the full problem has the configured `smoothing`. 1 = the same widths
+    /// everywhere. Absent: 10 for the work-based cost, 1 for the others. The work-based
+    /// cost, a sum of smoothed absolute values, needs 3000-5000 iterations from a guess at
+    /// its own widths and about 650 through stages ten times wider; the Alexander-Minetti
+    /// cost gains nothing from it (docs/solve.md).
+    pub stage_smoothing: Option<f64>,
     /// Start a warm-started seed along the front's tangent: when the `--init` solution is
     /// this problem at another `lambda`, its point and multipliers are moved by the
     /// parametric sensitivity `d(x, y)/d lambda` times the step in `lambda` before the
@@ -330,6 +338,17 @@ impl Default for OptimumTolerance {
     }
 }
 
+impl StrategyConfig {
+    /// The factor on the smoothing widths of the stages before the full problem, for the
+    /// cost model `cost` (`stage_smoothing`, or its default).
+    pub fn stage_smoothing(&self, cost: CostModel) -> f64 {
+        self.stage_smoothing.unwrap_or(match cost {
+            CostModel::Work => 10.0,
+            CostModel::AlexanderMinetti | CostModel::ForceSquared => 1.0,
+        })
+    }
+}
+
 impl Default for StrategyConfig {
     fn default() -> Self {
         Self {
@@ -344,6 +363,7 @@ impl Default for StrategyConfig {
             hessian_threads: 0,
             hessian_substeps: 0,
             middle_substeps: 2,
+            stage_smoothing: None,
             lambda_predictor: false,
             starts: 16,
             screen_max_iter: 1000,

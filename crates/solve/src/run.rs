@@ -167,14 +167,21 @@ pub(crate) fn hessian_threads(config: &Config) -> usize {
 }
 
 /// The problem of a stage before the full one (the screening's, the cold path's): fewer
-/// sub-steps, and no clearance margin. The margin stands for the difference between the
+/// sub-steps, smoothing widths times `strategy.stage_smoothing`, and no clearance margin. The margin stands for the difference between the
 /// full problem's RK4 path and the true one, which a coarser stage's path does not share;
 /// asked of the one-sub-step screening too, it made the main job's screening take more
 /// than 9 minutes instead of 3 (docs/solve.md).
-pub(crate) fn stage_problem(problem: &GaitProblem, substeps: usize) -> GaitProblem {
+pub(crate) fn stage_problem(
+    config: &Config,
+    problem: &GaitProblem,
+    substeps: usize,
+) -> GaitProblem {
     GaitProblem {
         substeps,
         clearance_margin: 0.0,
+        smoothing: problem
+            .smoothing
+            .widened(config.strategy.stage_smoothing(problem.cost)),
         ..problem.clone()
     }
 }
@@ -282,7 +289,7 @@ pub fn refine(
     // when set; the one-sub-step stage is skipped where one sub-step is not a valid problem
     // (a passive prosthesis's stiff foot needs short steps), and the intermediate one with it
     let stage_nlp = |substeps: usize| -> Result<Option<GaitNlp>, RunError> {
-        let p = stage_problem(problem, substeps);
+        let p = stage_problem(config, problem, substeps);
         if p.validate().is_err() {
             return Ok(None);
         }

@@ -214,7 +214,7 @@ pub fn screen(
 ) -> Result<Vec<Screened>, RunError> {
     let coarse = GaitProblem {
         tendon: config.strategy.screen_tendon.unwrap_or(problem.tendon),
-        ..stage_problem(problem, 1)
+        ..stage_problem(config, problem, 1)
     };
     let mut out = Vec::with_capacity(seeds.len());
     let mut nlp: Option<GaitNlp> = None;

@@ -88,3 +88,34 @@ fn a_recorded_config_from_before_the_rename_is_the_same_problem() {
     config["prosthesis"]["r"] = arm;
     assert_eq!(problem_without(&config, &[]), here);
 }
+
+#[test]
+fn the_stages_before_the_full_problem_widen_the_work_costs_smoothing_only() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+    let stage = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let config = crate::load(&path, &sets).unwrap();
+        let full = config.problem().unwrap();
+        let coarse = crate::run::stage_problem(&config, &full, 1);
+        (full.smoothing, coarse.smoothing)
+    };
+    // the work-based cost: ten times wider before the full problem, its own widths in it
+    let (full, coarse) = stage(&["cost_model=work"]);
+    assert_eq!(full, gaitopt_costs::Smoothing::default());
+    assert!((coarse.velocity_width - 10.0 * full.velocity_width).abs() < 1e-15);
+    assert!((coarse.power_width - 10.0 * full.power_width).abs() < 1e-15);
+    assert_eq!(coarse.force_velocity_floor, full.force_velocity_floor);
+    // Alexander-Minetti: unchanged unless asked
+    let (full, coarse) = stage(&[]);
+    assert_eq!(coarse, full);
+    let (full, coarse) = stage(&["strategy.stage_smoothing=3"]);
+    assert!((coarse.velocity_width - 3.0 * full.velocity_width).abs() < 1e-15);
+    // out of range: refused by name
+    let sets = ["strategy.stage_smoothing=0.5".to_string()];
+    let err = crate::load(&path, &sets).unwrap_err().to_string();
+    assert!(
+        err.contains("strategy.stage_smoothing") && err.contains("0.5"),
+        "{err}"
+    );
+}

@@ -43,6 +43,14 @@ impl StrategyConfig {
             self.middle_substeps,
             "0 (no intermediate stage) or 2 ..= 100 (the stage is skipped unless it is below `substeps`)",
         )?;
+        if let Some(f) = self.stage_smoothing {
+            require(
+                (1.0..=1000.0).contains(&f),
+                "strategy.stage_smoothing",
+                f,
+                "1 (no widening) ..= 1000, or leave it out (10 for the work-based cost, else 1)",
+            )?;
+        }
         require(
             self.screen_max_iter >= 1,
             "strategy.screen_max_iter",
