@@ -13,7 +13,8 @@
 //! alone at the end. For a chain job, the rank is
 //! the sum of the weights of the jobs of its chain from it to the chain's end that are
 //! still to run, a job weighing its `seeds` times [`COLD_WEIGHT`] when it starts cold (a
-//! chain's first job without a parent chain) and its `seeds` when it is warm-started, a
+//! chain's first job without a parent chain) and its `seeds` when it is warm-started, each
+//! times its RK4 sub-steps over the default 4 (rounded up: an iteration's cost), a
 //! chain's first job also carrying the work of every chain below it; for a certification
 //! re-solve (warm-started), its job's `seeds` times the rounds its certification may still
 //! take (`certify_rounds` minus the rounds started, plus one). Ties go to the sweep listed
@@ -68,15 +69,24 @@ mod core;
 /// median warm-started job of its sweep.
 pub const COLD_WEIGHT: usize = 10;
 
-/// The seeds a job refines (every seed is refined, warm-started or not), at least 1: what
-/// `gaitopt solve` refines with one `--init` file when it is `warm`-started
-/// (`strategy.init_seeds` when given), and without one otherwise.
-fn seeds(problem: &Value, warm: bool) -> usize {
-    serde_json::from_value::<gaitopt_solve::Config>(problem.clone())
-        .map_or(1, |config| {
-            gaitopt_solve::search::refined_count(&config, usize::from(warm)) as usize
-        })
-        .max(1)
+/// The work of one job in seed-solves of the default problem: the seeds it refines (every
+/// seed is refined, warm-started or not; at least 1), what `gaitopt solve` refines with one
+/// `--init` file when it is `warm`-started (`strategy.init_seeds` when given) and without one
+/// otherwise, times what one of its iterations costs against the default problem's: its RK4
+/// sub-steps over the default 4, rounded up. An iteration's evaluations and Hessian grow
+/// with the sub-steps: in the all.sh run at 874f567 the passive K = 1.0 job (25 sub-steps,
+/// `substeps = "auto"`) took 0.95 s per iteration against 0.2 s for the default problem's
+/// cold searches, so that chain of 4 jobs ran last and alone.
+fn weight(problem: &Value, warm: bool) -> usize {
+    let Ok(config) = serde_json::from_value::<gaitopt_solve::Config>(problem.clone()) else {
+        return 1;
+    };
+    let seeds = gaitopt_solve::search::refined_count(&config, usize::from(warm)) as usize;
+    // "auto" needs the model; a config whose model cannot be read weighs as the default
+    let substeps = config
+        .problem()
+        .map_or(gaitopt_solve::config::DEFAULT_SUBSTEPS, |p| p.substeps);
+    seeds.max(1) * substeps.div_ceil(gaitopt_solve::config::DEFAULT_SUBSTEPS).max(1)
 }
 
 /// One sweep of a queue and where it goes.
@@ -312,7 +322,7 @@ impl<'a> Unit<'a> {
                     left += 1;
                     let head = node.pos == 0 && plan.parents[c].is_none();
                     let weight = if head { COLD_WEIGHT } else { 1 };
-                    work += weight * seeds(&plan.problems[node.job], !head);
+                    work += weight * self::weight(&plan.problems[node.job], !head);
                 }
                 node.rank = work;
             }
@@ -641,7 +651,7 @@ fn same_dir(a: &Path, b: &Path) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::seeds;
+    use super::weight as seeds;
 
     #[test]
     fn a_job_weighs_the_seeds_its_solve_refines() {
@@ -655,5 +665,32 @@ mod tests {
         config.strategy.init_seeds = Some(1);
         assert_eq!(seeds(&value(&config), false), 4);
         assert_eq!(seeds(&value(&config), true), 1);
+    }
+
+    #[test]
+    fn a_job_weighs_its_iterations_cost_a_passive_foot_with_many_sub_steps_the_most() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../configs/paper/amputee.toml");
+        let load = |sets: &[&str]| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            gaitopt_solve::load(&path, &sets).unwrap()
+        };
+        let value = |c: &gaitopt_solve::Config| serde_json::to_value(c).unwrap();
+        let default = load(&["seeds=2"]);
+        assert_eq!(default.problem().unwrap().substeps, 4);
+        assert_eq!(seeds(&value(&default), false), 2);
+        // twice the sub-steps, twice the weight
+        assert_eq!(seeds(&value(&load(&["seeds=2", "substeps=8"])), false), 4);
+        // a stiff passive foot: "auto" resolves with the model, and the weight follows it
+        let passive = load(&[
+            "seeds=2",
+            "prosthesis.kind=passive",
+            "prosthesis.stiffness=1.0",
+            "substeps=auto",
+        ]);
+        let n = passive.problem().unwrap().substeps;
+        assert!(n > 8, "a stiff foot needs short steps: {n}");
+        assert_eq!(seeds(&value(&passive), false), 2 * n.div_ceil(4));
+        assert_eq!(seeds(&value(&passive), true), 2 * n.div_ceil(4));
     }
 }

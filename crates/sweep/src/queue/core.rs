@@ -384,7 +384,7 @@ impl<'a> Core<'a, '_> {
         if c.next_round(&unit.summary, progress, u, &mut *self.observer) {
             let rounds_left = unit.settings.rounds.saturating_sub(progress.rounds) + 1;
             for k in 0..progress.len() {
-                let rank = rounds_left * seeds(&unit.problems[progress.job(k)], true);
+                let rank = rounds_left * weight(&unit.problems[progress.job(k)], true);
                 self.ready.push(Task::Resolve { unit: u, k, rank });
             }
         } else {
