@@ -86,7 +86,10 @@ fn weight(problem: &Value, warm: bool) -> usize {
     let substeps = config
         .problem()
         .map_or(gaitopt_solve::config::DEFAULT_SUBSTEPS, |p| p.substeps);
-    seeds.max(1) * substeps.div_ceil(gaitopt_solve::config::DEFAULT_SUBSTEPS).max(1)
+    seeds.max(1)
+        * substeps
+            .div_ceil(gaitopt_solve::config::DEFAULT_SUBSTEPS)
+            .max(1)
 }
 
 /// One sweep of a queue and where it goes.
