@@ -6,7 +6,9 @@
 //! **Ready jobs.** A job is ready when the job before it in its continuation chain (in its
 //! own sweep) has ended, or at once for a chain's first job, unless the sweep's chains
 //! start from each other (`heads_along`): then a chain's first job waits for its parent
-//! chain's first job. It warm-starts from the job it waited for when that converged. Jobs
+//! chain's first job. It warm-starts from the job it waited for when that converged, else
+//! from the nearest converged job before that one (a failed job does not cut the chain's
+//! homotopy), and starts cold only when there is none. Jobs
 //! resumed from an earlier run (`--resume`) count as ended. At most `workers` children run
 //! at once; whenever one ends, the ready task with the highest rank starts: the estimated
 //! work left on its path, so that long chains and long jobs start early and none is left
@@ -42,7 +44,8 @@
 //! current rounds, at most `workers`, at least 1.
 //!
 //! Each sweep writes its own summary after every job of it, exactly as alone. A job that
-//! fails is a row; the next job of its chain starts cold, and nothing else changes. A
+//! fails is a row; the next job of its chain starts from the last converged job before
+//! it (cold when there is none), and nothing else changes. A
 //! summary that cannot be written stops the queue: no further task starts, the running
 //! ones are waited for and the error is returned.
 
@@ -250,6 +253,21 @@ impl<'a> Unit<'a> {
         } else {
             self.parents[node.chain].map(|p| self.chains[p][0])
         }
+    }
+
+    /// The warm start of node `n`: the nearest node back along [`Unit::before`] that
+    /// converged. A job that did not converge does not cut its chain's homotopy: the job
+    /// after it starts from the last converged solution before it, and only a chain with
+    /// none (its head failed, and its parents' heads) starts cold.
+    fn warm_source(&self, n: usize) -> Option<usize> {
+        let mut b = self.before(n);
+        while let Some(k) = b {
+            if self.nodes[k].converged {
+                return Some(k);
+            }
+            b = self.before(k);
+        }
+        None
     }
 
     /// A listed sweep's unit: its output folder made, resumed jobs read back, its first

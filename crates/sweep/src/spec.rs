@@ -125,7 +125,8 @@ pub struct Sweep {
 /// across chains. The chain whose `along` value is `from` starts as it would alone (cold,
 /// or copied from another sweep); every other chain's first job warm-starts from the first
 /// job of the chain one value nearer to `from` in `along`'s list (all other varied values
-/// equal), when that converged, and cold when it did not. With `from = 1.0` in
+/// equal), when that converged, else from the nearest converged head nearer to `from`
+/// (cold when there is none). With `from = 1.0` in
 /// `mass_factor = [0.5, 0.75, 1.0, 1.25, 1.5]`, 0.75 starts from 1.0 and 0.5 from 0.75; 1.25
 /// from 1.0 and 1.5 from 1.25. One cold search then serves every chain.
 #[derive(Clone, Debug, PartialEq)]

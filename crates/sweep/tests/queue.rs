@@ -211,7 +211,7 @@ impl Recorder {
 fn one_queue_writes_the_files_of_the_sweeps_run_one_after_another() {
     let f = fixture();
     // a's lambda 0.2 at speed 1.3 fails, and so does b's (the same problem): 0.3 then
-    // starts cold in both sweeps, so b's 0.3 is a's 0.3 again
+    // starts from 0.1 in both sweeps, so b's 0.3 is a's 0.3 again
     f.touch("fail-0.2-1.3");
     let (a, b, c) = (f.sweep("a", A), f.sweep("b", B), f.sweep("c", C));
 
@@ -249,8 +249,8 @@ fn one_queue_writes_the_files_of_the_sweeps_run_one_after_another() {
     assert_eq!(cell(s, "speed=1.3_lambda=0.2", "converged"), "false");
     assert_eq!(
         cell(s, "speed=1.3_lambda=0.3", "init"),
-        "",
-        "cold after the failed 0.2"
+        "speed=1.3_lambda=0.1",
+        "from the last converged job, past the failed 0.2"
     );
     assert_eq!(
         cell(s, "speed=1.3_lambda=0.4", "init"),
@@ -441,8 +441,8 @@ fn a_failed_job_affects_only_its_own_chain() {
     assert_eq!(outcomes[0].counts.failed, 1);
     assert_eq!(
         cell(s, "speed=1.1_lambda=0.3", "init"),
-        "",
-        "cold after the failure"
+        "speed=1.1_lambda=0.1",
+        "from the last converged job, past the failure"
     );
     assert_eq!(cell(s, "speed=1.1_lambda=0.3", "converged"), "true");
     assert_eq!(

@@ -1,5 +1,5 @@
 //! Scheduling with a stand-in for `gaitopt solve`: a shell script that "converges",
-//! fails or dies depending on the job's lambda, so that continuation, cold restarts after
+//! fails or dies depending on the job's lambda, so that continuation, warm starts past
 //! a failed neighbour, crashed jobs, resume and shards can be checked exactly and fast.
 
 #![cfg(unix)]
@@ -104,7 +104,7 @@ fn cell(s: &Summary, job: &str, col: &str) -> String {
 const LINE: &str = "lambda = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]\n";
 
 #[test]
-fn continuation_warm_starts_only_from_a_converged_neighbour() {
+fn continuation_warm_starts_from_the_last_converged_job_before_it() {
     let f = fixture(LINE);
     let opts = f.options("out");
     let outcome = run(&f.sweep, &opts, &mut Silent).unwrap();
@@ -112,9 +112,19 @@ fn continuation_warm_starts_only_from_a_converged_neighbour() {
     let inits: Vec<String> = s.rows.iter().map(|r| cell(s, &r.job, "init")).collect();
     assert_eq!(
         inits,
-        ["", "lambda=0.1", "lambda=0.2", "", "lambda=0.4", ""],
-        "0.4 starts cold after the failed 0.3, 0.6 after the crashed 0.5"
+        [
+            "",
+            "lambda=0.1",
+            "lambda=0.2",
+            "lambda=0.2",
+            "lambda=0.4",
+            "lambda=0.4"
+        ],
+        "0.4 starts from 0.2, past the failed 0.3; 0.6 from 0.4, past the crashed 0.5"
     );
+    let cmd = std::fs::read_to_string(opts.out.join("lambda=0.4/command.txt")).unwrap();
+    let init = opts.out.join("lambda=0.2/solution.json");
+    assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");
     let cmd = std::fs::read_to_string(opts.out.join("lambda=0.2/command.txt")).unwrap();
     let init = opts.out.join("lambda=0.1/solution.json");
     assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");

@@ -192,13 +192,12 @@ impl<'a> Core<'a, '_> {
 
     /// Job `n` of unit `u` can start: the job before it in its chain (or, for a chain's
     /// first job, its parent chain's first job) has ended. Its warm start is that job when
-    /// it converged.
+    /// it converged, else the nearest converged job before it ([`Unit::warm_source`]).
     pub(super) fn begin(&mut self, u: usize, n: usize) {
         let unit = &mut self.units[u];
-        let init = unit.before(n).and_then(|b| {
-            let prev = &unit.nodes[b];
-            prev.converged.then(|| unit.jobs[prev.job].name.clone())
-        });
+        let init = unit
+            .warm_source(n)
+            .map(|b| unit.jobs[unit.nodes[b].job].name.clone());
         let node = &unit.nodes[n];
         let need_start = node.wanted || !node.sources.is_empty() || !unit.reuse.is_empty();
         let start = need_start.then(|| match &init {
