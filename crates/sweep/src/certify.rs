@@ -34,7 +34,11 @@
 //! re-solve goes into `DIR/<job>/attempts/<n>/` (`solution.json`, `solve.log`,
 //! `command.txt`, `job.json`) and is never deleted. The job keeps the better of its
 //! current and new solutions: a re-solve is kept when it converged and its objective is
-//! lower (or the current one did not converge). Keeping one copies its files into
+//! lower by more than the margin (or the current one did not converge). Within the
+//! margin the two are the same point as far as the summary can tell: keeping such a
+//! re-solve would count as a move and send its neighbours another round of starts (in
+//! all.sh at da2c75f, 58 of Fig. 4A's 109 kept re-solves were lower by less than
+//! `1e-4 |J|`, each one widening the next round). Keeping one copies its files into
 //! `DIR/<job>/` (the folder every other tool reads); the first time, the chain's own
 //! solution is copied to `DIR/<job>/attempts/original/` first. `DIR/<job>/certify.json`
 //! records every attempt (round, reason, start, status, objectives, kept) and which is
@@ -507,7 +511,7 @@ impl Certifier<'_> {
         let kept = row.converged()
             && match (previous, objective) {
                 (None, Some(_)) => true,
-                (Some(old), Some(new)) => new < old,
+                (Some(old), Some(new)) => new < old - self.settings.margin * old.abs(),
                 _ => false,
             };
         let mut state = CertifyRecord::read_in(&p.dir);

@@ -363,6 +363,52 @@ fn neighbours_along_a_model_key_are_tried_and_the_better_solution_is_kept() {
     );
 }
 
+/// A re-solve lower than the job's solution by less than the margin leaves the job as it
+/// is (not a move: no repair, no further round); lower by more than it, it is kept.
+#[test]
+fn a_re_solve_within_the_margin_is_not_a_move_and_one_beyond_it_is_kept() {
+    let f = fixture();
+    let sweep = f.sweep("", "speed = [1.1, 1.3]\nlambda = [0.7]\n");
+    let t = optimum(0.7);
+    let best = point(t, 0.7)["summary"]["total_cost_rate"].as_f64().unwrap();
+    for (offset, moved) in [(0.004, false), (0.03, true)] {
+        let planted = point(t + offset, 0.7)["summary"]["total_cost_rate"]
+            .as_f64()
+            .unwrap();
+        let above = (planted - best) / best;
+        assert_eq!(above > 1e-4, moved, "offset {offset}: {above:e} above the optimum");
+        let out = format!("out-{offset}");
+        let mut opts = RunOptions {
+            certify: false,
+            ..f.options(&out)
+        };
+        run(&sweep, &opts, &mut Silent).unwrap();
+        let job = opts.out.join("speed=1.3_lambda=0.7");
+        plant(&job, t + offset, 0.7);
+        opts.resume = true;
+        opts.certify = true;
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        let report = outcome.certification.unwrap();
+        let state = CertifyRecord::read_in(&job);
+        assert_eq!(state.attempts.len(), 1, "offset {offset}");
+        let a = &state.attempts[0];
+        assert_eq!(a.kept, moved, "offset {offset}: {a:?}");
+        assert!(a.objective.unwrap() < planted, "the re-solve is lower either way");
+        let s = &outcome.summary;
+        let now = num(s, "speed=1.3_lambda=0.7", "total_cost_rate");
+        if moved {
+            assert_eq!(report.repaired, ["speed=1.3_lambda=0.7"]);
+            assert_eq!(report.rounds, 2, "the move offers 1.1 a start from it");
+            assert!((now - best).abs() < 1e-12 * best, "{now} against {best}");
+        } else {
+            assert!(report.repaired.is_empty(), "{:?}", report.repaired);
+            assert_eq!(report.rounds, 1, "no move, no second round");
+            assert_eq!(now, planted, "the job keeps its own solution");
+            assert_eq!(text(s, "speed=1.3_lambda=0.7", "certified"), "true");
+        }
+    }
+}
+
 #[test]
 fn merge_recomputes_certified_across_shards_and_certify_only_repairs_the_merged_folder() {
     let f = fixture();
