@@ -37,7 +37,7 @@
 //! lower by more than the margin (or the current one did not converge). Within the
 //! margin the two are the same point as far as the summary can tell: keeping such a
 //! re-solve would count as a move and send its neighbours another round of starts (in
-//! all.sh at da2c75f, 58 of Fig. 4A's 109 kept re-solves were lower by less than
+//! all.sh at da2c75f, 65 of Fig. 4A's 121 kept re-solves were lower by less than
 //! `1e-4 |J|`, each one widening the next round). Keeping one copies its files into
 //! `DIR/<job>/` (the folder every other tool reads); the first time, the chain's own
 //! solution is copied to `DIR/<job>/attempts/original/` first. `DIR/<job>/certify.json`
