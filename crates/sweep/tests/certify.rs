@@ -370,13 +370,19 @@ fn a_re_solve_within_the_margin_is_not_a_move_and_one_beyond_it_is_kept() {
     let f = fixture();
     let sweep = f.sweep("", "speed = [1.1, 1.3]\nlambda = [0.7]\n");
     let t = optimum(0.7);
-    let best = point(t, 0.7)["summary"]["total_cost_rate"].as_f64().unwrap();
+    let best = point(t, 0.7)["summary"]["total_cost_rate"]
+        .as_f64()
+        .unwrap();
     for (offset, moved) in [(0.004, false), (0.03, true)] {
         let planted = point(t + offset, 0.7)["summary"]["total_cost_rate"]
             .as_f64()
             .unwrap();
         let above = (planted - best) / best;
-        assert_eq!(above > 1e-4, moved, "offset {offset}: {above:e} above the optimum");
+        assert_eq!(
+            above > 1e-4,
+            moved,
+            "offset {offset}: {above:e} above the optimum"
+        );
         let out = format!("out-{offset}");
         let mut opts = RunOptions {
             certify: false,
@@ -393,7 +399,10 @@ fn a_re_solve_within_the_margin_is_not_a_move_and_one_beyond_it_is_kept() {
         assert_eq!(state.attempts.len(), 1, "offset {offset}");
         let a = &state.attempts[0];
         assert_eq!(a.kept, moved, "offset {offset}: {a:?}");
-        assert!(a.objective.unwrap() < planted, "the re-solve is lower either way");
+        assert!(
+            a.objective.unwrap() < planted,
+            "the re-solve is lower either way"
+        );
         let s = &outcome.summary;
         let now = num(s, "speed=1.3_lambda=0.7", "total_cost_rate");
         if moved {
