@@ -244,32 +244,6 @@ struct Unit<'a> {
 }
 
 impl<'a> Unit<'a> {
-    /// The node that node `n` starts after and from: the job before it in its chain, or
-    /// for a chain's first job the first job of its parent chain (`heads_along`).
-    fn before(&self, n: usize) -> Option<usize> {
-        let node = &self.nodes[n];
-        if node.pos > 0 {
-            Some(self.chains[node.chain][node.pos - 1])
-        } else {
-            self.parents[node.chain].map(|p| self.chains[p][0])
-        }
-    }
-
-    /// The warm start of node `n`: the nearest node back along [`Unit::before`] that
-    /// converged. A job that did not converge does not cut its chain's homotopy: the job
-    /// after it starts from the last converged solution before it, and only a chain with
-    /// none (its head failed, and its parents' heads) starts cold.
-    fn warm_source(&self, n: usize) -> Option<usize> {
-        let mut b = self.before(n);
-        while let Some(k) = b {
-            if self.nodes[k].converged {
-                return Some(k);
-            }
-            b = self.before(k);
-        }
-        None
-    }
-
     /// A listed sweep's unit: its output folder made, resumed jobs read back, its first
     /// summary written (as a sweep alone does before any job).
     fn listed(l: &'a Listed<'a>, plan: &'a Plan) -> Result<Unit<'a>, RunError> {

@@ -397,3 +397,32 @@ impl<'a> Core<'a, '_> {
         }
     }
 }
+
+/// Where a node starts from (the chains' order, in the unit's nodes).
+impl Unit<'_> {
+    /// The node that node `n` starts after and from: the job before it in its chain, or
+    /// for a chain's first job the first job of its parent chain (`heads_along`).
+    pub(super) fn before(&self, n: usize) -> Option<usize> {
+        let node = &self.nodes[n];
+        if node.pos > 0 {
+            Some(self.chains[node.chain][node.pos - 1])
+        } else {
+            self.parents[node.chain].map(|p| self.chains[p][0])
+        }
+    }
+
+    /// The warm start of node `n`: the nearest node back along [`Unit::before`] that
+    /// converged. A job that did not converge does not cut its chain's homotopy: the job
+    /// after it starts from the last converged solution before it, and only a chain with
+    /// none (its head failed, and its parents' heads) starts cold.
+    pub(super) fn warm_source(&self, n: usize) -> Option<usize> {
+        let mut b = self.before(n);
+        while let Some(k) = b {
+            if self.nodes[k].converged {
+                return Some(k);
+            }
+            b = self.before(k);
+        }
+        None
+    }
+}
