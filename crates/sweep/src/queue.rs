@@ -316,8 +316,8 @@ impl<'a> Unit<'a> {
                 if node.phase != Phase::Resumed {
                     left += 1;
                     let head = node.pos == 0 && plan.parents[c].is_none();
-                    let weight = if head { COLD_WEIGHT } else { 1 };
-                    work += weight * self::weight(&plan.problems[node.job], !head);
+                    let cold = if head { COLD_WEIGHT } else { 1 };
+                    work += cold * weight(&plan.problems[node.job], !head);
                 }
                 node.rank = work;
             }
@@ -646,7 +646,7 @@ fn same_dir(a: &Path, b: &Path) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::weight as seeds;
+    use super::weight;
 
     #[test]
     fn a_job_weighs_the_seeds_its_solve_refines() {
@@ -655,11 +655,11 @@ mod tests {
             ..gaitopt_solve::Config::default()
         };
         let value = |c: &gaitopt_solve::Config| serde_json::to_value(c).unwrap();
-        assert_eq!(seeds(&value(&config), false), 4);
-        assert_eq!(seeds(&value(&config), true), 4);
+        assert_eq!(weight(&value(&config), false), 4);
+        assert_eq!(weight(&value(&config), true), 4);
         config.strategy.init_seeds = Some(1);
-        assert_eq!(seeds(&value(&config), false), 4);
-        assert_eq!(seeds(&value(&config), true), 1);
+        assert_eq!(weight(&value(&config), false), 4);
+        assert_eq!(weight(&value(&config), true), 1);
     }
 
     #[test]
@@ -673,9 +673,9 @@ mod tests {
         let value = |c: &gaitopt_solve::Config| serde_json::to_value(c).unwrap();
         let default = load(&["seeds=2"]);
         assert_eq!(default.problem().unwrap().substeps, 4);
-        assert_eq!(seeds(&value(&default), false), 2);
+        assert_eq!(weight(&value(&default), false), 2);
         // twice the sub-steps, twice the weight
-        assert_eq!(seeds(&value(&load(&["seeds=2", "substeps=8"])), false), 4);
+        assert_eq!(weight(&value(&load(&["seeds=2", "substeps=8"])), false), 4);
         // a stiff passive foot: "auto" resolves with the model, and the weight follows it
         let passive = load(&[
             "seeds=2",
@@ -685,7 +685,7 @@ mod tests {
         ]);
         let n = passive.problem().unwrap().substeps;
         assert!(n > 8, "a stiff foot needs short steps: {n}");
-        assert_eq!(seeds(&value(&passive), false), 2 * n.div_ceil(4));
-        assert_eq!(seeds(&value(&passive), true), 2 * n.div_ceil(4));
+        assert_eq!(weight(&value(&passive), false), 2 * n.div_ceil(4));
+        assert_eq!(weight(&value(&passive), true), 2 * n.div_ceil(4));
     }
 }

@@ -122,12 +122,14 @@ fn continuation_warm_starts_from_the_last_converged_job_before_it() {
         ],
         "0.4 starts from 0.2, past the failed 0.3; 0.6 from 0.4, past the crashed 0.5"
     );
-    let cmd = std::fs::read_to_string(opts.out.join("lambda=0.4/command.txt")).unwrap();
-    let init = opts.out.join("lambda=0.2/solution.json");
-    assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");
-    let cmd = std::fs::read_to_string(opts.out.join("lambda=0.2/command.txt")).unwrap();
-    let init = opts.out.join("lambda=0.1/solution.json");
-    assert!(cmd.contains(&format!("--init {}", init.display())), "{cmd}");
+    for (job, from) in [("lambda=0.2", "lambda=0.1"), ("lambda=0.4", "lambda=0.2")] {
+        let cmd = std::fs::read_to_string(opts.out.join(job).join("command.txt")).unwrap();
+        let init = opts.out.join(from).join("solution.json");
+        assert!(
+            cmd.contains(&format!("--init {}", init.display())),
+            "{job}: {cmd}"
+        );
+    }
     let log = std::fs::read_to_string(opts.out.join("lambda=0.2/solve.log")).unwrap();
     assert!(log.contains("lambda=0.1/solution.json"), "{log}");
     assert_eq!(
