@@ -609,3 +609,41 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
         "{o}\n{e}"
     );
 }
+
+/// `strategy.refine_substeps`: a solution of the 1-sub-step problem fails `verify`'s
+/// integration checks; the solve then refines it to 4 sub-steps (4 clearance samples per
+/// segment kept: 1 per sub-step), and the file it writes is the refined problem's, passes
+/// `verify`, and records what the config asked for and what the refinement did.
+#[test]
+fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 3\nsubsteps = 1\nclearance_per_substep = 4\n\
+         [strategy]\nstarts = 1\nrefine_substeps = 4\n",
+    );
+    let (code, out, err) = run(gaitopt()
+        .args(["solve"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(out.contains("integration refined"), "{out}");
+    let doc = json(&dir.path().join("solution.json"));
+    let r = &doc["status"]["refinement"];
+    assert!(!r["failed"].as_array().unwrap().is_empty(), "{r}");
+    assert_eq!(r["substeps"], serde_json::json!([1, 4]));
+    assert_eq!(r["clearance_per_substep"], serde_json::json!([4, 1]));
+    assert_eq!(r["converged"], true);
+    assert_eq!(r["passed"], true);
+    assert_eq!(doc["problem"]["substeps"], 4);
+    assert_eq!(doc["problem"]["clearance_per_substep"], 1);
+    assert_eq!(doc["problem"]["refined_from"]["substeps"], 1);
+    assert_eq!(doc["problem"]["refined_from"]["clearance_per_substep"], 4);
+    let refined = doc["summary"]["total_cost_rate"].as_f64().unwrap();
+    assert!((refined - r["objective"][1].as_f64().unwrap()).abs() <= 1e-9 * refined);
+    let (vcode, vout, _) = run(gaitopt()
+        .arg("verify")
+        .arg(dir.path().join("solution.json")));
+    assert_eq!(vcode, 0, "{vout}");
+}

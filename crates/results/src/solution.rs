@@ -108,6 +108,38 @@ pub struct Status {
     pub wall_seconds: Option<f64>,
     /// Every seed with a result.
     pub seeds: Vec<SeedRecord>,
+    /// The integration refinement, when the best seed's solution failed the integration
+    /// checks of `gaitopt verify` and was solved once more with finer sub-steps (`None`:
+    /// it passed them, or refinement is off). When the refinement converged, the stored
+    /// point, summary and samples are its own, the best seed ends at its point, and every
+    /// seed's costs are evaluated in the refined problem; otherwise the file is the search's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refinement: Option<RefinementRecord>,
+}
+
+/// The integration refinement of a solve (`status.refinement`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(default)]
+pub struct RefinementRecord {
+    /// The checks the search's best solution failed, as `gaitopt verify` words them.
+    pub failed: Vec<String>,
+    /// RK4 sub-steps per segment before and after.
+    pub substeps: [u64; 2],
+    /// Clearance samples per sub-step before and after (the samples per segment kept when
+    /// the counts allow it).
+    pub clearance_per_substep: [u64; 2],
+    /// Objective of the search's best solution and of the refined one (`None`: not finite).
+    pub objective: [Option<f64>; 2],
+    /// The refined solve's status word.
+    pub status: String,
+    /// Whether the refined solve converged (if not, the stored point is the search's).
+    pub converged: bool,
+    /// Its iterations.
+    pub iterations: u64,
+    /// Its wall time, s.
+    pub wall_seconds: f64,
+    /// Whether the refined solution passes the integration checks.
+    pub passed: bool,
 }
 
 /// One distinct optimum: its best seed's numbers and every seed that reached it.

@@ -14,6 +14,7 @@ pub mod impedance;
 pub mod init;
 pub mod optima;
 pub mod predict;
+pub mod refinement;
 pub mod run;
 pub mod search;
 pub mod solution;

@@ -444,6 +444,7 @@ pub fn document(
             optima: crate::optima::optima_records(&reports, &optima),
             wall_seconds: Some(outcome.wall.as_secs_f64()),
             seeds: seed_records(outcome, &reports),
+            refinement: None,
         },
         problem: serde_json::to_value(config).unwrap_or(serde_json::Value::Null),
         units: Units {

@@ -158,15 +158,29 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     } else {
         search::run(&config, &inits, progress)?
     };
-    let best = outcome.best();
     let z = outcome.documented_point(&problem, &inits);
     let mut nlp = gaitopt_transcription::GaitNlp::new(problem.clone(), z.clone())?;
-    let doc = solution::document(&config, &mut nlp, &z, &outcome);
+    let mut doc = solution::document(&config, &mut nlp, &z, &outcome);
+    let mut problem = problem;
+    // a worker process (`--only-seed`) reports its seed as solved; its parent refines
+    if args.only_seed.is_none() {
+        if let Some(r) = gaitopt_solve::refinement::refine(&config, &outcome, &doc, progress)? {
+            if r.record.converged {
+                problem = r.config.problem()?;
+                let z = r.outcome.documented_point(&problem, &inits);
+                let mut nlp = gaitopt_transcription::GaitNlp::new(problem.clone(), z.clone())?;
+                doc = solution::document(&r.config, &mut nlp, &z, &r.outcome);
+            }
+            let mut record = r.record;
+            record.passed = record.converged && gaitopt_solve::refinement::passes(&doc);
+            doc.status.refinement = Some(record);
+        }
+    }
     let path = args.out.join(SOLUTION_FILE);
     doc.write(&path)?;
     print_summary(&doc, &problem);
     crate::say!("wrote {}", path.display());
-    Ok(if best.converged {
+    Ok(if doc.status.converged {
         ExitCode::SUCCESS
     } else {
         crate::exit::code(crate::exit::NOT_CONVERGED)
@@ -460,6 +474,24 @@ fn print_summary(doc: &SolutionFile, problem: &gaitopt_transcription::GaitProble
         number(st.wall_seconds)
     );
     crate::say!("{:<28} {:>14}", "converged", st.converged);
+    if let Some(r) = &st.refinement {
+        crate::say!(
+            "integration refined          {} -> {} sub-steps ({}): {}, objective {} -> {} ({} iterations, {:.1} s), {}",
+            r.substeps[0],
+            r.substeps[1],
+            r.failed.join("; "),
+            r.status,
+            r.objective[0].map_or("null".into(), |v| format!("{v:.6}")),
+            r.objective[1].map_or("null".into(), |v| format!("{v:.6}")),
+            r.iterations,
+            r.wall_seconds,
+            match (r.converged, r.passed) {
+                (false, _) => "not converged: the stored point is the search's",
+                (true, true) => "passes the integration checks",
+                (true, false) => "still fails an integration check",
+            }
+        );
+    }
     print_optima(st);
 }
 

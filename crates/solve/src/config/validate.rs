@@ -52,6 +52,12 @@ impl StrategyConfig {
             )?;
         }
         require(
+            self.refine_substeps <= 100,
+            "strategy.refine_substeps",
+            self.refine_substeps,
+            "0 (no refinement) ..= 100 (a refinement needs more than `substeps`)",
+        )?;
+        require(
             self.screen_max_iter >= 1,
             "strategy.screen_max_iter",
             self.screen_max_iter,

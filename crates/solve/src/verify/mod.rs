@@ -129,6 +129,8 @@ pub struct Report {
     pub by_kind: Vec<(String, f64)>,
     /// Swing clearance of each foot on the fine integration.
     pub clearance: Vec<FootClearance>,
+    /// The height the swing points must keep (the problem's `clearance`), non-dimensional.
+    pub floor: f64,
     /// Joints that pass their range of motion between the nodes, deepest first.
     pub range_of_motion: Vec<RangeExcursion>,
     /// Each drive limit the problem sets (`prosthesis.limits`), with the largest fraction
@@ -153,7 +155,15 @@ pub struct Report {
 
 /// Verifies the solution file at `path`.
 pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
-    let doc = SolutionFile::read(path)?;
+    verify_solution(&SolutionFile::read(path)?, path, tol)
+}
+
+/// Verifies a solution document (`path`: the file it is or will be, for messages).
+pub fn verify_solution(
+    doc: &SolutionFile,
+    path: &Path,
+    tol: Tolerances,
+) -> Result<Report, VerifyError> {
     let config: Config =
         serde_json::from_value(doc.problem.clone()).map_err(|source| VerifyError::Problem {
             path: path.to_path_buf(),
@@ -237,9 +247,54 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
     let clearance = swing_clearance(&problem, &z, fine).map_err(VerifyError::Clearance)?;
     let length_m = problem.model.units().length;
     let mut failures = Vec::new();
-    for f in &clearance {
-        let depth = (problem.clearance - f.lowest) * length_m;
-        if depth > tol.penetration_m {
+    if viol > tol.constraint {
+        failures.push(format!(
+            "constraint violation {viol:.3e} ({}) > {:.1e}",
+            worst.map_or("bound", |k| k.as_str()),
+            tol.constraint
+        ));
+    }
+    if !converged {
+        failures.push("the file is marked converged: false".into());
+    }
+    let mut report = Report {
+        state_drift: drift,
+        contact_drift,
+        constraint: (
+            viol,
+            worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string()),
+        ),
+        by_kind,
+        clearance,
+        floor: problem.clearance,
+        range_of_motion: excursions.report(problem.model.coordinate_names()),
+        drive: drive.report(),
+        impedance: law.report(),
+        length_m,
+        human,
+        prosthesis: pros,
+        converged,
+        passed: false,
+        failures,
+    };
+    let mut failures = integration_failures(&report, &tol);
+    failures.append(&mut report.failures);
+    report.passed = failures.is_empty();
+    report.failures = failures;
+    Ok(report)
+}
+
+/// The checks of `report` that a finer integration of the same controls decides: the state
+/// drift at the segment ends, the stance contact points' drift and the costs recomputed
+/// (each failure as `verify` words it), and the swing feet's clearance on the fine
+/// integration: the problem's rows hold it at samples of its own RK4 path, and a swing
+/// point below the floor between them on the fine path is that path's error. The
+/// constraint rows at the stored point and the convergence flag are not among them.
+pub fn integration_failures(report: &Report, tol: &Tolerances) -> Vec<String> {
+    let mut failures = Vec::new();
+    for f in &report.clearance {
+        let depth = (report.floor - f.lowest) * report.length_m;
+        if depth.is_nan() || depth > tol.penetration_m {
             failures.push(format!(
                 "{} foot: {} at {:.2} mm below the clearance in phase {} (allowed {:.1} mm)",
                 f.leg,
@@ -250,23 +305,22 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
             ));
         }
     }
-    if drift > tol.state_drift {
-        failures.push(format!("state drift {drift:.3e} > {:.1e}", tol.state_drift));
-    }
-    if contact_drift > tol.contact_drift {
+    if report.state_drift.is_nan() || report.state_drift > tol.state_drift {
         failures.push(format!(
-            "contact drift {contact_drift:.3e} > {:.1e}",
-            tol.contact_drift
+            "state drift {:.3e} > {:.1e}",
+            report.state_drift, tol.state_drift
         ));
     }
-    if viol > tol.constraint {
+    if report.contact_drift.is_nan() || report.contact_drift > tol.contact_drift {
         failures.push(format!(
-            "constraint violation {viol:.3e} ({}) > {:.1e}",
-            worst.map_or("bound", |k| k.as_str()),
-            tol.constraint
+            "contact drift {:.3e} > {:.1e}",
+            report.contact_drift, tol.contact_drift
         ));
     }
-    for (name, (a, b)) in [("human cost rate", human), ("prosthesis cost rate", pros)] {
+    for (name, (a, b)) in [
+        ("human cost rate", report.human),
+        ("prosthesis cost rate", report.prosthesis),
+    ] {
         let rel = (a - b).abs() / a.abs().max(1e-6);
         if rel.is_nan() || rel > tol.cost {
             failures.push(format!(
@@ -275,28 +329,7 @@ pub fn verify(path: &Path, tol: Tolerances) -> Result<Report, VerifyError> {
             ));
         }
     }
-    if !converged {
-        failures.push("the file is marked converged: false".into());
-    }
-    Ok(Report {
-        state_drift: drift,
-        contact_drift,
-        constraint: (
-            viol,
-            worst.map_or("variable_bound".to_string(), |k| k.as_str().to_string()),
-        ),
-        by_kind,
-        clearance,
-        range_of_motion: excursions.report(problem.model.coordinate_names()),
-        drive: drive.report(),
-        impedance: law.report(),
-        length_m,
-        human,
-        prosthesis: pros,
-        converged,
-        passed: failures.is_empty(),
-        failures,
-    })
+    failures
 }
 
 /// Excursions past a range-of-motion bound below this are the node bounds' own tolerance

@@ -1,0 +1,201 @@
+//! Integration refinement: a solution that `gaitopt verify`'s finer integration disagrees
+//! with is solved once more with shorter RK4 sub-steps.
+//!
+//! An optimiser exploits every error of the integration it is given. Four sub-steps per
+//! segment hold the default gait to a state drift of about 2e-3 against an integration 16
+//! times finer; but the slowest walk of Fig. 4B (0.7 m/s, longer phases) drifted by up to
+//! 1.3e-2, and the force-squared cost's optima at low lambda let the stance contact points
+//! drift by 1.5e-3 (both beyond what `verify` allows) and were 2.4% cheaper than the same
+//! problem solved with 6 sub-steps (docs/solve.md, "Integration refinement"). Raising
+//! `substeps` for every job would cost every job; so after the search, the best solution
+//! is checked, and only when an integration check fails ([`integration_failures`]: state
+//! drift, stance contact drift, costs recomputed, swing clearance on the fine path) is it
+//! re-solved with
+//! `strategy.refine_substeps` sub-steps, warm from its own primal-dual point. The
+//! clearance samples per segment are kept (`clearance_per_substep` scaled down when the
+//! counts divide), so the rows, and with them the multipliers, keep their shape.
+//!
+//! The refined solution is the result: its file records the refined `substeps` and
+//! `clearance_per_substep`, what the config asked for in `refined_from` (configs are
+//! compared as asked for, [`crate::config::problem_without`]), and the refinement in
+//! `status.refinement`. A refinement that does not converge is recorded and the search's
+//! solution kept.
+
+use crate::config::{Config, Discretisation, Substeps};
+use crate::run::{solve_seeds, Progress, RunError, RunOutcome, WarmStart};
+use crate::verify::{integration_failures, verify_solution, Tolerances};
+use gaitopt_results::solution::RefinementRecord;
+use gaitopt_results::SolutionFile;
+use std::path::Path;
+
+/// The refined config of `config` (whose problem has `substeps` sub-steps), or `None`
+/// when `strategy.refine_substeps` is not above them.
+pub fn refined_config(config: &Config, substeps: usize) -> Option<Config> {
+    let to = config.strategy.refine_substeps;
+    if to <= substeps {
+        return None;
+    }
+    let per_segment = substeps * config.clearance_per_substep;
+    let per_substep = if per_segment % to == 0 && per_segment >= to {
+        per_segment / to
+    } else {
+        config.clearance_per_substep
+    };
+    let mut refined = config.clone();
+    refined.refined_from = Some(config.refined_from.unwrap_or(Discretisation {
+        substeps: config.substeps,
+        clearance_per_substep: config.clearance_per_substep,
+    }));
+    refined.substeps = Substeps::Count(to);
+    refined.clearance_per_substep = per_substep;
+    Some(refined)
+}
+
+/// A finished refinement: the config and outcome to document (the refined ones when it
+/// converged, else the search's) and its record.
+pub struct Refined {
+    /// Config of the documented solution.
+    pub config: Config,
+    /// Outcome of the documented solution.
+    pub outcome: RunOutcome,
+    /// What the refinement did.
+    pub record: RefinementRecord,
+}
+
+/// Checks `doc` (the solution document of `outcome` under `config`) with `verify`'s
+/// integration checks and, when one fails and `strategy.refine_substeps` allows,
+/// re-solves the best seed's point with finer sub-steps. `None`: nothing to refine (the
+/// search did not converge, the checks pass, or refinement is off).
+pub fn refine(
+    config: &Config,
+    outcome: &RunOutcome,
+    doc: &SolutionFile,
+    progress: &mut dyn Progress,
+) -> Result<Option<Refined>, RunError> {
+    let best = outcome.best();
+    if !best.converged || config.strategy.refine_substeps == 0 {
+        return Ok(None);
+    }
+    let tol = Tolerances::default();
+    let report = verify_solution(doc, Path::new("(the search's solution)"), tol)
+        .map_err(|e| RunError::Init(format!("integration check of the solution: {e}")))?;
+    let failed = integration_failures(&report, &tol);
+    let substeps = config.problem()?.substeps;
+    let Some(mut refined) = refined_config(config, substeps).filter(|_| !failed.is_empty()) else {
+        return Ok(None);
+    };
+    refined.seeds = 1;
+    refined.strategy.init_seeds = Some(1);
+    let start = WarmStart {
+        x: best.result.x.clone(),
+        multipliers: best.result.multipliers.clone(),
+        source_lambda: None,
+    };
+    let run = solve_seeds(&refined, Some(start), &[0], progress)?;
+    let new = run.best();
+    let record = RefinementRecord {
+        failed,
+        substeps: [substeps as u64, refined.substeps.resolve(substeps) as u64],
+        clearance_per_substep: [
+            config.clearance_per_substep as u64,
+            refined.clearance_per_substep as u64,
+        ],
+        objective: [finite(best.result.objective), finite(new.result.objective)],
+        status: new.result.status.clone(),
+        converged: new.converged,
+        iterations: new.iterations as u64,
+        wall_seconds: new.wall.as_secs_f64(),
+        passed: false,
+    };
+    if !new.converged {
+        return Ok(Some(Refined {
+            config: config.clone(),
+            outcome: outcome.clone(),
+            record,
+        }));
+    }
+    // the search's seeds stay as they were found; the best one ends at the refined point
+    let mut documented = outcome.clone();
+    let seed = &mut documented.seeds[outcome.best];
+    seed.result = new.result.clone();
+    seed.iterations += new.iterations;
+    seed.wall += new.wall;
+    documented.wall += run.wall;
+    refined.seeds = config.seeds;
+    refined.strategy.init_seeds = config.strategy.init_seeds;
+    Ok(Some(Refined {
+        config: refined,
+        outcome: documented,
+        record,
+    }))
+}
+
+/// Whether a document passes the integration checks (the refined one's answer goes into
+/// `status.refinement.passed`).
+pub fn passes(doc: &SolutionFile) -> bool {
+    let tol = Tolerances::default();
+    verify_solution(doc, Path::new("(the refined solution)"), tol)
+        .map(|r| integration_failures(&r, &tol).is_empty())
+        .unwrap_or(false)
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_refined_config_keeps_the_clearance_samples_per_segment_when_the_counts_divide() {
+        let mut c = Config {
+            clearance_per_substep: 4,
+            ..Config::default()
+        };
+        c.strategy.refine_substeps = 8;
+        let r = refined_config(&c, 4).unwrap();
+        assert_eq!(r.substeps, Substeps::Count(8));
+        assert_eq!(r.clearance_per_substep, 2);
+        assert_eq!(
+            r.refined_from,
+            Some(Discretisation {
+                substeps: Substeps::Count(4),
+                clearance_per_substep: 4
+            })
+        );
+        // 4 x 4 = 16 samples do not divide into 6 sub-steps: the rate per sub-step stays
+        c.strategy.refine_substeps = 6;
+        assert_eq!(refined_config(&c, 4).unwrap().clearance_per_substep, 4);
+        // not above the problem's own: no refinement
+        c.strategy.refine_substeps = 4;
+        assert!(refined_config(&c, 4).is_none());
+        c.strategy.refine_substeps = 0;
+        assert!(refined_config(&c, 4).is_none());
+    }
+
+    #[test]
+    fn a_refined_config_compares_as_the_config_it_was_asked_for() {
+        use crate::config::problem_without;
+        let mut c = Config {
+            clearance_per_substep: 4,
+            ..Config::default()
+        };
+        c.strategy.refine_substeps = 8;
+        let r = refined_config(&c, 4).unwrap();
+        let asked = serde_json::to_value(&c).unwrap();
+        let solved = serde_json::to_value(&r).unwrap();
+        assert_ne!(asked, solved);
+        assert_eq!(problem_without(&solved, &[]), problem_without(&asked, &[]));
+        // a refined config read back is the refined problem
+        let back: Config = serde_json::from_value(solved).unwrap();
+        assert_eq!(back, r);
+        // another problem stays another problem
+        let other = Config {
+            speed: 0.7,
+            ..c.clone()
+        };
+        let other = serde_json::to_value(refined_config(&other, 4).unwrap()).unwrap();
+        assert_ne!(problem_without(&other, &[]), problem_without(&asked, &[]));
+    }
+}
