@@ -160,6 +160,15 @@ pub fn row_of_solution(facts: &JobFacts, doc: &SolutionFile) -> Row {
             json!(st.constraint_violation),
         ),
         ("init".to_string(), init_cell(facts)),
+        // the sub-steps of an integration refinement that converged (none: the problem's own)
+        (
+            "refined_substeps".to_string(),
+            json!(st
+                .refinement
+                .as_ref()
+                .filter(|r| r.converged)
+                .map(|r| r.substeps[1])),
+        ),
     ];
     cells.extend(varied_cells(facts));
     let varied: Vec<&str> = facts.values.iter().map(|(k, _)| k.as_str()).collect();
