@@ -886,6 +886,13 @@ def main():
         help="a command run by hand besides all.sh (listed with the others; repeatable)",
     )
     ap.add_argument("--stopped", help="why all.sh was stopped before its end, if it was")
+    ap.add_argument(
+        "--resumed",
+        nargs=2,
+        metavar=("COMMIT", "SECONDS"),
+        help="a stopped all.sh (its --commit, --wall-seconds and --stopped) was run once "
+        "more on the same results/ at COMMIT, taking SECONDS to its end",
+    )
     if sys.argv[1:] == ["--check-schema"]:
         check_schemas()
         print(f"every key results-doc.py reads is declared in {SCHEMA_DIR}")
@@ -924,6 +931,14 @@ def main():
             f"was stopped after **{minutes(a.wall_seconds)}** ({a.stopped}), "
             if a.stopped
             else f"took **{minutes(a.wall_seconds)}** wall time (target 90 min), "
+        )
+        + (
+            f"then run once more on the same `results/` at commit {a.resumed[0]} (every "
+            f"sweep resumes where it stopped: `gaitopt sweep --resume`), which took "
+            f"**{minutes(float(a.resumed[1]))}** more to its end, "
+            f"{minutes(a.wall_seconds + float(a.resumed[1]))} in all, "
+            if a.resumed
+            else ""
         )
         + f"including `scripts/setup.sh` (it installs Ipopt where it is missing) and the "
         f"release build; the own "
