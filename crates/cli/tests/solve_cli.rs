@@ -76,6 +76,20 @@ fn a_hessian_finer_than_the_integration_is_refused_with_the_range() {
 }
 
 #[test]
+fn a_refinement_beyond_its_range_or_a_config_writing_refined_from_is_refused() {
+    let err = refused("[strategy]\nrefine_substeps = 101\n", &[]);
+    assert!(err.contains("strategy.refine_substeps = 101"), "{err}");
+    let err = refused(
+        "[refined_from]\nsubsteps = 4\nclearance_per_substep = 4\n",
+        &[],
+    );
+    assert!(
+        err.contains("refined_from") && err.contains("substeps"),
+        "{err}"
+    );
+}
+
+#[test]
 fn an_intermediate_stage_of_one_substep_is_refused_with_the_range() {
     let err = refused("[strategy]\nmiddle_substeps = 1\n", &[]);
     assert!(

@@ -457,6 +457,13 @@ pub fn load(path: &Path, sets: &[String]) -> Result<Config, ConfigError> {
         }
         t.insert(keys[keys.len() - 1].clone(), value);
     }
+    if let Some(v) = table.get("refined_from") {
+        return Err(invalid(
+            "refined_from",
+            v,
+            "not set in a config: gaitopt solve writes it into a refined solution's `problem` (set `substeps` and `clearance_per_substep` instead)",
+        ));
+    }
     // the solver table overrides gaitopt's solver defaults key by key (not Ipopt's own)
     if let Some(user) = table.remove("solver") {
         let user = user.as_table().cloned().ok_or_else(|| ConfigError::Parse {
