@@ -4,7 +4,7 @@ own solution with its job's command, so that a solve with the integration refine
 (`strategy.refine_substeps`, docs/solve.md "Integration refinement") checks and refines it;
 then verifies each new solution and prints a table of before and after.
 
-    scripts/refine-failed.py [--results results] [--out /tmp/refined] [--jobs 2]
+    scripts/refine-failed.py [--results results] [--out /tmp/refined] [--jobs 2] [--only SWEEP/JOB ...]
 
 The failed solutions are those `results/verify.csv` (written by scripts/results-doc.py)
 marks FAILED. Nothing in `results/` is changed: every re-solve goes to OUT/<sweep>/<job>/.
@@ -68,9 +68,18 @@ def main():
     ap.add_argument("--out", default="/tmp/refined", type=Path)
     ap.add_argument("--jobs", default=2, type=int)
     ap.add_argument("--gaitopt", default=str(REPO / "target/release/gaitopt"))
+    ap.add_argument(
+        "--only",
+        action="append",
+        default=[],
+        metavar="SWEEP/JOB",
+        help="re-solve only these of the failed solutions (repeatable)",
+    )
     a = ap.parse_args()
     rows = list(csv.DictReader(open(a.results / "verify.csv")))
     failed = [(r["sweep"], r["job"]) for r in rows if r["verify"] != "PASSED"]
+    if a.only:
+        failed = [f for f in failed if f"{f[0]}/{f[1]}" in a.only]
     print(f"{len(failed)} of {len(rows)} solutions failed verify; re-solving each", file=sys.stderr)
     outs = {f: a.out / f[0] / f[1] for f in failed}
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
