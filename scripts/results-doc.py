@@ -201,7 +201,7 @@ def verify_all(results):
     out = {}
     if binary is None:
         return out
-    lines = ["sweep,job,verify,lowest_clearance_mm"]
+    lines = ["sweep,job,verify,lowest_clearance_mm,failed"]
     for name in ALL_SH:
         s = load(results, name)
         if s is None:
@@ -217,9 +217,13 @@ def verify_all(results):
                 if line.strip().startswith("swing clearance,") and " lowest " in line:
                     foot = line.split(",")[1].split()[0]
                     lowest[foot] = float(line.split(" lowest ")[1].split()[0])
-            out[(name, r["job"])] = (run.returncode == 0, lowest)
+            why = "; ".join(
+                l.removeprefix("FAILED: ") for l in run.stdout.splitlines() if l.startswith("FAILED")
+            )
+            out[(name, r["job"])] = (run.returncode == 0, lowest, why)
             low = min(lowest.values()) if lowest else ""
-            lines.append(f"{name},{r['job']},{'PASSED' if run.returncode == 0 else 'FAILED'},{low}")
+            verdict = "PASSED" if run.returncode == 0 else "FAILED"
+            lines.append(f"{name},{r['job']},{verdict},{low},\"{why}\"")
     (results / "verify.csv").write_text("\n".join(lines) + "\n")
     return out
 
@@ -657,7 +661,7 @@ def search(results, verified):
         solves = [m for _, m in seen]
         ver = [verified.get((name, r["job"])) for r in done]
         passed = sum(1 for v in ver if v and v[0])
-        failed += [(name, r["job"], v[1]) for r, v in zip(done, ver) if v and not v[0]]
+        failed += [(name, r["job"], v[1], v[2]) for r, v in zip(done, ver) if v and not v[0]]
         cert = (
             f"{sum(1 for r in done if r.get('certified'))} of {len(done)}"
             if s.get("certify")
@@ -685,8 +689,24 @@ def search(results, verified):
     ]
     if failed:
         out += ["Solutions that `gaitopt verify` failed:", ""]
-        out += [f"- {n} / {j}: lowest swing point {lo} mm" for n, j, lo in failed]
+        out += [
+            f"- {n} / {j}: {why} (lowest swing point {min(lo.values()) if lo else '-'} mm)"
+            for n, j, lo, why in failed
+        ]
         out += [""]
+        refined = any(
+            (job_file(results, n, load(results, n), j, "solution.json") or {})
+            .get("problem", {}).get("strategy", {}).get("refine_substeps", 0)
+            for n, j, _, _ in failed
+        )
+        if not refined:
+            out += [
+                "These jobs were solved without the integration refinement "
+                "(`strategy.refine_substeps`, `docs/solve.md`, \"Integration refinement\"), "
+                "which re-solves a solution that fails `verify`'s integration checks with "
+                "finer sub-steps; `scripts/refine-failed.py` applies it to them.",
+                "",
+            ]
     fr = fronts(results)
     bad = [(n, k, v, monotone(p)) for n, k, v, p in fr]
     bad = [b for b in bad if b[3]]
