@@ -282,7 +282,7 @@ def run_table(results):
         "| sweep | jobs | converged | not converged or not run | copied from another sweep | "
         "sweep wall time | job time (sum) | cold jobs: median s (count) | "
         "warm-started: median s (range) | iterations (range) | certified (of converged) | "
-        "re-solves kept / tried (rounds) |",
+        "re-solves kept / tried (rounds of its last certification run) |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     failures = []
@@ -317,7 +317,8 @@ def run_table(results):
             kept = sum(r.get("repairs") or 0 for r in rows)
             tried = sum(r.get("attempts") or 0 for r in rows)
             cert_txt = f"{n_cert} of {len(done)}"
-            rounds = f"{cert.get('rounds')}{', capped' if cert.get('capped') else ''}"
+            n = cert.get("rounds")
+            rounds = f"{'-' if n is None else n}{', capped' if cert.get('capped') else ''}"
             rep_txt = f"{kept} / {tried} ({rounds})"
         else:
             cert_txt, rep_txt = "not certified", "-"
@@ -911,8 +912,9 @@ def main():
         nargs=2,
         metavar=("COMMIT", "SECONDS"),
         help="a stopped all.sh (its --commit, --wall-seconds and --stopped) was run once "
-        "more on the same results/ at COMMIT, taking SECONDS to its end",
+        "more on the same results/ at COMMIT, for SECONDS",
     )
+    ap.add_argument("--resumed-stopped", help="why the resumed run was stopped too, if it was")
     if sys.argv[1:] == ["--check-schema"]:
         check_schemas()
         print(f"every key results-doc.py reads is declared in {SCHEMA_DIR}")
@@ -924,8 +926,9 @@ def main():
         ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
     ).stdout.strip()
     (docs / "figures").mkdir(parents=True, exist_ok=True)
-    for old in (docs / "figures").glob("*.png"):
-        old.unlink()
+    # only the figures of this file: other docs keep theirs in the same folder
+    for name, _ in FIGURES:
+        (docs / "figures" / f"{name}.png").unlink(missing_ok=True)
     drawn = []
     for name, title in FIGURES:
         png = res / "figures" / f"{name}.png"
@@ -954,9 +957,14 @@ def main():
         )
         + (
             f"then run once more on the same `results/` at commit {a.resumed[0]} (every "
-            f"sweep resumes where it stopped: `gaitopt sweep --resume`), which took "
-            f"**{minutes(float(a.resumed[1]))}** more to its end, "
-            f"{minutes(a.wall_seconds + float(a.resumed[1]))} in all, "
+            f"sweep resumes where it stopped: `gaitopt sweep --resume`), which "
+            + (
+                f"was stopped too after **{minutes(float(a.resumed[1]))}** "
+                f"({a.resumed_stopped}), "
+                if a.resumed_stopped
+                else f"took **{minutes(float(a.resumed[1]))}** more to its end, "
+            )
+            + f"{minutes(a.wall_seconds + float(a.resumed[1]))} in all, "
             if a.resumed
             else ""
         )
