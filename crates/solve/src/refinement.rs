@@ -62,36 +62,41 @@ pub struct Refined {
     pub record: RefinementRecord,
 }
 
-/// Checks `doc` (the solution document of `outcome` under `config`) with `verify`'s
-/// integration checks and, when one fails and `strategy.refine_substeps` allows,
-/// re-solves the best seed's point with finer sub-steps. `None`: nothing to refine (the
-/// search did not converge, the checks pass, or refinement is off).
+/// Checks `doc` (the solution document of `outcome` under `config`, whose problem has
+/// `substeps` sub-steps) with `verify`'s integration checks and, when one fails and
+/// `strategy.refine_substeps` allows, re-solves the best seed's point with finer
+/// sub-steps. `None`: nothing to refine (the search did not converge, refinement is off
+/// or not above `substeps`, or the checks pass).
 pub fn refine(
     config: &Config,
+    substeps: usize,
     outcome: &RunOutcome,
     doc: &SolutionFile,
     progress: &mut dyn Progress,
 ) -> Result<Option<Refined>, RunError> {
     let best = outcome.best();
-    if !best.converged || config.strategy.refine_substeps == 0 {
+    // the check only where a refinement could follow it (a passive foot's 8-30
+    // sub-steps are not below the paper configs' 8)
+    let Some(refined) = refined_config(config, substeps).filter(|_| best.converged) else {
         return Ok(None);
-    }
+    };
     let tol = Tolerances::default();
     let report = verify_solution(doc, Path::new("(the search's solution)"), tol)
         .map_err(|e| RunError::Init(format!("integration check of the solution: {e}")))?;
     let failed = integration_failures(&report, &tol);
-    let substeps = config.problem()?.substeps;
-    let Some(mut refined) = refined_config(config, substeps).filter(|_| !failed.is_empty()) else {
+    if failed.is_empty() {
         return Ok(None);
-    };
-    refined.seeds = 1;
-    refined.strategy.init_seeds = Some(1);
+    }
+    // one seed from the search's best point, whatever the config's seed counts
+    let mut one_seed = refined.clone();
+    one_seed.seeds = 1;
+    one_seed.strategy.init_seeds = Some(1);
     let start = WarmStart {
         x: best.result.x.clone(),
         multipliers: best.result.multipliers.clone(),
         source_lambda: None,
     };
-    let run = solve_seeds(&refined, Some(start), &[0], progress)?;
+    let run = solve_seeds(&one_seed, Some(start), &[0], progress)?;
     let new = run.best();
     let record = RefinementRecord {
         failed,
@@ -121,8 +126,6 @@ pub fn refine(
     seed.iterations += new.iterations;
     seed.wall += new.wall;
     documented.wall += run.wall;
-    refined.seeds = config.seeds;
-    refined.strategy.init_seeds = config.strategy.init_seeds;
     Ok(Some(Refined {
         config: refined,
         outcome: documented,
@@ -147,13 +150,19 @@ fn finite(v: f64) -> Option<f64> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_refined_config_keeps_the_clearance_samples_per_segment_when_the_counts_divide() {
+    /// A config of 4 clearance samples per sub-step asking for a refinement to 8.
+    fn asking_for_8() -> Config {
         let mut c = Config {
             clearance_per_substep: 4,
             ..Config::default()
         };
         c.strategy.refine_substeps = 8;
+        c
+    }
+
+    #[test]
+    fn the_refined_config_keeps_the_clearance_samples_per_segment_when_the_counts_divide() {
+        let mut c = asking_for_8();
         let r = refined_config(&c, 4).unwrap();
         assert_eq!(r.substeps, Substeps::Count(8));
         assert_eq!(r.clearance_per_substep, 2);
@@ -177,11 +186,7 @@ mod tests {
     #[test]
     fn a_refined_config_compares_as_the_config_it_was_asked_for() {
         use crate::config::problem_without;
-        let mut c = Config {
-            clearance_per_substep: 4,
-            ..Config::default()
-        };
-        c.strategy.refine_substeps = 8;
+        let c = asking_for_8();
         let r = refined_config(&c, 4).unwrap();
         let asked = serde_json::to_value(&c).unwrap();
         let solved = serde_json::to_value(&r).unwrap();

@@ -164,7 +164,9 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
     let mut problem = problem;
     // a worker process (`--only-seed`) reports its seed as solved; its parent refines
     if args.only_seed.is_none() {
-        if let Some(r) = gaitopt_solve::refinement::refine(&config, &outcome, &doc, progress)? {
+        if let Some(r) =
+            gaitopt_solve::refinement::refine(&config, problem.substeps, &outcome, &doc, progress)?
+        {
             if r.record.converged {
                 problem = r.config.problem()?;
                 let z = r.outcome.documented_point(&problem, &inits);
