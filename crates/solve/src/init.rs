@@ -9,6 +9,13 @@
 //! `F_iso`; coordinates compare with the legs renamed by position (`hip_right` = `hip_bio`); the actuator's torque is the net torque of the source muscles that have no
 //! counterpart at the actuator's ankle (sum of moment arm x force), divided by the torque
 //! limit and clipped to +-1. Multipliers are dropped (the problem's rows differ).
+//!
+//! A solution at another walking speed is replayed at this problem's speed
+//! ([`replay_at_speed`]): the same strides in another time, its phase durations times
+//! `v_from / v` and its velocities times `v / v_from`. The optima of Fig. 4B keep their
+//! stride length within 10% from 0.7 to 1.5 m/s while their stride time halves, so this
+//! start is nearer the optimum than the gait at its old pace, which misses the speed row
+//! by the whole speed difference.
 
 use crate::config::Config;
 use crate::run::WarmStart;
@@ -130,15 +137,53 @@ pub fn read_init(
     let mut start = crate::solution::warm_start_of(&doc);
     if start.x.len() == problem.layout().len() {
         start.source_lambda = crate::predict::same_but_lambda(&doc.problem, config);
-        return Ok(start);
+    } else if let Some(other) = other_params(&doc, &start.x, problem) {
+        start = other;
+    } else {
+        start = map_model(&doc, &start.x, problem).map_err(|reason| InitError::Unmappable {
+            path: path.to_path_buf(),
+            reason,
+        })?;
     }
-    if let Some(start) = other_params(&doc, &start.x, problem) {
-        return Ok(start);
+    replay_at_speed(&mut start, doc.summary.speed, problem);
+    Ok(start)
+}
+
+/// Relative speed difference below which a start is taken at its own pace.
+const SAME_SPEED: f64 = 1e-9;
+
+/// `start`, a solution walking at the non-dimensional speed `from`, replayed at
+/// `problem.speed`: every phase duration times `a = from / problem.speed` (within the
+/// duration bounds), every coordinate velocity divided by `a`; positions, forces and torques
+/// as they were. The speed row then holds as it did, and the kinematics are the same
+/// strides in another time; what changes is the dynamics' balance against gravity, which
+/// the solve restores. The start is then no solution of this problem (`replayed_from`):
+/// its seed takes the one-sub-step stage and the full problem, as a guess does, and the
+/// multipliers are dropped. A warm re-solve from them ran its 300 iterations to no optimum,
+/// and the full problem straight from the point took more iterations to a worse optimum
+/// than the one-sub-step stage first (docs/sweeps.md, "Starts from another speed").
+/// Nothing changes when `from` is not a finite positive speed or equals this one.
+pub fn replay_at_speed(start: &mut WarmStart, from: f64, problem: &GaitProblem) {
+    let a = from / problem.speed;
+    if !(from > 0.0 && a.is_finite()) || (a - 1.0).abs() <= SAME_SPEED {
+        return;
     }
-    map_model(&doc, &start.x, problem).map_err(|reason| InitError::Unmappable {
-        path: path.to_path_buf(),
-        reason,
-    })
+    let layout = problem.layout();
+    let nq = problem.model.nq();
+    let (lo, hi) = problem.duration_bounds;
+    for k in 0..layout.phases {
+        let d = &mut start.x[layout.duration(k)];
+        *d = (*d * a).clamp(lo, hi);
+    }
+    for node in layout.all_nodes() {
+        let state = layout.state(node);
+        for v in &mut start.x[state.start + nq..state.end] {
+            *v /= a;
+        }
+    }
+    start.multipliers = None;
+    start.source_lambda = None;
+    start.replayed_from = Some(from);
 }
 
 /// The nodes of `x` (a solution of the same model and grid) with the parameters after
@@ -164,6 +209,7 @@ fn other_params(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Option<
         x: z,
         multipliers: None,
         source_lambda: None,
+        replayed_from: None,
     })
 }
 
@@ -288,6 +334,7 @@ fn map_model(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Result<War
         x: z,
         multipliers: None,
         source_lambda: None,
+        replayed_from: None,
     })
 }
 
@@ -296,4 +343,107 @@ fn base_name<'a>(name: &'a str, leg: &str) -> &'a str {
     name.strip_suffix(leg)
         .and_then(|n| n.strip_suffix('_'))
         .unwrap_or(name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gaitopt_ipopt::Multipliers;
+    use gaitopt_transcription::guess::initial_guess;
+
+    fn problem(speed: f64) -> GaitProblem {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
+        let sets = ["segments=2".to_string(), format!("speed={speed}")];
+        crate::load(&path, &sets).unwrap().problem().unwrap()
+    }
+
+    fn start_of(x: Vec<f64>) -> WarmStart {
+        let n = x.len();
+        WarmStart {
+            x,
+            multipliers: Some(Multipliers {
+                g: vec![1.0; 3],
+                x_l: vec![0.0; n],
+                x_u: vec![0.0; n],
+            }),
+            source_lambda: Some(0.5),
+            replayed_from: None,
+        }
+    }
+
+    #[test]
+    fn a_start_from_another_speed_walks_the_same_strides_in_the_time_of_this_speed() {
+        let (fast, slow) = (problem(1.3), problem(0.9));
+        let layout = fast.layout();
+        let x = initial_guess(&fast, &layout);
+        let mut start = start_of(x.clone());
+        replay_at_speed(&mut start, fast.speed, &slow);
+        let a = 1.3 / 0.9;
+        let nq = fast.model.nq();
+        let (lo, hi) = slow.duration_bounds;
+        for k in 0..layout.phases {
+            let d = layout.duration(k);
+            assert!(
+                (start.x[d] - (x[d] * a).clamp(lo, hi)).abs() < 1e-12,
+                "phase {k}"
+            );
+        }
+        // the stride asked for by the periodicity row (speed x stride time) is the old one
+        let stride = |z: &[f64], v: f64| v * (0..layout.phases).map(|k| z[k]).sum::<f64>();
+        let clamped = (0..layout.phases).any(|k| x[k] * a > hi || x[k] * a < lo);
+        assert!(!clamped, "the guess's phases fit the bounds when slowed");
+        assert!((stride(&start.x, slow.speed) - stride(&x, fast.speed)).abs() < 1e-12);
+        for node in layout.all_nodes() {
+            let s = layout.state(node);
+            for i in s.clone() {
+                let want = if i - s.start < nq { x[i] } else { x[i] / a };
+                assert!((start.x[i] - want).abs() < 1e-14, "state entry {i}");
+            }
+            for i in layout.controls(node) {
+                assert_eq!(start.x[i], x[i], "controls stay");
+            }
+        }
+        assert!(start.multipliers.is_none() && start.source_lambda.is_none());
+        assert_eq!(start.replayed_from, Some(fast.speed));
+        // back at the old speed: the old start, to rounding
+        replay_at_speed(&mut start, slow.speed, &fast);
+        let back = start
+            .x
+            .iter()
+            .zip(&x)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(back < 1e-12, "{back}");
+    }
+
+    #[test]
+    fn a_start_at_this_speed_or_without_one_is_taken_as_it_is() {
+        let p = problem(1.3);
+        let x = initial_guess(&p, &p.layout());
+        for from in [p.speed, f64::NAN, 0.0] {
+            let mut start = start_of(x.clone());
+            replay_at_speed(&mut start, from, &p);
+            assert_eq!(start.x, x, "from {from}");
+            assert!(start.multipliers.is_some() && start.source_lambda.is_some());
+            assert_eq!(start.replayed_from, None);
+        }
+    }
+
+    #[test]
+    fn a_replayed_phase_stays_within_the_duration_bounds() {
+        let (fast, slow) = (problem(1.5), problem(0.3));
+        let layout = fast.layout();
+        let mut start = start_of(initial_guess(&fast, &layout));
+        replay_at_speed(&mut start, fast.speed, &slow);
+        let (lo, hi) = slow.duration_bounds;
+        let d: Vec<f64> = (0..layout.phases).map(|k| start.x[k]).collect();
+        assert!(
+            d.iter().all(|&t| (lo..=hi).contains(&t)),
+            "{d:?} in [{lo}, {hi}]"
+        );
+        assert!(
+            d.contains(&hi),
+            "5x slower reaches the longest phase: {d:?}"
+        );
+    }
 }

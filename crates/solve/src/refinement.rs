@@ -95,6 +95,7 @@ pub fn refine(
         x: best.result.x.clone(),
         multipliers: best.result.multipliers.clone(),
         source_lambda: None,
+        replayed_from: None,
     };
     let run = solve_seeds(&one_seed, Some(start), &[0], progress)?;
     let new = run.best();

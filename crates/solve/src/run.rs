@@ -197,6 +197,10 @@ pub struct WarmStart {
     /// The neighbour's cost weight `lambda`, when its problem is this one in every other
     /// respect (then `strategy.lambda_predictor` may step along the front's tangent).
     pub source_lambda: Option<f64>,
+    /// The non-dimensional speed of the solution that this start replays at this problem's
+    /// speed ([`crate::init::replay_at_speed`]). Such a start is no solution of this
+    /// problem: it takes the one-sub-step stage and the full problem, as a guess does.
+    pub replayed_from: Option<f64>,
 }
 
 /// The single `--init` start of [`solve`] and [`solve_seeds`] as a start list.

@@ -187,7 +187,8 @@ pub fn candidate(
         },
         x: init.start.x.clone(),
         multipliers: init.start.multipliers.clone(),
-        warm_started: true,
+        // a start replayed from another speed is no solution of this problem
+        warm_started: init.start.replayed_from.is_none(),
         source_lambda: init.start.source_lambda,
         perturbation: u64::from(perturbation),
     })

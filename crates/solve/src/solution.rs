@@ -526,6 +526,7 @@ pub(crate) fn warm_start_of(doc: &SolutionFile) -> WarmStart {
         x: doc.decision_vector.clone(),
         multipliers: multipliers_of_record(&doc.multipliers),
         source_lambda: None,
+        replayed_from: None,
     }
 }
 

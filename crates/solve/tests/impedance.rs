@@ -226,6 +226,7 @@ fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
         x: z0,
         multipliers: None,
         source_lambda: None,
+        replayed_from: None,
     };
     let mut stages = Stages::default();
     let out = solve(&cfg, Some(start), &mut stages).unwrap();

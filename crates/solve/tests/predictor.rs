@@ -71,6 +71,7 @@ fn solve_from(
         x: x.to_vec(),
         multipliers: Some(m.clone()),
         source_lambda: None,
+        replayed_from: None,
     };
     let s = solve(c, Some(warm), &mut Quiet).unwrap();
     let b = s.best();

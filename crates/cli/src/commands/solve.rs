@@ -136,6 +136,18 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
                 format!(" from {} --init file(s)", inits.len())
             }
         );
+        let units = problem.model.units();
+        for init in &inits {
+            if let Some(from) = init.start.replayed_from {
+                let a = from / problem.speed;
+                eprintln!(
+                    "  {}: walks at {:.3} m/s, replayed at {:.3} m/s (phase durations x {a:.3}, velocities / {a:.3}), then solved as a guess",
+                    init.file,
+                    from * units.speed(),
+                    problem.speed * units.speed(),
+                );
+            }
+        }
     }
     let outcome = if let Some(k) = args.only_seed {
         let limit = if screen_n > 0 { screen_n } else { refine_n };
