@@ -26,7 +26,9 @@
 //! <j>/solution.json`, as the chains warm-start). In sweeps that vary a numeric key
 //! besides the continuation key (`prosthesis.mass_factor`, `speed`), every job is also
 //! tried from the solutions of its neighbours along that key (the adjacent values in
-//! its list, every other value equal): other problems, so only extra starts. Every job
+//! its list, every other value equal): other problems, so only extra starts; not from the
+//! one its current solution was started from while that is unchanged (a chain head of
+//! `heads_along`: the re-solve would repeat its own solve). Every job
 //! is tried in the same way from its neighbours along the continuation key unless the two
 //! are one branch already (one started from the other's current solution): across a
 //! `split_at` cut, and next to a job that a re-solve moved, so that a better branch
@@ -384,7 +386,13 @@ impl Certifier<'_> {
                 .continuation_neighbours(job)
                 .into_iter()
                 .filter(|&n| !self.same_branch(summary, job, &state, n));
-            for n in self.neighbours(job).into_iter().chain(along) {
+            // a chain head started from its neighbour's solution (`heads_along`) would
+            // only repeat its own solve from that solution while it is unchanged
+            let across = self
+                .neighbours(job)
+                .into_iter()
+                .filter(|&n| !self.started_from_current(summary, job, &state, n));
+            for n in across.chain(along) {
                 let Some(p) = pts.iter().find(|p| p.job == self.jobs[n].name) else {
                     continue;
                 };
@@ -412,16 +420,33 @@ impl Certifier<'_> {
     /// neighbour on another branch (across a `split_at` cut, or one that a re-solve
     /// moved) is a start worth trying.
     fn same_branch(&self, summary: &Summary, i: usize, state_i: &CertifyRecord, n: usize) -> bool {
+        self.started_from_current(summary, i, state_i, n)
+            || self.init_of(summary, n).as_deref() == Some(self.jobs[i].name.as_str())
+    }
+
+    /// The job whose solution the current solution of job `k` was started from (the
+    /// summary's `init` column).
+    fn init_of(&self, summary: &Summary, k: usize) -> Option<String> {
+        summary
+            .rows
+            .iter()
+            .find(|r| r.job == self.jobs[k].name)
+            .and_then(|r| r.get("init"))
+            .and_then(Value::as_str)
+            .map(str::to_string)
+    }
+
+    /// Whether job `i` was started from job `n`'s current solution: by the chain while
+    /// `n` still has the chain's own solution, or by a re-solve kept after `n`'s last
+    /// change. A start of `i` from it again would repeat that solve.
+    fn started_from_current(
+        &self,
+        summary: &Summary,
+        i: usize,
+        state_i: &CertifyRecord,
+        n: usize,
+    ) -> bool {
         let name = |k: usize| self.jobs[k].name.as_str();
-        let init = |k: usize| {
-            summary
-                .rows
-                .iter()
-                .find(|r| r.job == name(k))
-                .and_then(|r| r.get("init"))
-                .and_then(Value::as_str)
-                .map(str::to_string)
-        };
         // the round in which a job's current solution was set (0: the chain's own)
         let stamp = |record: &CertifyRecord| {
             record
@@ -439,9 +464,8 @@ impl Certifier<'_> {
         .ok()
         .and_then(|r| r.init);
         let from_n = Some(name(n));
-        let started_from_current = (init(i).as_deref() == from_n && (sn == 0 || sn < si))
-            || (chain_init.as_deref() == from_n && sn == 0);
-        started_from_current || init(n).as_deref() == Some(name(i))
+        (self.init_of(summary, i).as_deref() == from_n && (sn == 0 || sn < si))
+            || (chain_init.as_deref() == from_n && sn == 0)
     }
 
     /// The jobs next to `job` along a varied numeric key other than the continuation key

@@ -363,6 +363,54 @@ fn neighbours_along_a_model_key_are_tried_and_the_better_solution_is_kept() {
     );
 }
 
+/// A chain head started from its neighbour's solution (`heads_along`) is not tried from
+/// that solution again while it is unchanged (the re-solve would repeat the chain's own
+/// solve); the neighbour is tried from the head, and once the neighbour moves, the head
+/// from its new solution.
+#[test]
+fn a_chain_head_is_not_tried_again_from_the_solution_it_started_from() {
+    let f = fixture();
+    let sweep = f.sweep(
+        "heads_along = \"speed\"\nheads_from = 1.3\n",
+        "speed = [1.1, 1.3]\nlambda = [0.7]\n",
+    );
+    let opts = f.options("out");
+    let first = run(&sweep, &opts, &mut Silent).unwrap();
+    let (head, root) = ("speed=1.1_lambda=0.7", "speed=1.3_lambda=0.7");
+    assert_eq!(text(&first.summary, head, "init"), root);
+    let report = first.certification.unwrap();
+    assert_eq!((report.rounds, report.attempts), (1, 1));
+    assert!(CertifyRecord::read_in(&opts.out.join(head))
+        .attempts
+        .is_empty());
+    let tried = CertifyRecord::read_in(&opts.out.join(root));
+    assert_eq!(tried.attempts.len(), 1);
+    assert_eq!(tried.attempts[0].from, head);
+
+    // the root worse (planted), the head's start repairs it; then the head is tried from
+    // the root's new solution
+    let mut opts = RunOptions {
+        certify: false,
+        ..f.options("planted")
+    };
+    run(&sweep, &opts, &mut Silent).unwrap();
+    plant(&opts.out.join(root), 0.1, 0.7);
+    opts.resume = true;
+    opts.certify = true;
+    let report = run(&sweep, &opts, &mut Silent)
+        .unwrap()
+        .certification
+        .unwrap();
+    assert_eq!(report.repaired, [root]);
+    assert_eq!((report.rounds, report.attempts), (2, 2));
+    let again = CertifyRecord::read_in(&opts.out.join(head));
+    assert_eq!(again.attempts.len(), 1);
+    assert_eq!(
+        (again.attempts[0].round, again.attempts[0].from.as_str()),
+        (2, root)
+    );
+}
+
 /// A re-solve lower than the job's solution by less than the margin leaves the job as it
 /// is (not a move: no repair, no further round); lower by more than it, it is kept.
 #[test]
