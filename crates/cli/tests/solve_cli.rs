@@ -369,7 +369,9 @@ fn tiny_solution(dir: &Path, model: &str, lambda: &str, out: &str) -> PathBuf {
 
 /// `strategy.lambda_predictor`: a warm start from the same problem at another lambda is
 /// moved along the front's tangent before the re-solve (its stage is named `tangent`);
-/// from a problem that differs in more than lambda (here the speed) it is not.
+/// from a problem that differs in more than lambda (here the foot's mass) it is not. A
+/// start from another speed is replayed at this speed and solved as a guess: no warm
+/// stage (with one sub-step there is no stage before the full problem).
 #[test]
 fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_lambda() {
     let dir = tempfile::tempdir().unwrap();
@@ -400,8 +402,14 @@ fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_l
     };
     let (stage, err) = stage_of(&["lambda=0.55"]);
     assert_eq!(stage, "tangent", "{err}");
-    let (stage, err) = stage_of(&["lambda=0.55", "speed=1.2"]);
+    let (stage, err) = stage_of(&["lambda=0.55", "prosthesis.mass_factor=1.25"]);
     assert_eq!(stage, "warm", "{err}");
+    let (stage, err) = stage_of(&["lambda=0.55", "speed=1.2"]);
+    assert_eq!(stage, "full", "{err}");
+    assert!(
+        err.contains("walks at 1.300 m/s, replayed at 1.200 m/s (phase durations x 1.083"),
+        "{err}"
+    );
 }
 
 /// `--init` with several files, or with a folder of solutions, gives one seed per file,
