@@ -389,8 +389,12 @@ mod tests {
             );
         }
         // the stride asked for by the periodicity row (speed x stride time) is the old one
-        let stride = |z: &[f64], v: f64| v * (0..layout.phases).map(|k| z[k]).sum::<f64>();
-        let clamped = (0..layout.phases).any(|k| x[k] * a > hi || x[k] * a < lo);
+        let stride = |z: &[f64], v: f64| {
+            v * (0..layout.phases)
+                .map(|k| z[layout.duration(k)])
+                .sum::<f64>()
+        };
+        let clamped = (0..layout.phases).any(|k| !(lo..=hi).contains(&(x[layout.duration(k)] * a)));
         assert!(!clamped, "the guess's phases fit the bounds when slowed");
         assert!((stride(&start.x, slow.speed) - stride(&x, fast.speed)).abs() < 1e-12);
         for node in layout.all_nodes() {
@@ -436,7 +440,9 @@ mod tests {
         let mut start = start_of(initial_guess(&fast, &layout));
         replay_at_speed(&mut start, fast.speed, &slow);
         let (lo, hi) = slow.duration_bounds;
-        let d: Vec<f64> = (0..layout.phases).map(|k| start.x[k]).collect();
+        let d: Vec<f64> = (0..layout.phases)
+            .map(|k| start.x[layout.duration(k)])
+            .collect();
         assert!(
             d.iter().all(|&t| (lo..=hi).contains(&t)),
             "{d:?} in [{lo}, {hi}]"
