@@ -46,7 +46,13 @@
 //! records every attempt (round, reason, start, status, objectives, kept) and which is
 //! current. Rounds repeat until no job is beaten by a solution it has not been tried
 //! from and no neighbour start is untried, at most `certify_rounds` (default
-//! [`DEFAULT_ROUNDS`]) rounds; the report says when the cap stopped it.
+//! [`DEFAULT_ROUNDS`]) rounds; the report says when the cap stopped it. Neighbour starts
+//! are planned only in the first `certify_explore_rounds` rounds (default: every round):
+//! they are a search, and in a speed or mass sweep each round of them moves some jobs,
+//! whose new solutions are new starts for their neighbours (Fig. 4B: a third of 50-70
+//! starts per round, for as many rounds as were run). After those rounds, a round
+//! re-solves only beaten jobs, and these rounds end: each kept repair lowers a job's
+//! objective by more than the margin.
 //!
 //! **Marks.** The summary gains the columns [`CERTIFY_COLUMNS`]: `certified` (converged
 //! and beaten by no converged solution of its decision space in this summary),
@@ -242,7 +248,9 @@ impl Certifier<'_> {
     ) -> bool {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let pts = points(summary, self.out, &problem_of);
-        let planned = self.plan(summary, &pts);
+        // the round to plan is `rounds + 1`: neighbour starts only within the first ones
+        let explore = progress.rounds < self.settings.explore_rounds;
+        let planned = self.plan(summary, &pts, explore);
         if planned.is_empty() {
             return false;
         }
@@ -341,6 +349,7 @@ impl Certifier<'_> {
         summary.certify = Some(json!({
             "margin": margin,
             "max_rounds": self.settings.rounds,
+            "explore_rounds": self.settings.explore_rounds,
             "rounds": progress.rounds,
             "capped": progress.capped,
             "scope": summary.shard.as_ref().map_or("sweep".to_string(), |s| format!("shard {s}")),
@@ -350,8 +359,9 @@ impl Certifier<'_> {
     }
 
     /// The re-solves of the next round: each beaten job from the best solution beating it
-    /// that it was not tried from, and each job from its neighbours' solutions not tried.
-    fn plan(&self, summary: &Summary, pts: &[Point]) -> Vec<Planned> {
+    /// that it was not tried from, and when `explore`, each job from its neighbours'
+    /// solutions not tried.
+    fn plan(&self, summary: &Summary, pts: &[Point], explore: bool) -> Vec<Planned> {
         let by = beaten_by(pts, self.settings.margin);
         let mut planned: Vec<Planned> = Vec::new();
         for row in &summary.rows {
@@ -381,6 +391,9 @@ impl Certifier<'_> {
                 if let Some(j) = best {
                     add(Reason::Beaten, j, &mut planned);
                 }
+            }
+            if !explore {
+                continue;
             }
             let along = self
                 .continuation_neighbours(job)

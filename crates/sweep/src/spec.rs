@@ -6,6 +6,7 @@
 //! certify = true                   # optional: the dominance check and repairs after the
 //! certify_rounds = 5               # chains (crate::certify), its rounds cap and margin
 //! certify_margin = 1e-4
+//! certify_explore_rounds = 1       # optional: neighbour starts in the first rounds only
 //! heads_along = "prosthesis.mass_factor"  # optional: each chain's first job starts from
 //! heads_from = 1.0                 # the first job of its neighbour along this key, nearer
 //!                                  # to this value; the chain at the value starts cold
@@ -138,7 +139,7 @@ pub struct Heads {
 }
 
 /// The certification settings of a sweep file (`certify`, `certify_rounds`,
-/// `certify_margin`).
+/// `certify_margin`, `certify_explore_rounds`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CertifySettings {
     /// Whether to check and repair the front after the chains (`certify`, default true).
@@ -152,6 +153,11 @@ pub struct CertifySettings {
     /// beaten by a solution only when that solution's objective under i's weights is below
     /// `J_i - margin |J_i|`.
     pub margin: f64,
+    /// The rounds in which neighbour starts are planned (`certify_explore_rounds`, default
+    /// every round, 0 ..= [`MAX_CERTIFY_ROUNDS`]): after them a round re-solves only the
+    /// jobs that another solution beats, so that certification ends once the dominance
+    /// repairs do (0: no neighbour starts at all).
+    pub explore_rounds: usize,
 }
 
 impl Default for CertifySettings {
@@ -160,6 +166,7 @@ impl Default for CertifySettings {
             enabled: true,
             rounds: crate::certify::DEFAULT_ROUNDS,
             margin: crate::certify::DEFAULT_MARGIN,
+            explore_rounds: MAX_CERTIFY_ROUNDS,
         }
     }
 }
@@ -178,6 +185,7 @@ struct RawSweep {
     certify: Option<bool>,
     certify_rounds: Option<i64>,
     certify_margin: Option<f64>,
+    certify_explore_rounds: Option<i64>,
     heads_along: Option<String>,
     heads_from: Option<toml::Value>,
     split_at: Option<Vec<toml::Value>>,
@@ -467,11 +475,26 @@ fn continuation_key(written: Option<&str>, vary: &[Axis]) -> Result<Option<Strin
     Ok(continuation)
 }
 
-/// `certify`, `certify_rounds`, `certify_margin`: each optional, the rounds and margin
-/// within their limits.
+/// A count of rounds, `0 ..= MAX_CERTIFY_ROUNDS`, from `key`'s value; `zero` says what 0
+/// means.
+fn rounds_count(key: &str, value: i64, zero: &str) -> Result<usize, SpecError> {
+    usize::try_from(value)
+        .ok()
+        .filter(|r| *r <= MAX_CERTIFY_ROUNDS)
+        .ok_or_else(|| {
+            invalid(
+                key,
+                value,
+                &format!("a whole number 0 <= {key} <= {MAX_CERTIFY_ROUNDS} (0: {zero})"),
+            )
+        })
+}
+
+/// `certify`, `certify_rounds`, `certify_margin`, `certify_explore_rounds`: each optional,
+/// the rounds and margin within their limits.
 fn certify_settings(
     enabled: Option<bool>,
-    rounds: Option<i64>,
+    (rounds, explore_rounds): (Option<i64>, Option<i64>),
     margin: Option<f64>,
 ) -> Result<CertifySettings, SpecError> {
     let mut certify = CertifySettings::default();
@@ -479,19 +502,18 @@ fn certify_settings(
         certify.enabled = enabled;
     }
     if let Some(rounds) = rounds {
-        certify.rounds = usize::try_from(rounds)
-            .ok()
-            .filter(|r| *r <= MAX_CERTIFY_ROUNDS)
-            .ok_or_else(|| {
-                invalid(
-                    "certify_rounds",
-                    rounds,
-                    &format!(
-                        "a whole number 0 <= certify_rounds <= {MAX_CERTIFY_ROUNDS} \
-                         (0: check and mark the jobs without re-solving)"
-                    ),
-                )
-            })?;
+        certify.rounds = rounds_count(
+            "certify_rounds",
+            rounds,
+            "check and mark the jobs without re-solving",
+        )?;
+    }
+    if let Some(explore) = explore_rounds {
+        certify.explore_rounds = rounds_count(
+            "certify_explore_rounds",
+            explore,
+            "no neighbour starts, only the repairs of beaten jobs",
+        )?;
     }
     if let Some(margin) = margin {
         if !(0.0..=MAX_CERTIFY_MARGIN).contains(&margin) {
@@ -614,7 +636,11 @@ impl Sweep {
         let set = set_overrides(raw.set, dir)?;
         let vary = grid_axes(raw.vary, &set, dir)?;
         let continuation = continuation_key(raw.continuation.as_deref(), &vary)?;
-        let certify = certify_settings(raw.certify, raw.certify_rounds, raw.certify_margin)?;
+        let certify = certify_settings(
+            raw.certify,
+            (raw.certify_rounds, raw.certify_explore_rounds),
+            raw.certify_margin,
+        )?;
         let heads = chain_heads(
             raw.heads_along,
             raw.heads_from,

@@ -363,6 +363,45 @@ fn neighbours_along_a_model_key_are_tried_and_the_better_solution_is_kept() {
     );
 }
 
+/// With `certify_explore_rounds`, neighbour starts are planned only in the first rounds:
+/// the planted job is repaired from its neighbour in round 1, and its new solution is not
+/// offered back in a second round; with 0, no neighbour is tried at all.
+#[test]
+fn neighbour_starts_stop_after_the_explore_rounds() {
+    let f = fixture();
+    let vary = "speed = [1.1, 1.3]\nlambda = [0.7]\n";
+    let job = "speed=1.3_lambda=0.7";
+    for (explore, rounds, attempts, repaired) in [(1, 1, 2, true), (0, 0, 0, false)] {
+        let sweep = f.sweep(&format!("certify_explore_rounds = {explore}\n"), vary);
+        let out = format!("explore{explore}");
+        let mut opts = RunOptions {
+            certify: false,
+            ..f.options(&out)
+        };
+        run(&sweep, &opts, &mut Silent).unwrap();
+        plant(&opts.out.join(job), 0.1, 0.7);
+        opts.resume = true;
+        opts.certify = true;
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        let report = outcome.certification.unwrap();
+        assert_eq!(
+            (report.rounds, report.attempts, report.capped),
+            (rounds, attempts, false),
+            "explore {explore}"
+        );
+        assert_eq!(
+            report.repaired.len(),
+            usize::from(repaired),
+            "explore {explore}"
+        );
+        let planted = point(0.1, 0.7)["summary"]["total_cost_rate"]
+            .as_f64()
+            .unwrap();
+        let now = num(&outcome.summary, job, "total_cost_rate");
+        assert_eq!(now < planted, repaired, "explore {explore}: {now}");
+    }
+}
+
 /// A chain head started from its neighbour's solution (`heads_along`) is not tried from
 /// that solution again while it is unchanged (the re-solve would repeat the chain's own
 /// solve); the neighbour is tried from the head, and once the neighbour moves, the head

@@ -143,7 +143,8 @@ fn certify_settings_have_defaults_and_are_validated() {
     assert_eq!(s.certify.rounds, 5);
     assert_eq!(s.certify.margin, 1e-4);
     let s = parse(&format!(
-        "{BASE}certify = false\ncertify_rounds = 0\ncertify_margin = 0.001\n"
+        "{BASE}certify = false\ncertify_rounds = 0\ncertify_margin = 0.001\n\
+         certify_explore_rounds = 2\n"
     ))
     .unwrap();
     assert_eq!(
@@ -151,7 +152,8 @@ fn certify_settings_have_defaults_and_are_validated() {
         CertifySettings {
             enabled: false,
             rounds: 0,
-            margin: 0.001
+            margin: 0.001,
+            explore_rounds: 2,
         }
     );
     for (line, expected) in [
@@ -160,6 +162,11 @@ fn certify_settings_have_defaults_and_are_validated() {
             "certify_rounds = -1 is not allowed: a whole number 0 <=",
         ),
         ("certify_rounds = 101", "certify_rounds = 101"),
+        (
+            "certify_explore_rounds = -2",
+            "certify_explore_rounds = -2 is not allowed: a whole number 0 <= \
+             certify_explore_rounds <= 100 (0: no neighbour starts",
+        ),
         (
             "certify_margin = 0.5",
             "certify_margin = 0.5 is not allowed: a relative margin",
