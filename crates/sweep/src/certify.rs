@@ -21,6 +21,16 @@
 //! the robotic job whose config is equal apart from `prosthesis.kind` and
 //! `prosthesis.impedance`: its torque is one the ideal motor can apply.
 //!
+//! **Across sweeps.** In a queue of several sweeps ([`crate::queue`]), a sweep's jobs are
+//! checked against the other sweeps' converged solutions as well (named
+//! `<folder>/<job>`, the other sweep's output folder name): Fig. 3A's free front, Fig.
+//! 4A's mass-1.0 chain and Fig. 4B's 1.3 m/s chain are one problem, and each sweep's
+//! search finds points the others miss. A sweep whose certification has ended is checked
+//! again whenever another sweep's solutions change (its chains end, or a round keeps a
+//! re-solve); the summary's `certify.against` lists the folders it was checked against.
+//! A sweep certified alone (`gaitopt sweep A.toml`, `--certify-only`, `gaitopt merge`)
+//! is checked against its own jobs only.
+//!
 //! **Repair.** A beaten job is re-solved with its own config from the solution that
 //! beats it most and that it has not yet been tried from (`gaitopt solve ... --init
 //! <j>/solution.json`, as the chains warm-start). In sweeps that vary a numeric key
@@ -55,7 +65,8 @@
 //! objective by more than the margin.
 //!
 //! **Marks.** The summary gains the columns [`CERTIFY_COLUMNS`]: `certified` (converged
-//! and beaten by no converged solution of its decision space in this summary),
+//! and beaten by no converged solution of its decision space in this summary or in the
+//! other sweeps of its queue),
 //! `repairs` (re-solves kept), `attempts` (re-solves tried) and `repaired_from` (the job
 //! whose solution started the current one, when it was repaired). A shard certifies
 //! within its own jobs; `gaitopt merge` recomputes `certified` across the merged jobs
@@ -76,7 +87,7 @@ use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 mod dominance;
-pub use dominance::{beaten_by, beats, decision_space, Point};
+pub use dominance::{beaten_by, beats, decision_space, family, Point};
 mod mark;
 pub use mark::recheck;
 use mark::{job_dir, mark, points};
@@ -163,6 +174,41 @@ pub struct Certifier<'a> {
     pub problems: &'a [Value],
 }
 
+/// The solutions of the other sweeps of one queue that a sweep's jobs are checked
+/// against ([`crate::queue`]): each point named `<folder>/<job>` (the other sweep's output
+/// folder name), with its solution file. Empty for a sweep certified alone.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Others {
+    /// The converged solutions, as the dominance check sees them.
+    pub(crate) points: Vec<Point>,
+    /// Each point's `solution.json`.
+    pub(crate) files: Vec<PathBuf>,
+    /// The other sweeps' output folders that were read, for the summary.
+    pub(crate) folders: Vec<String>,
+}
+
+impl Others {
+    /// The converged solutions of the sweep in folder `out` (its summary and each job's
+    /// resolved config), named `<folder name>/<job>`, added to these.
+    pub(crate) fn add(
+        &mut self,
+        summary: &Summary,
+        out: &Path,
+        problem_of: &dyn Fn(&str) -> Option<Value>,
+    ) {
+        let folder = out
+            .file_name()
+            .map_or_else(|| out.display().to_string(), |f| f.to_string_lossy().into());
+        for mut p in points(summary, out, problem_of) {
+            self.files
+                .push(job_dir(summary, out, &p.job).join(SOLUTION_FILE));
+            p.job = format!("{folder}/{}", p.job);
+            self.points.push(p);
+        }
+        self.folders.push(out.display().to_string());
+    }
+}
+
 /// One re-solve to run.
 struct Planned {
     job: usize,
@@ -243,14 +289,14 @@ impl Certifier<'_> {
         &self,
         summary: &Summary,
         progress: &mut Progress,
-        sweep: usize,
+        (sweep, others): (usize, &Others),
         observer: &mut dyn Observer,
     ) -> bool {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let pts = points(summary, self.out, &problem_of);
         // the round to plan is `rounds + 1`: neighbour starts only within the first ones
         let explore = progress.rounds < self.settings.explore_rounds;
-        let planned = self.plan(summary, &pts, explore);
+        let planned = self.plan(summary, &pts, others, explore);
         if planned.is_empty() {
             return false;
         }
@@ -315,32 +361,38 @@ impl Certifier<'_> {
     }
 
     /// Applies the finished round's re-solves in the order they were planned (each kept
-    /// when better) and writes the summary.
+    /// when better) and writes the summary; how many were kept.
     pub(crate) fn end_round(
         &self,
         summary: &mut Summary,
         progress: &mut Progress,
-    ) -> Result<(), SummaryError> {
+    ) -> Result<usize, SummaryError> {
         let round = progress.rounds;
+        let mut moves = 0;
         for (p, row) in std::mem::take(&mut progress.round) {
             let Some(row) = row else { continue };
             let kept = self.apply(summary, &p, row, round)?;
+            moves += usize::from(kept);
             if kept && !progress.repaired.contains(&self.jobs[p.job].name) {
                 progress.repaired.push(self.jobs[p.job].name.clone());
             }
         }
-        summary.write(self.out)
+        summary.write(self.out)?;
+        Ok(moves)
     }
 
-    /// Marks every row, records how certification went in the summary and writes it.
+    /// Marks every row (against its own sweep's solutions and `others`), records how
+    /// certification went in the summary and writes it.
     pub(crate) fn finish(
         &self,
         summary: &mut Summary,
         progress: &Progress,
+        others: &Others,
     ) -> Result<Report, SummaryError> {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let margin = self.settings.margin;
-        let pts = points(summary, self.out, &problem_of);
+        let mut pts = points(summary, self.out, &problem_of);
+        pts.extend(others.points.iter().cloned());
         let mut report = mark(summary, self.out, &pts, margin);
         report.rounds = progress.rounds;
         report.capped = progress.capped;
@@ -353,16 +405,28 @@ impl Certifier<'_> {
             "rounds": progress.rounds,
             "capped": progress.capped,
             "scope": summary.shard.as_ref().map_or("sweep".to_string(), |s| format!("shard {s}")),
+            "against": others.folders,
         }));
         summary.write(self.out)?;
         Ok(report)
     }
 
     /// The re-solves of the next round: each beaten job from the best solution beating it
-    /// that it was not tried from, and when `explore`, each job from its neighbours'
-    /// solutions not tried.
-    fn plan(&self, summary: &Summary, pts: &[Point], explore: bool) -> Vec<Planned> {
-        let by = beaten_by(pts, self.settings.margin);
+    /// (its sweep's or one of `others`) that it was not tried from, and when `explore`,
+    /// each job from its neighbours' solutions not tried.
+    fn plan(
+        &self,
+        summary: &Summary,
+        pts: &[Point],
+        others: &Others,
+        explore: bool,
+    ) -> Vec<Planned> {
+        let all: Vec<Point> = pts.iter().chain(&others.points).cloned().collect();
+        let by = beaten_by(&all, self.settings.margin);
+        let file_of = |k: usize| match k.checked_sub(pts.len()) {
+            Some(o) => others.files[o].clone(),
+            None => job_dir(summary, self.out, &pts[k].job).join(SOLUTION_FILE),
+        };
         let mut planned: Vec<Planned> = Vec::new();
         for row in &summary.rows {
             let Some(job) = self.index(&row.job) else {
@@ -371,23 +435,24 @@ impl Certifier<'_> {
             let dir = job_dir(summary, self.out, &row.job);
             let state = CertifyRecord::read_in(&dir);
             let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
-            let mut add = |reason, from: &Point, planned: &mut Vec<Planned>| {
+            let mut add = |reason, from: usize, planned: &mut Vec<Planned>| {
                 next += 1;
+                let p = &all[from];
                 planned.push(Planned {
                     job,
                     dir: dir.clone(),
                     number: next,
                     reason,
-                    from: from.job.clone(),
-                    from_file: job_dir(summary, self.out, &from.job).join(SOLUTION_FILE),
-                    from_costs: (from.human, from.prosthesis),
+                    from: p.job.clone(),
+                    from_file: file_of(from),
+                    from_costs: (p.human, p.prosthesis),
                 });
             };
             if let Some(k) = pts.iter().position(|p| p.job == row.job) {
-                let best = by[k]
-                    .iter()
-                    .map(|(j, _)| &pts[*j])
-                    .find(|j| !tried(&state, &j.job, (j.human, j.prosthesis)));
+                let best = by[k].iter().map(|(j, _)| *j).find(|&j| {
+                    let p = &all[j];
+                    !tried(&state, &p.job, (p.human, p.prosthesis))
+                });
                 if let Some(j) = best {
                     add(Reason::Beaten, j, &mut planned);
                 }
@@ -406,12 +471,13 @@ impl Certifier<'_> {
                 .into_iter()
                 .filter(|&n| !self.started_from_current(summary, job, &state, n));
             for n in across.chain(along) {
-                let Some(p) = pts.iter().find(|p| p.job == self.jobs[n].name) else {
+                let Some(k) = pts.iter().position(|p| p.job == self.jobs[n].name) else {
                     continue;
                 };
+                let p = &pts[k];
                 let already = planned.iter().any(|q| q.job == job && q.from == p.job);
                 if !already && !tried(&state, &p.job, (p.human, p.prosthesis)) {
-                    add(Reason::Neighbour, p, &mut planned);
+                    add(Reason::Neighbour, k, &mut planned);
                 }
             }
         }

@@ -37,7 +37,11 @@
 //! **Certification.** When every job of a sweep has ended, its certification starts
 //! ([`crate::certify`]): each round's re-solves go into the same queue, so they run beside
 //! other sweeps' jobs; the round's results are applied, in planned order, when its last
-//! re-solve has ended, and the next round is planned as before.
+//! re-solve has ended, and the next round is planned as before. Each round is planned
+//! against the converged solutions of the other sweeps too, when they share a decision
+//! space ([`crate::certify::family`]), and a sweep whose certification has ended plans
+//! another round whenever such a sweep's solutions change (its chains end, or one of its
+//! rounds keeps a re-solve): a job beaten by another sweep's solution is re-solved from it.
 //!
 //! **Sharing.** A child is told (`GAITOPT_WORKERS`) how many processes share the machine:
 //! the number of chains of all sweeps with jobs still to run plus the re-solves of the
@@ -49,7 +53,7 @@
 //! summary that cannot be written stops the queue: no further task starts, the running
 //! ones are waited for and the error is returned.
 
-use crate::certify::{Certifier, Progress, Report};
+use crate::certify::{family, Certifier, Others, Progress, Report};
 use crate::grid::{Job, Shard};
 use crate::recorded::problem_key;
 use crate::reuse::{chain_solution_dir, decision_vector, start_of_candidate, Reuse};

@@ -12,7 +12,9 @@ mod common;
 use common::{repo, solver_script, stand_in, StandIn};
 
 use gaitopt_sweep::certify::{certify_folder, CertifyRecord, Reason, ATTEMPTS_DIR, ORIGINAL_DIR};
-use gaitopt_sweep::{merge, recheck, run, RunOptions, Shard, Silent, Summary, Sweep};
+use gaitopt_sweep::{
+    merge, recheck, run, run_queue, Listed, Queue, RunOptions, Shard, Silent, Summary, Sweep,
+};
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -637,4 +639,97 @@ fn a_better_branch_across_a_split_spreads_down_the_front_one_job_per_round() {
     let outcome = run(&plain, &f.options("plain"), &mut Silent).unwrap();
     let report = outcome.certification.unwrap();
     assert_eq!((report.attempts, report.certified), (0, 5));
+}
+
+/// Sweeps of one queue that share a decision space certify each other: a job beaten by
+/// another sweep's solution is re-solved from it (`<folder>/<job>`), and a sweep whose
+/// certification had ended is checked again when another sweep's solutions move.
+#[test]
+fn sweeps_of_one_queue_that_share_a_decision_space_certify_each_other() {
+    let f = fixture();
+    // one job each: nothing within a sweep can beat it
+    let line = "lambda = [0.7]\n";
+    let (a, b) = (f.sweep("", line), f.sweep("", line));
+    let listed = |sweep, out: &str, resume, certify| Listed {
+        sweep,
+        out: f.root.join("q").join(out),
+        shard: None,
+        resume,
+        reuse: Vec::new(),
+        certify,
+    };
+    let queue = |sweeps| Queue {
+        program: f.program.clone(),
+        workers: 2,
+        sweeps,
+    };
+    let chains = vec![listed(&a, "a", false, false), listed(&b, "b", false, false)];
+    run_queue(&queue(chains), &mut Silent).unwrap();
+    // a's lambda 0.7 far off the front, b's nearer
+    let job = "lambda=0.7";
+    let (in_a, in_b) = (f.root.join("q/a").join(job), f.root.join("q/b").join(job));
+    plant(&in_a, 0.1, 0.7);
+    plant(&in_b, 0.3, 0.7);
+
+    let both = vec![listed(&a, "a", true, true), listed(&b, "b", true, true)];
+    let (outcomes, _) = run_queue(&queue(both), &mut Silent).unwrap();
+    // a is re-solved from b's solution; b's certification has ended by then (nothing of
+    // its own beats it), and a's move opens it again: b is re-solved from a's new one
+    let from_a = CertifyRecord::read_in(&in_a);
+    assert_eq!(from_a.attempts.len(), 1);
+    let t = &from_a.attempts[0];
+    assert_eq!(
+        (t.reason, t.from.as_str(), t.kept),
+        (Reason::Beaten, "b/lambda=0.7", true)
+    );
+    let from_b = CertifyRecord::read_in(&in_b);
+    assert_eq!(from_b.attempts.len(), 1);
+    let t = &from_b.attempts[0];
+    assert_eq!(
+        (t.reason, t.from.as_str(), t.kept),
+        (Reason::Beaten, "a/lambda=0.7", true)
+    );
+    let l = 0.7;
+    let best = l * ((1.0 - optimum(l)).powi(2) + 0.1) + (1.0 - l) * optimum(l);
+    for (name, outcome) in ["a", "b"].iter().zip(&outcomes) {
+        let s = &outcome.summary;
+        assert!(
+            (num(s, job, "total_cost_rate") - best).abs() < 1e-12,
+            "{name}"
+        );
+        assert_eq!(text(s, job, "certified"), "true", "{name}");
+        let report = outcome.certification.as_ref().unwrap();
+        assert_eq!((report.certified, report.converged), (1, 1), "{name}");
+        let other = if *name == "a" { "b" } else { "a" };
+        assert_eq!(
+            text(s, job, "repaired_from"),
+            format!("{other}/{job}"),
+            "{name}"
+        );
+        let doc: Value = serde_json::from_str(
+            &std::fs::read_to_string(f.root.join("q").join(name).join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        let against = doc["certify"]["against"].as_array().unwrap();
+        assert_eq!(against.len(), 1, "{name}");
+        assert!(against[0]
+            .as_str()
+            .unwrap()
+            .ends_with(&format!("q/{other}")));
+    }
+    // the same two sweeps run alone: each keeps its planted job, certified by its own
+    for (name, t) in [("a", 0.1), ("b", 0.3)] {
+        let sweep = f.sweep("", line);
+        let mut opts = RunOptions {
+            certify: false,
+            ..f.options(&format!("alone/{name}"))
+        };
+        run(&sweep, &opts, &mut Silent).unwrap();
+        plant(&opts.out.join(job), t, 0.7);
+        opts.resume = true;
+        opts.certify = true;
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        assert_eq!(outcome.certification.unwrap().attempts, 0, "{name}");
+        assert_eq!(text(&outcome.summary, job, "certified"), "true", "{name}");
+    }
 }

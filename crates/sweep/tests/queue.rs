@@ -19,6 +19,7 @@ use gaitopt_sweep::{
     plan, run, run_queue, Counts, Job, Listed, Observer, Queue, Row, RunError, RunOptions, Silent,
     Summary, Sweep,
 };
+use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -240,6 +241,23 @@ fn one_queue_writes_the_files_of_the_sweeps_run_one_after_another() {
             "{name}: the same files"
         );
         for (file, text) in &seq_tree {
+            if file == "summary.json" {
+                // in one queue each sweep is also checked against the others' solutions
+                // (none beats another here): the summary names them, and is otherwise equal
+                let mut seq: Value = serde_json::from_str(text).unwrap();
+                let mut q: Value = serde_json::from_str(&q_tree[file]).unwrap();
+                assert_eq!(seq["certify"]["against"], json!([]), "{name}");
+                let others: Vec<String> = ["a", "b", "c"]
+                    .iter()
+                    .filter(|o| **o != name)
+                    .map(|o| format!("<run>/{o}"))
+                    .collect();
+                assert_eq!(q["certify"]["against"], json!(others), "{name}");
+                seq["certify"]["against"].take();
+                q["certify"]["against"].take();
+                assert_eq!(seq, q, "{name}/{file}");
+                continue;
+            }
             assert_eq!(text, &q_tree[file], "{name}/{file}");
         }
     }

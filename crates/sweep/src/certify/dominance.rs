@@ -41,6 +41,24 @@ pub fn decision_space(problem: &Value) -> Value {
     problem_without(problem, &SOLVE_KEYS)
 }
 
+/// The problem family of a resolved config: the config without the solve settings,
+/// `lambda`, the symmetry settings and the prosthesis's kind and impedance bounds. Jobs
+/// of different families are never compared ([`beats`]); jobs of one family may be.
+pub fn family(problem: &Value) -> Value {
+    let mut keys = SOLVE_KEYS.to_vec();
+    keys.extend(SYMMETRY_KEYS);
+    without_kind(problem_without(problem, &keys))
+}
+
+/// `v` without the prosthesis's kind and impedance bounds.
+fn without_kind(mut v: Value) -> Value {
+    if let Some(p) = v.get_mut("prosthesis").and_then(Value::as_object_mut) {
+        p.remove("kind");
+        p.remove("impedance");
+    }
+    v
+}
+
 impl Point {
     /// The point of the solution `doc` of a job whose resolved config is `problem`
     /// (`None` when the summary lacks the cost rates).
@@ -64,14 +82,8 @@ impl Point {
         free.extend(SYMMETRY_KEYS);
         let free_space = problem_without(problem, &free);
         let kind = problem["prosthesis"]["kind"].as_str().unwrap_or("robotic");
-        let motor_space = matches!(kind, "robotic" | "impedance").then(|| {
-            let mut v = free_space.clone();
-            if let Some(p) = v.get_mut("prosthesis").and_then(Value::as_object_mut) {
-                p.remove("kind");
-                p.remove("impedance");
-            }
-            v
-        });
+        let motor_space =
+            matches!(kind, "robotic" | "impedance").then(|| without_kind(free_space.clone()));
         Some(Point {
             job: job.to_string(),
             space: decision_space(problem),

@@ -31,8 +31,13 @@ pub(super) fn points(
 /// the jobs' `certify.json` (rows of jobs without a readable solution get no cells).
 pub(super) fn mark(summary: &mut Summary, out: &Path, points: &[Point], margin: f64) -> Report {
     let by = beaten_by(points, margin);
+    // `points` may hold other sweeps' solutions besides this summary's
+    let converged = points
+        .iter()
+        .filter(|p| summary.rows.iter().any(|r| r.job == p.job))
+        .count();
     let mut report = Report {
-        converged: points.len(),
+        converged,
         ..Report::default()
     };
     let dirs: Vec<PathBuf> = summary

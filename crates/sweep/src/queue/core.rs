@@ -180,7 +180,12 @@ impl<'a> Core<'a, '_> {
                 );
                 if last && self.failure.is_none() {
                     match c.end_round(&mut unit.summary, progress) {
-                        Ok(()) => self.next_round(u),
+                        Ok(moves) => {
+                            self.next_round(u);
+                            if moves > 0 {
+                                self.reopen(u);
+                            }
+                        }
                         Err(err) => {
                             self.failure.get_or_insert((u, err));
                         }
@@ -373,21 +378,72 @@ impl<'a> Core<'a, '_> {
         } else {
             unit.done = true;
         }
+        self.reopen(u);
+    }
+
+    /// Whether units `u` and `v` have jobs whose solutions may beat each other: a problem
+    /// of one equal to a problem of the other apart from the objective's weights, the
+    /// solve settings, the symmetry constraint and the prosthesis's kind
+    /// ([`crate::certify::family`]).
+    fn share_a_space(&self, u: usize, v: usize) -> bool {
+        let families = |u: usize| {
+            let mut f: Vec<Value> = self.units[u].problems.iter().map(family).collect();
+            f.dedup();
+            f
+        };
+        let theirs = families(v);
+        families(u).iter().any(|f| theirs.contains(f))
+    }
+
+    /// The converged solutions of the other units that share a decision space with unit
+    /// `u` ([`Others`]).
+    fn others(&self, u: usize) -> Others {
+        let mut others = Others::default();
+        for (v, unit) in self.units.iter().enumerate() {
+            if v == u || !self.share_a_space(u, v) {
+                continue;
+            }
+            let problem_of = |job: &str| {
+                unit.jobs
+                    .iter()
+                    .position(|j| j.name == job)
+                    .map(|i| unit.problems[i].clone())
+            };
+            others.add(&unit.summary, unit.out, &problem_of);
+        }
+        others
+    }
+
+    /// Unit `v`'s solutions changed (its chains ended, or a round kept re-solves): every
+    /// other unit whose certification has ended and that shares a decision space with it
+    /// plans another round, in which a job that one of `v`'s solutions beats is re-solved
+    /// from it (and is marked against them when there is nothing to re-solve).
+    pub(super) fn reopen(&mut self, v: usize) {
+        for w in 0..self.units.len() {
+            let unit = &self.units[w];
+            let ended = unit.done && unit.progress.is_some();
+            if w == v || !ended || self.failure.is_some() || !self.share_a_space(v, w) {
+                continue;
+            }
+            self.units[w].done = false;
+            self.next_round(w);
+        }
     }
 
     /// Plans unit `u`'s next certification round into the ready list, or ends it.
     pub(super) fn next_round(&mut self, u: usize) {
         let c = self.certifier(u);
+        let others = self.others(u);
         let unit = &mut self.units[u];
         let progress = unit.progress.as_mut().expect("certifying");
-        if c.next_round(&unit.summary, progress, u, &mut *self.observer) {
+        if c.next_round(&unit.summary, progress, (u, &others), &mut *self.observer) {
             let rounds_left = unit.settings.rounds.saturating_sub(progress.rounds) + 1;
             for k in 0..progress.len() {
                 let rank = rounds_left * weight(&unit.problems[progress.job(k)], true);
                 self.ready.push(Task::Resolve { unit: u, k, rank });
             }
         } else {
-            match c.finish(&mut unit.summary, progress) {
+            match c.finish(&mut unit.summary, progress, &others) {
                 Ok(report) => unit.report = Some(report),
                 Err(e) => {
                     self.failure.get_or_insert((u, e));
