@@ -643,6 +643,19 @@ def head_searches(results):
     return "; ".join(f"{k} ({len(v)} jobs)" for k, v in sorted(kinds.items()))
 
 
+
+def against(results):
+    """Which sweeps each sweep was checked against (its summary's `certify.against`)."""
+    parts = []
+    for name in ALL_SH:
+        path = results / name / "summary.json"
+        s = json.loads(path.read_text()) if path.exists() else {}
+        cert = s.get("certify") or {}
+        others = sorted(Path(o).name for o in cert.get("against") or [])
+        if others:
+            parts.append(f"{name} against {', '.join(others)}")
+    return "; ".join(parts) if parts else "each sweep against its own jobs only"
+
 def search(results, verified):
     """The search behind the fronts: distinct optima per job, certification, the fronts'
     monotonicity, and the verification of every converged solution."""
@@ -682,7 +695,8 @@ def search(results, verified):
         "on another branch and, in the mass and speed sweeps, "
         "from its neighbours at the same lambda); their end points are merged when their "
         "objectives agree within 1e-3 (relative). `certified`: converged and beaten by no other "
-        "converged solution of its decision space under its own weights (`docs/sweeps.md`, "
+        "converged solution of its decision space under its own weights, its own sweep's or "
+        "another sweep's of this run (" + against(results) + "; `docs/sweeps.md`, "
         "\"Certified fronts\"). `gaitopt verify` re-integrates each solution 16 times finer and "
         "checks the constraints, the costs and the swing clearance (tolerance 0.1 mm) between "
         "the nodes; per job in `results/verify.csv`.",

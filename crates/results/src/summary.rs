@@ -80,8 +80,9 @@ pub struct SummaryFile {
     pub rows: Vec<Map<String, Value>>,
     /// Job name to the folder of its `solution.json`.
     pub dirs: BTreeMap<String, String>,
-    /// How the rows were certified (`margin`, `max_rounds`, `rounds`, `capped`,
-    /// `scope`); `None` when they were not.
+    /// How the rows were certified (`margin`, `max_rounds`, `explore_rounds`, `rounds`,
+    /// `capped`, `scope`, and `against`: the other sweeps' folders whose solutions the
+    /// rows were checked against too); `None` when they were not.
     pub certify: Option<Value>,
 }
 

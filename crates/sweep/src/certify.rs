@@ -176,7 +176,10 @@ pub struct Certifier<'a> {
 
 /// The solutions of the other sweeps of one queue that a sweep's jobs are checked
 /// against ([`crate::queue`]): each point named `<folder>/<job>` (the other sweep's output
-/// folder name), with its solution file. Empty for a sweep certified alone.
+/// folder name), with its solution file. Empty for a sweep certified alone. The other
+/// sweep may replace such a file while a re-solve is under way (its rounds end on their
+/// own schedule): the re-solve then starts from the newer solution, which is at least as
+/// good, while `certify.json` records the costs of the one planned.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Others {
     /// The converged solutions, as the dominance check sees them.
