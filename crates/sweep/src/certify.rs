@@ -27,7 +27,8 @@
 //! 4A's mass-1.0 chain and Fig. 4B's 1.3 m/s chain are one problem, and each sweep's
 //! search finds points the others miss. A sweep whose certification has ended is checked
 //! again whenever another sweep's solutions change (its chains end, or a round keeps a
-//! re-solve); the summary's `certify.against` lists the folders it was checked against.
+//! re-solve), with the rounds cap counted afresh; the summary's `certify.against` lists
+//! the folders it was checked against.
 //! A sweep certified alone (`gaitopt sweep A.toml`, `--certify-only`, `gaitopt merge`)
 //! is checked against its own jobs only.
 //!
@@ -228,6 +229,9 @@ struct Planned {
 pub(crate) struct Progress {
     /// Rounds started.
     pub(crate) rounds: usize,
+    /// Rounds started before its last opening: 0, or the rounds when another sweep's
+    /// change opened it again ([`Progress::reopen`]); the rounds cap counts from here.
+    opened: usize,
     /// Whether the rounds cap stopped it.
     capped: bool,
     /// Re-solves planned so far.
@@ -241,6 +245,19 @@ pub(crate) struct Progress {
 }
 
 impl Progress {
+    /// Opens an ended certification again (another sweep's solutions changed): the rounds
+    /// cap counts afresh from here, while the neighbour starts stay within the first
+    /// `certify_explore_rounds` rounds of all.
+    pub(crate) fn reopen(&mut self) {
+        self.opened = self.rounds;
+        self.capped = false;
+    }
+
+    /// Rounds the cap still allows in this opening, `rounds` the cap.
+    pub(crate) fn rounds_left(&self, rounds: usize) -> usize {
+        rounds.saturating_sub(self.rounds - self.opened)
+    }
+
     /// Re-solves in the current round.
     pub(crate) fn len(&self) -> usize {
         self.round.len()
@@ -303,7 +320,7 @@ impl Certifier<'_> {
         if planned.is_empty() {
             return false;
         }
-        if progress.rounds == self.settings.rounds {
+        if progress.rounds_left(self.settings.rounds) == 0 {
             progress.capped = true;
             return false;
         }

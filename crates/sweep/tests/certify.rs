@@ -733,3 +733,58 @@ fn sweeps_of_one_queue_that_share_a_decision_space_certify_each_other() {
         assert_eq!(text(&outcome.summary, job, "certified"), "true", "{name}");
     }
 }
+
+/// A sweep whose certification the rounds cap stopped is opened again when another
+/// sweep's solutions change, with the cap counted afresh: `a` (cap 1) is tried from `c`'s
+/// symmetric solution, which appears after `a`'s only round. Every free solve at lambda
+/// 0.7 lands on the same worse point (`stuck-0.7`), so `a` stays beaten, but tried.
+#[test]
+fn a_capped_sweep_is_opened_again_by_another_sweeps_new_solution() {
+    let f = fixture();
+    std::fs::write(f.root.join("stuck-0.7"), "").unwrap();
+    let line = "lambda = [0.7]\n";
+    let a = f.sweep("certify_rounds = 1\n", line);
+    let b = f.sweep("", line);
+    let c = f.sweep("[set]\nsymmetry = true\n", line);
+    let listed = |sweep, out: &str, resume, certify| Listed {
+        sweep,
+        out: f.root.join("q").join(out),
+        shard: None,
+        resume,
+        reuse: Vec::new(),
+        certify,
+    };
+    let queue = |workers, sweeps| Queue {
+        program: f.program.clone(),
+        workers,
+        sweeps,
+    };
+    let chains = vec![listed(&a, "a", false, false), listed(&b, "b", false, false)];
+    run_queue(&queue(2, chains), &mut Silent).unwrap();
+    let job = "lambda=0.7";
+    plant(&f.root.join("q/a").join(job), 0.1, 0.7);
+    plant(&f.root.join("q/b").join(job), 0.3, 0.7);
+
+    // one worker: c's chain job runs first (a cold job outranks a re-solve), while a's
+    // round from b's solution waits; a's cap is then reached with c's solution untried
+    let all = vec![
+        listed(&a, "a", true, true),
+        listed(&b, "b", true, true),
+        listed(&c, "c", false, true),
+    ];
+    let (outcomes, _) = run_queue(&queue(1, all), &mut Silent).unwrap();
+    let record = CertifyRecord::read_in(&f.root.join("q/a").join(job));
+    let tried: Vec<(usize, &str)> = record
+        .attempts
+        .iter()
+        .map(|t| (t.round, t.from.as_str()))
+        .collect();
+    assert_eq!(tried, [(1, "b/lambda=0.7"), (2, "c/lambda=0.7")]);
+    let report = outcomes[0].certification.as_ref().unwrap();
+    assert_eq!((report.rounds, report.capped), (2, false));
+    assert_eq!(text(&outcomes[0].summary, job, "certified"), "false");
+    assert_eq!(
+        report.beaten,
+        [(job.to_string(), "c/lambda=0.7".to_string())]
+    );
+}

@@ -415,18 +415,25 @@ impl<'a> Core<'a, '_> {
     }
 
     /// Unit `v`'s solutions changed (its chains ended, or a round kept re-solves): every
-    /// other unit whose certification has ended and that shares a decision space with it
-    /// plans another round, in which a job that one of `v`'s solutions beats is re-solved
-    /// from it (and is marked against them when there is nothing to re-solve).
+    /// other unit that certifies and shares a decision space with it counts its rounds cap
+    /// afresh ([`Progress::reopen`]), and one whose certification has ended plans another
+    /// round, in which a job that one of `v`'s solutions beats is re-solved from it (and
+    /// is marked against them when there is nothing to re-solve). A unit in the middle of
+    /// a round plans its next one against `v`'s new solutions anyway.
     pub(super) fn reopen(&mut self, v: usize) {
         for w in 0..self.units.len() {
-            let unit = &self.units[w];
-            let ended = unit.done && unit.progress.is_some();
-            if w == v || !ended || self.failure.is_some() || !self.share_a_space(v, w) {
+            if w == v || self.failure.is_some() || !self.share_a_space(v, w) {
                 continue;
             }
-            self.units[w].done = false;
-            self.next_round(w);
+            let unit = &mut self.units[w];
+            let Some(progress) = unit.progress.as_mut() else {
+                continue;
+            };
+            progress.reopen();
+            if unit.done {
+                unit.done = false;
+                self.next_round(w);
+            }
         }
     }
 
@@ -437,7 +444,7 @@ impl<'a> Core<'a, '_> {
         let unit = &mut self.units[u];
         let progress = unit.progress.as_mut().expect("certifying");
         if c.next_round(&unit.summary, progress, (u, &others), &mut *self.observer) {
-            let rounds_left = unit.settings.rounds.saturating_sub(progress.rounds) + 1;
+            let rounds_left = progress.rounds_left(unit.settings.rounds) + 1;
             for k in 0..progress.len() {
                 let rank = rounds_left * weight(&unit.problems[progress.job(k)], true);
                 self.ready.push(Task::Resolve { unit: u, k, rank });
