@@ -648,9 +648,7 @@ def against(results):
     """Which sweeps each sweep was checked against (its summary's `certify.against`)."""
     parts = []
     for name in ALL_SH:
-        path = results / name / "summary.json"
-        s = json.loads(path.read_text()) if path.exists() else {}
-        cert = s.get("certify") or {}
+        cert = (load(results, name) or {}).get("certify") or {}
         others = sorted(Path(o).name for o in cert.get("against") or [])
         if others:
             parts.append(f"{name} against {', '.join(others)}")

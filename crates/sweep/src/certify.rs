@@ -90,7 +90,7 @@ use std::path::{Path, PathBuf};
 mod dominance;
 mod neighbours;
 mod others;
-pub use dominance::{beaten_by, beats, decision_space, family, Point};
+pub use dominance::{beaten_by, beats, decision_space, families, family, Point};
 pub(crate) use others::Others;
 mod mark;
 pub use mark::recheck;

@@ -53,7 +53,7 @@
 //! summary that cannot be written stops the queue: no further task starts, the running
 //! ones are waited for and the error is returned.
 
-use crate::certify::{family, Certifier, Others, Progress, Report};
+use crate::certify::{families, Certifier, Others, Progress, Report};
 use crate::grid::{Job, Shard};
 use crate::recorded::problem_key;
 use crate::reuse::{chain_solution_dir, decision_vector, start_of_candidate, Reuse};
@@ -221,6 +221,9 @@ struct Unit<'a> {
     out: &'a Path,
     jobs: &'a [Job],
     problems: &'a [Value],
+    /// The problem families of its jobs ([`crate::certify::family`]): units that share one may beat each
+    /// other's jobs.
+    families: Vec<Value>,
     settings: CertifySettings,
     /// Whether to certify after the chains.
     certify: bool,
@@ -349,6 +352,7 @@ impl<'a> Unit<'a> {
             out,
             jobs: &plan.jobs,
             problems: &plan.problems,
+            families: families(&plan.problems),
             settings: sweep.certify,
             certify: l.certify && sweep.certify.enabled,
             summary,
@@ -537,6 +541,7 @@ pub(crate) fn certify_alone(
         out: c.out,
         jobs: c.jobs,
         problems: c.problems,
+        families: families(c.problems),
         settings: c.settings,
         certify: true,
         summary: std::mem::take(summary),

@@ -55,6 +55,27 @@ impl Fixture {
         }
     }
 
+    /// `sweep` listed in a queue, into `q/<out>` under the root.
+    fn listed<'a>(&self, sweep: &'a Sweep, out: &str, resume: bool, certify: bool) -> Listed<'a> {
+        Listed {
+            sweep,
+            out: self.root.join("q").join(out),
+            shard: None,
+            resume,
+            reuse: Vec::new(),
+            certify,
+        }
+    }
+
+    /// A queue of `sweeps` over `workers` processes of the stand-in.
+    fn queue<'a>(&self, workers: usize, sweeps: Vec<Listed<'a>>) -> Queue<'a> {
+        Queue {
+            program: self.program.clone(),
+            workers,
+            sweeps,
+        }
+    }
+
     /// Lines of runs.txt (`<out> init=<file>`), each `--out` relative to the root.
     fn runs(&self) -> Vec<String> {
         let text = std::fs::read_to_string(self.root.join("runs.txt")).unwrap_or_default();
@@ -650,29 +671,19 @@ fn sweeps_of_one_queue_that_share_a_decision_space_certify_each_other() {
     // one job each: nothing within a sweep can beat it
     let line = "lambda = [0.7]\n";
     let (a, b) = (f.sweep("", line), f.sweep("", line));
-    let listed = |sweep, out: &str, resume, certify| Listed {
-        sweep,
-        out: f.root.join("q").join(out),
-        shard: None,
-        resume,
-        reuse: Vec::new(),
-        certify,
-    };
-    let queue = |sweeps| Queue {
-        program: f.program.clone(),
-        workers: 2,
-        sweeps,
-    };
-    let chains = vec![listed(&a, "a", false, false), listed(&b, "b", false, false)];
-    run_queue(&queue(chains), &mut Silent).unwrap();
+    let chains = vec![
+        f.listed(&a, "a", false, false),
+        f.listed(&b, "b", false, false),
+    ];
+    run_queue(&f.queue(2, chains), &mut Silent).unwrap();
     // a's lambda 0.7 far off the front, b's nearer
     let job = "lambda=0.7";
     let (in_a, in_b) = (f.root.join("q/a").join(job), f.root.join("q/b").join(job));
     plant(&in_a, 0.1, 0.7);
     plant(&in_b, 0.3, 0.7);
 
-    let both = vec![listed(&a, "a", true, true), listed(&b, "b", true, true)];
-    let (outcomes, _) = run_queue(&queue(both), &mut Silent).unwrap();
+    let both = vec![f.listed(&a, "a", true, true), f.listed(&b, "b", true, true)];
+    let (outcomes, _) = run_queue(&f.queue(2, both), &mut Silent).unwrap();
     // a is re-solved from b's solution; b's certification has ended by then (nothing of
     // its own beats it), and a's move opens it again: b is re-solved from a's new one
     let from_a = CertifyRecord::read_in(&in_a);
@@ -746,21 +757,11 @@ fn a_capped_sweep_is_opened_again_by_another_sweeps_new_solution() {
     let a = f.sweep("certify_rounds = 1\n", line);
     let b = f.sweep("", line);
     let c = f.sweep("[set]\nsymmetry = true\n", line);
-    let listed = |sweep, out: &str, resume, certify| Listed {
-        sweep,
-        out: f.root.join("q").join(out),
-        shard: None,
-        resume,
-        reuse: Vec::new(),
-        certify,
-    };
-    let queue = |workers, sweeps| Queue {
-        program: f.program.clone(),
-        workers,
-        sweeps,
-    };
-    let chains = vec![listed(&a, "a", false, false), listed(&b, "b", false, false)];
-    run_queue(&queue(2, chains), &mut Silent).unwrap();
+    let chains = vec![
+        f.listed(&a, "a", false, false),
+        f.listed(&b, "b", false, false),
+    ];
+    run_queue(&f.queue(2, chains), &mut Silent).unwrap();
     let job = "lambda=0.7";
     plant(&f.root.join("q/a").join(job), 0.1, 0.7);
     plant(&f.root.join("q/b").join(job), 0.3, 0.7);
@@ -768,11 +769,11 @@ fn a_capped_sweep_is_opened_again_by_another_sweeps_new_solution() {
     // one worker: c's chain job runs first (a cold job outranks a re-solve), while a's
     // round from b's solution waits; a's cap is then reached with c's solution untried
     let all = vec![
-        listed(&a, "a", true, true),
-        listed(&b, "b", true, true),
-        listed(&c, "c", false, true),
+        f.listed(&a, "a", true, true),
+        f.listed(&b, "b", true, true),
+        f.listed(&c, "c", false, true),
     ];
-    let (outcomes, _) = run_queue(&queue(1, all), &mut Silent).unwrap();
+    let (outcomes, _) = run_queue(&f.queue(1, all), &mut Silent).unwrap();
     let record = CertifyRecord::read_in(&f.root.join("q/a").join(job));
     let tried: Vec<(usize, &str)> = record
         .attempts

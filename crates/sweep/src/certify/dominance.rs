@@ -45,9 +45,25 @@ pub fn decision_space(problem: &Value) -> Value {
 /// `lambda`, the symmetry settings and the prosthesis's kind and impedance bounds. Jobs
 /// of different families are never compared ([`beats`]); jobs of one family may be.
 pub fn family(problem: &Value) -> Value {
+    without_kind(free_space(problem))
+}
+
+/// The distinct problem families of `problems` ([`family`]), in order of appearance.
+pub fn families(problems: &[Value]) -> Vec<Value> {
+    let mut out: Vec<Value> = Vec::new();
+    for f in problems.iter().map(family) {
+        if !out.contains(&f) {
+            out.push(f);
+        }
+    }
+    out
+}
+
+/// [`decision_space`] without the symmetry settings as well.
+fn free_space(problem: &Value) -> Value {
     let mut keys = SOLVE_KEYS.to_vec();
     keys.extend(SYMMETRY_KEYS);
-    without_kind(problem_without(problem, &keys))
+    problem_without(problem, &keys)
 }
 
 /// `v` without the prosthesis's kind and impedance bounds.
@@ -78,9 +94,7 @@ impl Point {
         };
         let objective =
             known(s.total_cost_rate).unwrap_or(weights.0 * human + weights.1 * prosthesis);
-        let mut free = SOLVE_KEYS.to_vec();
-        free.extend(SYMMETRY_KEYS);
-        let free_space = problem_without(problem, &free);
+        let free_space = free_space(problem);
         let kind = problem["prosthesis"]["kind"].as_str().unwrap_or("robotic");
         let motor_space =
             matches!(kind, "robotic" | "impedance").then(|| without_kind(free_space.clone()));

@@ -386,13 +386,8 @@ impl<'a> Core<'a, '_> {
     /// solve settings, the symmetry constraint and the prosthesis's kind
     /// ([`crate::certify::family`]).
     fn share_a_space(&self, u: usize, v: usize) -> bool {
-        let families = |u: usize| {
-            let mut f: Vec<Value> = self.units[u].problems.iter().map(family).collect();
-            f.dedup();
-            f
-        };
-        let theirs = families(v);
-        families(u).iter().any(|f| theirs.contains(f))
+        let theirs = &self.units[v].families;
+        self.units[u].families.iter().any(|f| theirs.contains(f))
     }
 
     /// The converged solutions of the other units that share a decision space with unit
