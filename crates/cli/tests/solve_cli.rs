@@ -668,4 +668,27 @@ fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies()
         .arg("verify")
         .arg(dir.path().join("solution.json")));
     assert_eq!(vcode, 0, "{vout}");
+    // a solve started from the refined solution (a chain's next lambda) takes its
+    // sub-steps at once: no search at 1 sub-step, no refinement of its own
+    let next = dir.path().join("next");
+    let (code, out, err) = run(gaitopt()
+        .args(["solve"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&next)
+        .args(["--set", "lambda=0.9", "--init"])
+        .arg(dir.path().join("solution.json")));
+    assert_eq!(code, 0, "{out}\n{err}");
+    assert!(
+        err.contains("4 (refined from 1, as a start was) sub-steps"),
+        "{err}"
+    );
+    let doc = json(&next.join("solution.json"));
+    assert_eq!(doc["problem"]["substeps"], 4);
+    assert_eq!(doc["problem"]["clearance_per_substep"], 1);
+    assert_eq!(doc["problem"]["refined_from"]["substeps"], 1);
+    assert!(doc["status"]["refinement"].is_null(), "{}", doc["status"]);
+    assert_eq!(doc["status"]["converged"], true);
+    let (vcode, vout, _) = run(gaitopt().arg("verify").arg(next.join("solution.json")));
+    assert_eq!(vcode, 0, "{vout}");
 }

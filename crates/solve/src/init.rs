@@ -183,6 +183,8 @@ pub fn replay_at_speed(start: &mut WarmStart, from: f64, problem: &GaitProblem) 
     }
     start.multipliers = None;
     start.source_lambda = None;
+    // a guess of this problem, not a neighbour whose integration needed refining
+    start.refined_substeps = None;
     start.replayed_from = Some(from);
 }
 
@@ -210,6 +212,7 @@ fn other_params(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Option<
         multipliers: None,
         source_lambda: None,
         replayed_from: None,
+        refined_substeps: None,
     })
 }
 
@@ -335,6 +338,7 @@ fn map_model(doc: &SolutionFile, x: &[f64], problem: &GaitProblem) -> Result<War
         multipliers: None,
         source_lambda: None,
         replayed_from: None,
+        refined_substeps: None,
     })
 }
 
@@ -368,6 +372,7 @@ mod tests {
             }),
             source_lambda: Some(0.5),
             replayed_from: None,
+            refined_substeps: Some(8),
         }
     }
 
@@ -408,6 +413,8 @@ mod tests {
             }
         }
         assert!(start.multipliers.is_none() && start.source_lambda.is_none());
+        // a guess of this problem: it passes on no refinement of its walk at the other speed
+        assert_eq!(start.refined_substeps, None);
         assert_eq!(start.replayed_from, Some(fast.speed));
         // back at the old speed: the old start, to rounding
         replay_at_speed(&mut start, slow.speed, &fast);
@@ -430,6 +437,7 @@ mod tests {
             assert_eq!(start.x, x, "from {from}");
             assert!(start.multipliers.is_some() && start.source_lambda.is_some());
             assert_eq!(start.replayed_from, None);
+            assert_eq!(start.refined_substeps, Some(8));
         }
     }
 

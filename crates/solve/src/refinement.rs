@@ -22,7 +22,7 @@
 //! solution kept.
 
 use crate::config::{Config, Discretisation, Substeps};
-use crate::run::{solve_seeds, Progress, RunError, RunOutcome, WarmStart};
+use crate::run::{solve_seeds, InitStart, Progress, RunError, RunOutcome, WarmStart};
 use crate::verify::{integration_failures, verify_solution, Tolerances};
 use gaitopt_results::solution::RefinementRecord;
 use gaitopt_results::SolutionFile;
@@ -49,6 +49,21 @@ pub fn refined_config(config: &Config, substeps: usize) -> Option<Config> {
     refined.substeps = Substeps::Count(to);
     refined.clearance_per_substep = per_substep;
     Some(refined)
+}
+
+/// The refined config that a solve from a refined solution takes at once: when one of
+/// `inits` was refined to `strategy.refine_substeps` sub-steps (a neighbour along a chain,
+/// or the job that a certification re-solve starts from), this solve, of a problem of
+/// `substeps` sub-steps, would most likely fail the same integration check, and its own
+/// optimum at `substeps` is a poor start for the refinement: along Fig. S3's force-squared
+/// chain, each job's search at 4 sub-steps followed by its refinement took 330-4530
+/// iterations, where a warm step at 8 sub-steps from the refined neighbour took 211
+/// (docs/solve.md, "Integration refinement"). `None`: no refined start, or refinement off
+/// or not above `substeps`.
+pub fn inherited(config: &Config, substeps: usize, inits: &[InitStart]) -> Option<Config> {
+    let to = config.strategy.refine_substeps;
+    let from_refined = inits.iter().any(|i| i.start.refined_substeps == Some(to));
+    refined_config(config, substeps).filter(|_| from_refined)
 }
 
 /// A finished refinement: the config and outcome to document (the refined ones when it
@@ -96,6 +111,7 @@ pub fn refine(
         multipliers: best.result.multipliers.clone(),
         source_lambda: None,
         replayed_from: None,
+        refined_substeps: None,
     };
     let run = solve_seeds(&one_seed, Some(start), &[0], progress)?;
     let new = run.best();
@@ -182,6 +198,32 @@ mod tests {
         assert!(refined_config(&c, 4).is_none());
         c.strategy.refine_substeps = 0;
         assert!(refined_config(&c, 4).is_none());
+    }
+
+    #[test]
+    fn a_start_refined_to_the_configs_sub_steps_passes_them_on() {
+        let init = |refined: Option<usize>| InitStart {
+            file: "neighbour".into(),
+            start: WarmStart {
+                x: vec![],
+                multipliers: None,
+                source_lambda: None,
+                replayed_from: None,
+                refined_substeps: refined,
+            },
+        };
+        let c = asking_for_8();
+        let r = inherited(&c, 4, &[init(None), init(Some(8))]).unwrap();
+        assert_eq!(r, refined_config(&c, 4).unwrap());
+        // no refined start, one refined to other sub-steps, or refinement off: as asked
+        assert!(inherited(&c, 4, &[init(None)]).is_none());
+        assert!(inherited(&c, 4, &[init(Some(6))]).is_none());
+        assert!(inherited(&c, 4, &[]).is_none());
+        let mut off = c.clone();
+        off.strategy.refine_substeps = 0;
+        assert!(inherited(&off, 4, &[init(Some(8))]).is_none());
+        // a problem already at the refined sub-steps: nothing to take
+        assert!(inherited(&c, 8, &[init(Some(8))]).is_none());
     }
 
     #[test]

@@ -201,6 +201,10 @@ pub struct WarmStart {
     /// speed ([`crate::init::replay_at_speed`]). Such a start is no solution of this
     /// problem: it takes the one-sub-step stage and the full problem, as a guess does.
     pub replayed_from: Option<f64>,
+    /// The RK4 sub-steps that the neighbour's solution was refined to
+    /// ([`crate::refinement`]), when it was; a solve from it may take them at once
+    /// ([`crate::refinement::inherited`]).
+    pub refined_substeps: Option<usize>,
 }
 
 /// The single `--init` start of [`solve`] and [`solve_seeds`] as a start list.
@@ -446,10 +450,19 @@ fn solve_seed(
     let polish = config.strategy.polish_max_iter > 0 && r.usable() && stopped_early;
     if polish {
         full.set_start(r.x.clone());
-        let opts = gaitopt_ipopt::Options {
+        let mut opts = gaitopt_ipopt::Options {
             max_iter: config.strategy.polish_max_iter,
             ..warm_options(&config.solver, r.multipliers.is_some())
         };
+        // at a point this close to an optimum, Ipopt's second-order corrections make the
+        // iterates zigzag along a nearly flat valley (full corrected steps alternating
+        // with halved ones): 300 iterations without convergence from Fig. S3's
+        // force-squared optimum at lambda 0.9, where without them it took 45
+        // (docs/solve.md, "Solver settings"); a `max_soc` of the user's own stays
+        if !opts.raw.iter().any(|(k, _)| k == "max_soc") {
+            opts.raw
+                .push(("max_soc".to_string(), gaitopt_ipopt::RawValue::Int(0)));
+        }
         let p = run_stage(
             full,
             &opts,

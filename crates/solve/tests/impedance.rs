@@ -227,6 +227,7 @@ fn a_coarse_impedance_solve_holds_its_law_at_every_node() {
         multipliers: None,
         source_lambda: None,
         replayed_from: None,
+        refined_substeps: None,
     };
     let mut stages = Stages::default();
     let out = solve(&cfg, Some(start), &mut stages).unwrap();

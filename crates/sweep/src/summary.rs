@@ -160,14 +160,15 @@ pub fn row_of_solution(facts: &JobFacts, doc: &SolutionFile) -> Row {
             json!(st.constraint_violation),
         ),
         ("init".to_string(), init_cell(facts)),
-        // the sub-steps of an integration refinement that converged (none: the problem's own)
+        // the sub-steps of a refined solution (its own refinement, or a refined start's
+        // that it took at once); none: the problem's own
         (
             "refined_substeps".to_string(),
-            json!(st
-                .refinement
-                .as_ref()
-                .filter(|r| r.converged)
-                .map(|r| r.substeps[1])),
+            json!(doc
+                .problem
+                .get("refined_from")
+                .filter(|v| v.is_object())
+                .and_then(|_| doc.problem.get("substeps"))),
         ),
     ];
     cells.extend(varied_cells(facts));

@@ -94,6 +94,15 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             })
         })
         .collect::<Result<Vec<_>, _>>()?;
+    // a start that was refined to finer sub-steps: this solve takes them at once
+    let (config, problem, inherited_from) =
+        match gaitopt_solve::refinement::inherited(&config, problem.substeps, &inits) {
+            Some(refined) => {
+                let p = refined.problem().map_err(crate::exit::as_invalid)?;
+                (refined, p, Some(problem.substeps))
+            }
+            None => (config, problem, None),
+        };
     let layout_len = problem.layout().len();
     let refine_n = search::refined_count(&config, inits.len());
     let screen_n = search::screened_count(&config, inits.len());
@@ -116,7 +125,13 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
                 0 => String::new(),
                 n => format!(" + {n} impedance-law parameters"),
             },
-            problem.substeps,
+            match inherited_from {
+                Some(asked) => format!(
+                    "{} (refined from {asked}, as a start was)",
+                    problem.substeps
+                ),
+                None => problem.substeps.to_string(),
+            },
             refine_n,
             if screen_n > 0 {
                 format!(
