@@ -668,15 +668,22 @@ fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies()
         .arg("verify")
         .arg(dir.path().join("solution.json")));
     assert_eq!(vcode, 0, "{vout}");
-    // a solve started from the refined solution (a chain's next lambda) takes its
-    // sub-steps at once: no search at 1 sub-step, no refinement of its own
+    // with `strategy.inherit_refinement`, a solve started from the refined solution (a
+    // chain's next lambda) takes its sub-steps at once: no search at 1 sub-step, no
+    // refinement of its own
     let next = dir.path().join("next");
     let (code, out, err) = run(gaitopt()
         .args(["solve"])
         .arg(&cfg)
         .arg("--out")
         .arg(&next)
-        .args(["--set", "lambda=0.9", "--init"])
+        .args([
+            "--set",
+            "lambda=0.9",
+            "--set",
+            "strategy.inherit_refinement=true",
+        ])
+        .arg("--init")
         .arg(dir.path().join("solution.json")));
     assert_eq!(code, 0, "{out}\n{err}");
     assert!(

@@ -51,7 +51,8 @@ pub fn refined_config(config: &Config, substeps: usize) -> Option<Config> {
     Some(refined)
 }
 
-/// The refined config that a solve from a refined solution takes at once: when one of
+/// The refined config that a solve from a refined solution takes at once (with
+/// `strategy.inherit_refinement`): when one of
 /// `inits` was refined to `strategy.refine_substeps` sub-steps (a neighbour along a chain,
 /// or the job that a certification re-solve starts from), this solve, of a problem of
 /// `substeps` sub-steps, would most likely fail the same integration check, and its own
@@ -61,6 +62,9 @@ pub fn refined_config(config: &Config, substeps: usize) -> Option<Config> {
 /// (docs/solve.md, "Integration refinement"). `None`: no refined start, or refinement off
 /// or not above `substeps`.
 pub fn inherited(config: &Config, substeps: usize, inits: &[InitStart]) -> Option<Config> {
+    if !config.strategy.inherit_refinement {
+        return None;
+    }
     let to = config.strategy.refine_substeps;
     let from_refined = inits.iter().any(|i| i.start.refined_substeps == Some(to));
     refined_config(config, substeps).filter(|_| from_refined)
@@ -174,6 +178,7 @@ mod tests {
             ..Config::default()
         };
         c.strategy.refine_substeps = 8;
+        c.strategy.inherit_refinement = true;
         c
     }
 
@@ -222,6 +227,9 @@ mod tests {
         let mut off = c.clone();
         off.strategy.refine_substeps = 0;
         assert!(inherited(&off, 4, &[init(Some(8))]).is_none());
+        let mut not_asked = c.clone();
+        not_asked.strategy.inherit_refinement = false;
+        assert!(inherited(&not_asked, 4, &[init(Some(8))]).is_none());
         // a problem already at the refined sub-steps: nothing to take
         assert!(inherited(&c, 8, &[init(Some(8))]).is_none());
     }

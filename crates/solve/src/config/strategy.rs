@@ -33,6 +33,9 @@ pub struct StrategyConfig {
     /// Hessian; `"limited-memory"` selects Ipopt's L-BFGS instead): `exact`, `shared`
     /// (the default), `finite-difference`, `block-bfgs` or `block-sr1`.
     pub hessian: HessianModel,
+    /// The Hessian of the warm re-solves (the direct re-solve from a solved neighbour and
+    /// the polish stage), which start next to an optimum; absent: `hessian`.
+    pub warm_hessian: Option<HessianModel>,
     /// Threads computing the segment Hessians; 0 = the cores shared among the worker
     /// processes running at once (`GAITOPT_WORKERS`, set by `solve --jobs` and `sweep`).
     pub hessian_threads: usize,
@@ -86,6 +89,11 @@ pub struct StrategyConfig {
     /// samples per segment as before, and that solution is the result. Nothing happens when
     /// it is not above the problem's `substeps`. Off by default; the paper configs set 8.
     pub refine_substeps: usize,
+    /// A solve one of whose `--init` starts was refined to `refine_substeps` takes them
+    /// at once ([`crate::refinement::inherited`]). Off by default: faster along
+    /// Fig. S3's force-squared chain, but the chain then kept its long-stride branch and
+    /// ended 7.5-15% higher at lambda 0.8-0.95 (docs/solve.md).
+    pub inherit_refinement: bool,
     /// Two converged seeds are the same optimum when their objectives agree within
     /// `reach_tolerance` (relative) and their signatures within these: stride time
     /// (relative), duty factor of each leg (absolute), peak prosthesis torque (fraction
@@ -137,6 +145,7 @@ impl Default for StrategyConfig {
             reach_tolerance: 1e-3,
             polish_max_iter: 500,
             hessian: HessianModel::Shared,
+            warm_hessian: None,
             hessian_threads: 0,
             hessian_substeps: 0,
             middle_substeps: 2,
@@ -148,6 +157,7 @@ impl Default for StrategyConfig {
             screen_violation: 1e-3,
             init_seeds: None,
             refine_substeps: 0,
+            inherit_refinement: false,
             optimum_tolerance: OptimumTolerance::default(),
         }
     }
