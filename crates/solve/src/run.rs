@@ -13,7 +13,7 @@ use thiserror::Error;
 
 mod stage;
 pub use stage::run_stage;
-pub(crate) use stage::warm_options;
+pub(crate) use stage::{warm_options, with_warm_hessian};
 
 /// Errors that stop a solve before it has a result.
 #[derive(Debug, Error)]
@@ -521,28 +521,6 @@ fn warm_stage(
     })
 }
 
-/// Runs `f` with `strategy.warm_hessian` offered by `full` (when it offers its own
-/// Hessian and the warm one differs), and the Hessian it had afterwards.
-fn with_warm_hessian<T>(
-    config: &Config,
-    full: &mut GaitNlp,
-    f: impl FnOnce(&mut GaitNlp) -> T,
-) -> T {
-    let own = full.hessian_model();
-    let swap = match (config.strategy.warm_hessian, own) {
-        (Some(w), Some(o)) if w != o => Some((w, o)),
-        _ => None,
-    };
-    if let Some((w, _)) = swap {
-        full.set_hessian(w);
-    }
-    let out = f(full);
-    if let Some((_, o)) = swap {
-        full.set_hessian(o);
-    }
-    out
-}
-
 /// The path without the neighbour's multipliers: the (perturbed) start, the stages before
 /// the full problem (`pre`: one sub-step, then the intermediate resolution, each warm from
 /// the one before; skipped for an unperturbed solved start without multipliers), then the
@@ -679,36 +657,4 @@ fn pick_best(seeds: &[SeedResult]) -> usize {
     by(&|s| s.result.objective, &|s| s.converged)
         .or_else(|| by(&|s| s.result.violation, &|s| !s.result.x.is_empty()))
         .unwrap_or(0)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use gaitopt_transcription::guess::initial_guess;
-    use gaitopt_transcription::HessianModel;
-    use std::path::Path;
-
-    #[test]
-    fn the_warm_hessian_is_offered_inside_a_warm_stage_and_the_own_one_after_it() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs/paper/amputee.toml");
-        let mut config = crate::load(&path, &["segments=2".to_string()]).unwrap();
-        let problem = config.problem().unwrap();
-        let x = initial_guess(&problem, &problem.layout());
-        let mut nlp = GaitNlp::new(problem, x).unwrap();
-        let model_inside = |config: &Config, nlp: &mut GaitNlp| {
-            with_warm_hessian(config, nlp, |n| n.hessian_model())
-        };
-        nlp.set_hessian(HessianModel::Shared);
-        config.strategy.warm_hessian = Some(HessianModel::Exact);
-        assert_eq!(model_inside(&config, &mut nlp), Some(HessianModel::Exact));
-        assert_eq!(nlp.hessian_model(), Some(HessianModel::Shared));
-        // absent: the stage keeps the NLP's own
-        config.strategy.warm_hessian = None;
-        assert_eq!(model_inside(&config, &mut nlp), Some(HessianModel::Shared));
-        // an NLP that offers no Hessian (Ipopt's limited-memory one) is left as it is
-        config.strategy.warm_hessian = Some(HessianModel::Exact);
-        let x = initial_guess(&config.problem().unwrap(), &nlp.layout);
-        let mut lbfgs = GaitNlp::new(config.problem().unwrap(), x).unwrap();
-        assert_eq!(model_inside(&config, &mut lbfgs), None);
-    }
 }

@@ -72,6 +72,7 @@ fn solve_from(
         multipliers: Some(m.clone()),
         source_lambda: None,
         replayed_from: None,
+        refined_substeps: None,
     };
     let s = solve(c, Some(warm), &mut Quiet).unwrap();
     let b = s.best();
