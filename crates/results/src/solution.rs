@@ -76,6 +76,15 @@ impl SolutionFile {
     pub fn write(&self, path: &Path) -> Result<(), ResultsError> {
         write_atomic(path, self.to_text().as_bytes())
     }
+
+    /// The RK4 sub-steps of a refined solution (its `problem` records what was asked for
+    /// before in `refined_from`); `None`: solved at the problem's own.
+    pub fn refined_substeps(&self) -> Option<u64> {
+        self.problem
+            .get("refined_from")
+            .filter(|v| v.is_object())
+            .and_then(|_| self.problem.get("substeps")?.as_u64())
+    }
 }
 
 /// `status`: how the solve went.
@@ -676,22 +685,4 @@ pub struct MultiplierRecord {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_paper_subjects_power_unit_is_about_30_w_per_kg() {
-        let u = Units::PAPER_SUBJECT;
-        assert!((u.power_w_per_kg() - 30.01).abs() < 0.01);
-        assert!((u.time_s() - 0.3118).abs() < 1e-3);
-        assert_eq!(u.missing_field(), None);
-    }
-
-    #[test]
-    fn units_without_a_field_read_nan_there_and_name_it() {
-        let u: Units = serde_json::from_str(r#"{"mass_kg": 70, "gravity_m_s2": 9.81}"#).unwrap();
-        assert!(u.length_m.is_nan());
-        assert_eq!(u.missing_field(), Some("length_m"));
-        assert_eq!(Units::default().missing_field(), Some("mass_kg"));
-    }
-}
+mod tests;

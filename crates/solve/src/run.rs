@@ -13,7 +13,7 @@ use thiserror::Error;
 
 mod stage;
 pub use stage::run_stage;
-pub(crate) use stage::{warm_options, with_warm_hessian};
+pub(crate) use stage::{raw_unless_set, warm_options, with_warm_hessian};
 
 /// Errors that stop a solve before it has a result.
 #[derive(Debug, Error)]
@@ -459,10 +459,7 @@ fn solve_seed(
         // with halved ones): 300 iterations without convergence from Fig. S3's
         // force-squared optimum at lambda 0.9, where without them it took 45
         // (docs/solve.md, "Solver settings"); a `max_soc` of the user's own stays
-        if !opts.raw.iter().any(|(k, _)| k == "max_soc") {
-            opts.raw
-                .push(("max_soc".to_string(), gaitopt_ipopt::RawValue::Int(0)));
-        }
+        raw_unless_set(&mut opts, "max_soc", gaitopt_ipopt::RawValue::Int(0));
         let p = with_warm_hessian(config, full, |full| {
             run_stage(
                 full,

@@ -522,19 +522,12 @@ pub fn read_warm_start(path: &Path) -> Result<WarmStart, SolutionError> {
 
 /// The warm start held by the solution file `doc`.
 pub(crate) fn warm_start_of(doc: &SolutionFile) -> WarmStart {
-    // a refined solution's problem records what was asked for before (`refined_from`)
-    let refined_substeps = doc
-        .problem
-        .get("refined_from")
-        .filter(|v| v.is_object())
-        .and_then(|_| doc.problem.get("substeps")?.as_u64())
-        .map(|n| n as usize);
     WarmStart {
         x: doc.decision_vector.clone(),
         multipliers: multipliers_of_record(&doc.multipliers),
         source_lambda: None,
         replayed_from: None,
-        refined_substeps,
+        refined_substeps: doc.refined_substeps().map(|n| n as usize),
     }
 }
 

@@ -164,11 +164,7 @@ pub fn row_of_solution(facts: &JobFacts, doc: &SolutionFile) -> Row {
         // that it took at once); none: the problem's own
         (
             "refined_substeps".to_string(),
-            json!(doc
-                .problem
-                .get("refined_from")
-                .filter(|v| v.is_object())
-                .and_then(|_| doc.problem.get("substeps"))),
+            json!(doc.refined_substeps()),
         ),
     ];
     cells.extend(varied_cells(facts));

@@ -108,11 +108,20 @@ pub(crate) fn warm_options(
         "warm_start_slack_bound_push",
         "warm_start_slack_bound_frac",
     ] {
-        if !o.raw.iter().any(|(k, _)| k == key) {
-            o.raw.push((key.to_string(), RawValue::Num(1e-8)));
-        }
+        raw_unless_set(&mut o, key, RawValue::Num(1e-8));
     }
     o
+}
+
+/// Adds the raw Ipopt option `key = value` to `o`, unless `solver.raw` already sets it.
+pub(crate) fn raw_unless_set(
+    o: &mut gaitopt_ipopt::Options,
+    key: &str,
+    value: gaitopt_ipopt::RawValue,
+) {
+    if !o.raw.iter().any(|(k, _)| k == key) {
+        o.raw.push((key.to_string(), value));
+    }
 }
 
 /// Runs `f` with `strategy.warm_hessian` offered by `full` (when it offers its own
