@@ -108,6 +108,20 @@ fn a_clearance_margin_beyond_a_centimetre_is_refused_with_the_range() {
 }
 
 #[test]
+fn a_stop_target_that_is_not_finite_or_a_margin_beyond_one_is_refused() {
+    let err = refused("[strategy]\nstop_margin = 1.5\n", &[]);
+    assert!(
+        err.contains("strategy.stop_margin") && err.contains("1.5") && err.contains("0 ..= 1"),
+        "{err}"
+    );
+    let err = refused("[strategy]\nstop_above = nan\n", &[]);
+    assert!(
+        err.contains("strategy.stop_above") && err.contains("a finite objective"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_warm_barrier_outside_its_range_or_strategy_is_refused_with_what_is_allowed() {
     let err = refused("[strategy]\nwarm_mu_init = 0.0\n", &[]);
     assert!(
@@ -410,6 +424,68 @@ fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_l
         err.contains("walks at 1.300 m/s, replayed at 1.200 m/s (phase durations x 1.083"),
         "{err}"
     );
+}
+
+/// A start replayed from another speed is a point of the full grid: its cold path begins
+/// at the intermediate stage, where a guess begins at the one-sub-step stage; without an
+/// intermediate stage it takes the one-sub-step stage.
+#[test]
+fn a_start_from_another_speed_begins_at_the_intermediate_stage() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = tiny_solution(
+        dir.path(),
+        "configs/models/amputee.toml",
+        "lambda=0.5",
+        "src",
+    );
+    let stages = |middle: &str| {
+        let cfg = write_config(
+            dir.path(),
+            &format!(
+                "seeds = 1\nsegments = 2\nsubsteps = 3\nlambda = 0.5\n[strategy]\nstarts = 1\n\
+                 coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
+            ),
+        );
+        let (_, _, err) = run(gaitopt()
+            .arg("solve")
+            .arg(&cfg)
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .arg("--init")
+            .arg(&src)
+            .args(["--set", "speed=1.2"]));
+        assert!(err.contains("replayed at 1.200 m/s"), "{err}");
+        stage_names(&err)
+    };
+    assert_eq!(stages("2"), ["middle", "full"]);
+    assert_eq!(stages("0"), ["coarse", "full"]);
+}
+
+/// `strategy.stop_above`: a seed whose intermediate stage converges above the objective
+/// to beat stops there, reported as unconverged with its own status and exit code.
+#[test]
+fn a_seed_whose_intermediate_stage_ends_above_stop_above_stops_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "seeds = 1\nsegments = 2\nsubsteps = 3\n[strategy]\nstarts = 1\n\
+         middle_substeps = 2\nstop_above = 1e-9\n",
+    );
+    let (code, out, err) = run(gaitopt()
+        .arg("solve")
+        .arg(&cfg)
+        .arg("--out")
+        .arg(dir.path()));
+    assert_eq!(stage_names(&err), ["coarse", "middle"], "{err}");
+    assert_eq!(code, 4, "{out}\n{err}");
+    assert!(
+        out.contains("1 seed(s) stopped after the intermediate stage, above `strategy.stop_above`"),
+        "{out}"
+    );
+    let doc = json(&dir.path().join("solution.json"));
+    assert_eq!(doc["status"]["converged"], false);
+    assert_eq!(doc["status"]["solver_status"], "Stopped_Above_Target");
+    assert_eq!(doc["status"]["seeds"][0]["status"], "Stopped_Above_Target");
 }
 
 /// `--init` with several files, or with a folder of solutions, gives one seed per file,

@@ -158,10 +158,12 @@ const SAME_SPEED: f64 = 1e-9;
 /// as they were. The speed row then holds as it did, and the kinematics are the same
 /// strides in another time; what changes is the dynamics' balance against gravity, which
 /// the solve restores. The start is then no solution of this problem (`replayed_from`):
-/// its seed takes the one-sub-step stage and the full problem, as a guess does, and the
-/// multipliers are dropped. A warm re-solve from them ran its 300 iterations to no optimum,
-/// and the full problem straight from the point took more iterations to a worse optimum
-/// than the one-sub-step stage first (docs/sweeps.md, "Starts from another speed").
+/// its seed takes the cold path from the intermediate stage (`strategy.middle_substeps`;
+/// the one-sub-step stage when there is none) to the full problem, and the multipliers are
+/// dropped. A warm re-solve from them ran its 300 iterations to no optimum, and the full
+/// problem straight from the point took more iterations to a worse optimum than the
+/// one-sub-step stage first (docs/sweeps.md, "Starts from another speed"); the
+/// intermediate stage first took 24% less time than the one-sub-step stage (docs/solve.md).
 /// Nothing changes when `from` is not a finite positive speed or equals this one.
 pub fn replay_at_speed(start: &mut WarmStart, from: f64, problem: &GaitProblem) {
     let a = from / problem.speed;

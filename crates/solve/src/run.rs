@@ -12,8 +12,11 @@ use std::time::{Duration, Instant};
 use thiserror::Error;
 
 mod stage;
+mod stop;
 pub use stage::run_stage;
 pub(crate) use stage::{raw_unless_set, warm_options, with_warm_hessian};
+use stop::above_target;
+pub use stop::STOPPED_ABOVE;
 
 /// Errors that stop a solve before it has a result.
 #[derive(Debug, Error)]
@@ -199,7 +202,7 @@ pub struct WarmStart {
     pub source_lambda: Option<f64>,
     /// The non-dimensional speed of the solution that this start replays at this problem's
     /// speed ([`crate::init::replay_at_speed`]). Such a start is no solution of this
-    /// problem: it takes the one-sub-step stage and the full problem, as a guess does.
+    /// problem: it takes the cold path, from the intermediate stage when there is one.
     pub replayed_from: Option<f64>,
     /// The RK4 sub-steps that the neighbour's solution was refined to
     /// ([`crate::refinement`]), when it was; a solve from it may take them at once
@@ -325,6 +328,7 @@ pub fn refine(
         let start = Start {
             point: &c.x,
             warm_started: c.warm_started,
+            replayed: c.replayed,
             multipliers: c.multipliers.as_ref().filter(|m| fits(m)),
             source_lambda: c.source_lambda,
             perturbation: c.perturbation,
@@ -344,6 +348,8 @@ struct Start<'a> {
     point: &'a [f64],
     /// `point` is a solved neighbour's.
     warm_started: bool,
+    /// `point` is a solution at another speed, replayed at this one.
+    replayed: bool,
     /// The neighbour's `lambda`, when only `lambda` differs from this problem.
     source_lambda: Option<f64>,
     /// The neighbour's multipliers, when it has them and they fit.
@@ -421,7 +427,10 @@ fn solve_seed(
             // it stopped, up to the solver's own iteration limit (on this branch it may
             // merely be slow, while the cold path lost its way)
             let resumable = capped.filter(|c| {
-                c.status == "Maximum_Iterations_Exceeded" && c.usable() && !r.converged(tol)
+                c.status == "Maximum_Iterations_Exceeded"
+                    && c.usable()
+                    && !r.converged(tol)
+                    && r.status != STOPPED_ABOVE
             });
             match resumable {
                 Some(StageResult {
@@ -573,6 +582,17 @@ fn cold_path(
         && start.multipliers.is_none()
         && start.screened.is_none();
     let pre = if on_full_grid { &mut [][..] } else { pre };
+    // a start replayed from another speed is a point of the full grid too, off this
+    // problem's dynamics by the speed change: the intermediate stage takes it from there.
+    // On 16 of Fig. 4B's neighbour starts this took 24% less time than the one-sub-step
+    // stage first, and found as many lower optima (docs/solve.md, "Starts from another
+    // speed skip the one-sub-step stage")
+    let pre = match pre {
+        [_, rest @ ..] if start.replayed && start.perturbation == 0 && !rest.is_empty() => rest,
+        all => all,
+    };
+    // the intermediate stage's result, for `strategy.stop_above`
+    let mut middle = None;
     for (i, c) in pre.iter_mut().enumerate() {
         c.reset_hessian();
         c.set_start(from.clone());
@@ -587,7 +607,8 @@ fn cold_path(
         if let Some(mu) = mu_init {
             opts.mu_init = mu;
         }
-        let label = if i == 0 { "coarse" } else { "middle" };
+        let one_substep = c.problem.substeps == 1;
+        let label = if one_substep { "coarse" } else { "middle" };
         let r = run_stage(c, &opts, m.as_ref(), progress, seed, label);
         iterations += r.iterations;
         wall += r.wall;
@@ -597,6 +618,20 @@ fn cold_path(
         from = r.x.clone();
         warm = r.multipliers.clone().map(|m| (m, Some(c.rows().clone())));
         mu_init = None;
+        if !one_substep {
+            middle = Some(r);
+        }
+    }
+    if let Some(r) = middle.filter(|r| above_target(config, r)) {
+        return (
+            StageResult {
+                status: STOPPED_ABOVE.into(),
+                solver_success: false,
+                ..r
+            },
+            iterations,
+            wall,
+        );
     }
     full.set_start(from);
     let warm = adapt(full, warm);

@@ -98,6 +98,9 @@ pub struct Candidate {
     pub multipliers: Option<Multipliers>,
     /// `x` is a solved neighbour's.
     pub warm_started: bool,
+    /// `x` is a solution at another speed replayed at this problem's
+    /// ([`crate::init::replay_at_speed`]): a point of the full grid, but no solution.
+    pub replayed: bool,
     /// The neighbour's `lambda`, when only `lambda` differs from this problem.
     pub source_lambda: Option<f64>,
     /// Random perturbation number applied to `x` (0 = none).
@@ -172,6 +175,7 @@ pub fn candidate(
             x: guess_from(problem, &layout, &params),
             multipliers: None,
             warm_started: false,
+            replayed: false,
             source_lambda: None,
             perturbation: 0,
         });
@@ -189,6 +193,7 @@ pub fn candidate(
         multipliers: init.start.multipliers.clone(),
         // a start replayed from another speed is no solution of this problem
         warm_started: init.start.replayed_from.is_none(),
+        replayed: init.start.replayed_from.is_some(),
         source_lambda: init.start.source_lambda,
         perturbation: u64::from(perturbation),
     })

@@ -45,7 +45,10 @@
 //! `split_at` cut, and next to a job that a re-solve moved, so that a better branch
 //! spreads along the front one job per round. Each
 //! re-solve goes into `DIR/<job>/attempts/<n>/` (`solution.json`, `solve.log`,
-//! `command.txt`, `job.json`) and is never deleted. The job keeps the better of its
+//! `command.txt`, `job.json`) and is never deleted. Each re-solve is told the job's current
+//! objective (`--set strategy.stop_above=J`, when the job converged): a seed whose
+//! intermediate stage ends above it by more than `strategy.stop_margin` stops there
+//! (`Stopped_Above_Target`), as it could not be kept. The job keeps the better of its
 //! current and new solutions: a re-solve is kept when it converged and its objective is
 //! lower by more than the margin (or the current one did not converge). Within the
 //! margin the two are the same point as far as the summary can tell: keeping such a
@@ -187,6 +190,10 @@ struct Planned {
     from: String,
     from_file: PathBuf,
     from_costs: (f64, f64),
+    /// The job's objective when the re-solve was planned (converged only): the re-solve,
+    /// kept only below it, is told to stop a seed that cannot get there
+    /// (`strategy.stop_above`).
+    target: Option<f64>,
 }
 
 /// A certification under way: its rounds so far and the re-solves of the current one.
@@ -300,8 +307,12 @@ impl Certifier<'_> {
     /// Re-solve `k` of the current round: the job and the solve (job, start, folder).
     pub(crate) fn resolve(&self, progress: &Progress, k: usize) -> Resolve {
         let p = &progress.round[k].0;
+        let mut job = self.jobs[p.job].clone();
+        if let Some(target) = p.target {
+            job.sets.push(format!("strategy.stop_above={target:?}"));
+        }
         Resolve {
-            job: self.jobs[p.job].clone(),
+            job,
             from: p.from.clone(),
             from_file: p.from_file.clone(),
             dir: p.dir.join(ATTEMPTS_DIR).join(p.number.to_string()),
@@ -420,6 +431,11 @@ impl Certifier<'_> {
             let dir = job_dir(summary, self.out, &row.job);
             let state = CertifyRecord::read_in(&dir);
             let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
+            let target = row
+                .converged()
+                .then(|| row.get("total_cost_rate").and_then(Value::as_f64))
+                .flatten()
+                .filter(|j| j.is_finite());
             let mut add = |reason, from: usize, planned: &mut Vec<Planned>| {
                 next += 1;
                 let p = &all[from];
@@ -431,6 +447,7 @@ impl Certifier<'_> {
                     from: p.job.clone(),
                     from_file: file_of(from),
                     from_costs: (p.human, p.prosthesis),
+                    target,
                 });
             };
             if let Some(k) = pts.iter().position(|p| p.job == row.job) {

@@ -78,4 +78,16 @@ mod tests {
         extra["unknown"] = json!(1);
         assert!(!same_problem(&extra, &expected));
     }
+
+    /// A certification re-solve was told the objective to beat; kept, it is still the
+    /// job's own problem, and `--resume` must not solve it again.
+    #[test]
+    fn the_objective_a_re_solve_was_told_to_beat_is_not_part_of_its_problem() {
+        let expected = config();
+        let mut kept = expected.clone();
+        kept["strategy"]["stop_above"] = json!(0.0788);
+        assert!(same_problem(&kept, &expected));
+        kept["strategy"]["stop_margin"] = json!(0.05);
+        assert!(!same_problem(&kept, &expected));
+    }
 }

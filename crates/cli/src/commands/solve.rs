@@ -156,7 +156,7 @@ pub fn exec(args: Args) -> anyhow::Result<ExitCode> {
             if let Some(from) = init.start.replayed_from {
                 let a = from / problem.speed;
                 eprintln!(
-                    "  {}: walks at {:.3} m/s, replayed at {:.3} m/s (phase durations x {a:.3}, velocities / {a:.3}), then solved as a guess",
+                    "  {}: walks at {:.3} m/s, replayed at {:.3} m/s (phase durations x {a:.3}, velocities / {a:.3}), then solved on the cold path, from the intermediate stage when there is one",
                     init.file,
                     from * units.speed(),
                     problem.speed * units.speed(),
@@ -557,6 +557,19 @@ fn print_optima(st: &gaitopt_results::solution::Status) {
             "  {} refined seed(s) returned no result (seed {}): see their solve.log",
             lost.len(),
             names.join(", ")
+        );
+    }
+    let stopped: Vec<String> = st
+        .seeds
+        .iter()
+        .filter(|s| s.status == gaitopt_solve::run::STOPPED_ABOVE)
+        .map(|s| format!("seed {} at {:.6}", s.seed, number(s.objective)))
+        .collect();
+    if !stopped.is_empty() {
+        crate::say!(
+            "  {} seed(s) stopped after the intermediate stage, above `strategy.stop_above` by more than `strategy.stop_margin`: {}",
+            stopped.len(),
+            stopped.join(", ")
         );
     }
     if optima.is_empty() {

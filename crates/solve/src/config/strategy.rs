@@ -94,6 +94,17 @@ pub struct StrategyConfig {
     /// Fig. S3's force-squared chain, but the chain then kept its long-stride branch and
     /// ended 7.5-15% higher at lambda 0.8-0.95 (docs/solve.md).
     pub inherit_refinement: bool,
+    /// An objective the solve is only worth finishing below (absent: none). A seed on the
+    /// cold path whose intermediate stage (`middle_substeps`) ends converged above
+    /// `stop_above` by more than `stop_margin |stop_above|` stops there, unconverged, with
+    /// the status [`crate::run::STOPPED_ABOVE`]. On 32 measured cold paths the full
+    /// problem ended within 0.6% of that stage's objective, but up to 29% below the
+    /// one-sub-step stage's, so only the intermediate stage is checked (docs/solve.md). A
+    /// sweep's certification sets it to the job's current objective on every re-solve,
+    /// which it keeps only below that.
+    pub stop_above: Option<f64>,
+    /// Relative margin of `stop_above` (0 ..= 1).
+    pub stop_margin: f64,
     /// Two converged seeds are the same optimum when their objectives agree within
     /// `reach_tolerance` (relative) and their signatures within these: stride time
     /// (relative), duty factor of each leg (absolute), peak prosthesis torque (fraction
@@ -158,6 +169,8 @@ impl Default for StrategyConfig {
             init_seeds: None,
             refine_substeps: 0,
             inherit_refinement: false,
+            stop_above: None,
+            stop_margin: 0.01,
             optimum_tolerance: OptimumTolerance::default(),
         }
     }

@@ -89,6 +89,20 @@ impl StrategyConfig {
             self.reach_tolerance,
             "> 0",
         )?;
+        if let Some(j) = self.stop_above {
+            require(
+                j.is_finite(),
+                "strategy.stop_above",
+                j,
+                "a finite objective (or leave it out: no stop)",
+            )?;
+        }
+        require(
+            (0.0..=1.0).contains(&self.stop_margin),
+            "strategy.stop_margin",
+            self.stop_margin,
+            "0 ..= 1",
+        )?;
         let ot = &self.optimum_tolerance;
         for (name, v) in [
             ("strategy.optimum_tolerance.stride_time", ot.stride_time),
