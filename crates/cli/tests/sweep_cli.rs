@@ -509,7 +509,23 @@ fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certifie
     );
     let doc = json(&job.join("solution.json"));
     assert_eq!(doc["status"]["converged"], true);
-    assert_eq!(doc["problem"], chain["problem"]);
+    // the job's own problem; the file also records the objective the re-solve was told to
+    // beat (the job's, as the planted solution had it)
+    assert_eq!(
+        doc["problem"]["strategy"]["stop_above"].as_f64(),
+        Some(planted_j)
+    );
+    let without_target = |mut problem: serde_json::Value| {
+        problem["strategy"]
+            .as_object_mut()
+            .unwrap()
+            .remove("stop_above");
+        problem
+    };
+    assert_eq!(
+        without_target(doc["problem"].clone()),
+        without_target(chain["problem"].clone())
+    );
 
     // certifying again finds nothing to do
     let (code, stdout, err) = sweep(&file, &out, &["--certify-only"]);
