@@ -138,19 +138,32 @@ fn a_warm_barrier_outside_its_range_or_strategy_is_refused_with_what_is_allowed(
 /// The cold path's stages, in the order the progress lines name them.
 fn stages_of(middle: &str, substeps: &str) -> Vec<String> {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(
-        dir.path(),
-        &format!(
-            "seeds = 1\nsegments = 2\nsubsteps = {substeps}\n[strategy]\nstarts = 1\n\
-             coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
-        ),
+    let body = format!(
+        "seeds = 1\nsegments = 2\nsubsteps = {substeps}\n[strategy]\nstarts = 1\n\
+         coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
     );
-    let (_, _, err) = run(gaitopt()
-        .arg("solve")
-        .arg(&cfg)
-        .arg("--out")
-        .arg(dir.path()));
-    stage_names(&err)
+    solve_stages(dir.path(), &body, None, &[]).0
+}
+
+/// Solves a config with `body` into `dir/out`, from `init` when given, with `sets`: the
+/// stages its progress output reports done, in order, and that output.
+fn solve_stages(
+    dir: &Path,
+    body: &str,
+    init: Option<&Path>,
+    sets: &[&str],
+) -> (Vec<String>, String) {
+    let cfg = write_config(dir, body);
+    let mut cmd = gaitopt();
+    cmd.arg("solve").arg(&cfg).arg("--out").arg(dir.join("out"));
+    if let Some(init) = init {
+        cmd.arg("--init").arg(init);
+    }
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let (_, _, err) = run(&mut cmd);
+    (stage_names(&err), err)
 }
 
 /// The stages a solve's progress output reports as done, in order ("seed 0 coarse
@@ -396,23 +409,14 @@ fn the_predictor_steps_along_the_tangent_only_from_the_same_problem_at_another_l
         "src",
     );
     let stage_of = |sets: &[&str]| {
-        let cfg = write_config(
+        let (stages, err) = solve_stages(
             dir.path(),
             "seeds = 1\nsegments = 2\nsubsteps = 1\n[strategy]\nstarts = 1\n\
              lambda_predictor = true\n[solver]\nmax_iter = 3\n",
+            Some(&src),
+            sets,
         );
-        let mut cmd = gaitopt();
-        cmd.arg("solve")
-            .arg(&cfg)
-            .arg("--out")
-            .arg(dir.path().join("out"));
-        cmd.arg("--init").arg(&src);
-        for s in sets {
-            cmd.args(["--set", s]);
-        }
-        let (_, _, err) = run(&mut cmd);
-        let first = stage_names(&err).into_iter().next().unwrap_or_default();
-        (first, err)
+        (stages.into_iter().next().unwrap_or_default(), err)
     };
     let (stage, err) = stage_of(&["lambda=0.55"]);
     assert_eq!(stage, "tangent", "{err}");
@@ -439,23 +443,13 @@ fn a_start_from_another_speed_begins_at_the_intermediate_stage() {
         "src",
     );
     let stages = |middle: &str| {
-        let cfg = write_config(
-            dir.path(),
-            &format!(
-                "seeds = 1\nsegments = 2\nsubsteps = 3\nlambda = 0.5\n[strategy]\nstarts = 1\n\
-                 coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
-            ),
+        let body = format!(
+            "seeds = 1\nsegments = 2\nsubsteps = 3\nlambda = 0.5\n[strategy]\nstarts = 1\n\
+             coarse_max_iter = 3\nmiddle_substeps = {middle}\n[solver]\nmax_iter = 3\n"
         );
-        let (_, _, err) = run(gaitopt()
-            .arg("solve")
-            .arg(&cfg)
-            .arg("--out")
-            .arg(dir.path().join("out"))
-            .arg("--init")
-            .arg(&src)
-            .args(["--set", "speed=1.2"]));
+        let (stages, err) = solve_stages(dir.path(), &body, Some(&src), &["speed=1.2"]);
         assert!(err.contains("replayed at 1.200 m/s"), "{err}");
-        stage_names(&err)
+        stages
     };
     assert_eq!(stages("2"), ["middle", "full"]);
     assert_eq!(stages("0"), ["coarse", "full"]);

@@ -336,9 +336,7 @@ impl Certifier<'_> {
             .rows
             .iter()
             .find(|r| &r.job == job)
-            .filter(|r| r.converged())
-            .and_then(|r| r.get("total_cost_rate"))
-            .and_then(Value::as_f64);
+            .and_then(converged_objective);
         observer.attempt_finished(
             sweep,
             &AttemptEvent {
@@ -431,11 +429,7 @@ impl Certifier<'_> {
             let dir = job_dir(summary, self.out, &row.job);
             let state = CertifyRecord::read_in(&dir);
             let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
-            let target = row
-                .converged()
-                .then(|| row.get("total_cost_rate").and_then(Value::as_f64))
-                .flatten()
-                .filter(|j| j.is_finite());
+            let target = converged_objective(row);
             let mut add = |reason, from: usize, planned: &mut Vec<Planned>| {
                 next += 1;
                 let p = &all[from];
@@ -499,10 +493,7 @@ impl Certifier<'_> {
         let job = &self.jobs[p.job];
         let attempt_dir = p.dir.join(ATTEMPTS_DIR).join(p.number.to_string());
         let current = summary.rows.iter().find(|r| r.job == job.name);
-        let previous = current
-            .filter(|r| r.converged())
-            .and_then(|r| r.get("total_cost_rate"))
-            .and_then(Value::as_f64);
+        let previous = current.and_then(converged_objective);
         let objective = row.get("total_cost_rate").and_then(Value::as_f64);
         let kept = row.converged()
             && match (previous, objective) {
@@ -543,6 +534,14 @@ impl Certifier<'_> {
         state.write_in(&p.dir)?;
         Ok(kept)
     }
+}
+
+/// A summary row's objective (`total_cost_rate`) when the job converged: what a re-solve
+/// must beat to be kept.
+fn converged_objective(row: &Row) -> Option<f64> {
+    row.converged()
+        .then(|| row.get("total_cost_rate").and_then(Value::as_f64))
+        .flatten()
 }
 
 /// Makes attempt `attempt_dir` the job's solution: the chain's own files are copied
