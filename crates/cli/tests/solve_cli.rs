@@ -352,6 +352,7 @@ fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
         .arg(first.join("solution.json"))
         .args(["--set", "lambda=0.6"])
         .args(["--set", "strategy.warm_max_iter=5"])
+        .args(["--set", "strategy.warm_retry_max_iter=0"])
         .args(["--set", "strategy.coarse_max_iter=1"])
         .args(["--set", "solver.max_iter=40"]));
     assert!(
@@ -368,6 +369,48 @@ fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("b/solution.json")).unwrap())
             .unwrap();
     assert_eq!(doc["status"]["converged"], true);
+}
+
+/// `strategy.warm_retry_max_iter`: a warm stage stopped by its cap with the inexact
+/// (`shared`) Hessian goes on from where it stopped with the exact one, and converges
+/// there without the cold path; when the warm stage's Hessian is exact already, or the
+/// retry is off, the cold path follows at once.
+#[test]
+fn a_warm_stage_capped_with_the_shared_hessian_goes_on_with_the_exact_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let body =
+        "seeds = 1\nsegments = 3\nsubsteps = 2\n[strategy]\nstarts = 1\nmiddle_substeps = 0\n";
+    let cfg = write_config(dir.path(), body);
+    let first = dir.path().join("a");
+    let (code, out, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&first)
+        .args(["--set", "lambda=0.5"]));
+    assert_eq!(code, 0, "{out}\n{err}");
+    let init = first.join("solution.json");
+    let capped = ["lambda=0.7", "strategy.warm_max_iter=3"];
+    let stages = |case: &str, more: &[&str]| {
+        let sets: Vec<&str> = capped.iter().chain(more).copied().collect();
+        let case = dir.path().join(case);
+        std::fs::create_dir_all(&case).unwrap();
+        let (stages, err) = solve_stages(&case, body, Some(&init), &sets);
+        assert!(
+            err.contains("warm done: Maximum_Iterations_Exceeded after 3 iterations"),
+            "{err}"
+        );
+        (stages, err)
+    };
+    let (retried, err) = stages("retry", &[]);
+    assert_eq!(retried, ["warm", "warm-exact"], "{err}");
+    assert!(err.contains("warm-exact done: Solve_Succeeded"), "{err}");
+    let doc = json(&dir.path().join("retry/out/solution.json"));
+    assert_eq!(doc["status"]["converged"], true);
+    let (exact, err) = stages("exact", &["strategy.warm_hessian=\"exact\""]);
+    assert_eq!(exact, ["warm", "coarse", "full"], "{err}");
+    let (off, err) = stages("off", &["strategy.warm_retry_max_iter=0"]);
+    assert_eq!(off, ["warm", "coarse", "full"], "{err}");
 }
 
 fn json(path: &Path) -> serde_json::Value {

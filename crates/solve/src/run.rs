@@ -13,10 +13,12 @@ use thiserror::Error;
 
 mod stage;
 mod stop;
+mod warm;
 pub use stage::run_stage;
 pub(crate) use stage::{raw_unless_set, warm_options, with_warm_hessian};
 use stop::above_target;
 pub use stop::STOPPED_ABOVE;
+use warm::{capped, retry_exact, warm_stage};
 
 /// Errors that stop a solve before it has a result.
 #[derive(Debug, Error)]
@@ -407,9 +409,25 @@ fn solve_seed(
             );
             iterations += r.iterations;
             wall += r.wall;
-            let good = r.status == "Solve_Succeeded" && r.violation <= tol;
-            let acceptable = r.status == "Solved_To_Acceptable_Level" && r.usable();
-            if good || acceptable {
+            let done = |r: &StageResult| {
+                (r.status == "Solve_Succeeded" && r.violation <= tol)
+                    || (r.status == "Solved_To_Acceptable_Level" && r.usable())
+            };
+            // a warm step that crept to its cap with an inexact Hessian goes on from where
+            // it stopped with the exact one, before the cold path
+            let r = match retry_exact(config, full, &r, progress, seed) {
+                Some(more) => {
+                    iterations += more.iterations;
+                    wall += more.wall;
+                    if more.usable() {
+                        more
+                    } else {
+                        r
+                    }
+                }
+                None => r,
+            };
+            if done(&r) {
                 Ok(r)
             } else {
                 Err(Some(r))
@@ -419,19 +437,15 @@ fn solve_seed(
     };
     let mut r = match direct {
         Ok(r) => r,
-        Err(capped) => {
+        Err(stopped) => {
             let (r, its, w) = cold_path(config, seed, start, full, pre, progress);
             iterations += its;
             wall += w;
             // both ways failed: the warm stage stopped only by its cap goes on from where
             // it stopped, up to the solver's own iteration limit (on this branch it may
             // merely be slow, while the cold path lost its way)
-            let resumable = capped.filter(|c| {
-                c.status == "Maximum_Iterations_Exceeded"
-                    && c.usable()
-                    && !r.converged(tol)
-                    && r.status != STOPPED_ABOVE
-            });
+            let resumable =
+                stopped.filter(|c| capped(c) && !r.converged(tol) && r.status != STOPPED_ABOVE);
             match resumable {
                 Some(StageResult {
                     x,
@@ -498,33 +512,6 @@ fn solve_seed(
         iterations,
         wall,
     }
-}
-
-/// A re-solve of the full problem from `point` and its multipliers `m`, with the warm
-/// options, the warm barrier settings of `strategy` and at most `max_iter` iterations.
-#[allow(clippy::too_many_arguments)]
-fn warm_stage(
-    config: &Config,
-    full: &mut GaitNlp,
-    point: &[f64],
-    m: &Multipliers,
-    max_iter: u32,
-    progress: &mut dyn Progress,
-    seed: u32,
-    stage: &str,
-) -> StageResult {
-    full.set_start(point.to_vec());
-    let st = &config.strategy;
-    let warm = warm_options(&config.solver, true);
-    let opts = gaitopt_ipopt::Options {
-        max_iter,
-        mu_init: st.warm_mu_init,
-        mu_strategy: st.warm_mu_strategy.unwrap_or(warm.mu_strategy),
-        ..warm
-    };
-    with_warm_hessian(config, full, |full| {
-        run_stage(full, &opts, Some(m), progress, seed, stage)
-    })
 }
 
 /// The path without the neighbour's multipliers: the (perturbed) start, the stages before

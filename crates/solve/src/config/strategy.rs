@@ -17,6 +17,12 @@ pub struct StrategyConfig {
     /// carries multipliers (a solved neighbour); when it does not converge, the seed falls
     /// back to the cold path (one-sub-step stage, then the full problem). 0 = never try.
     pub warm_max_iter: u32,
+    /// Iteration limit of a second warm re-solve, with the exact Hessian, from where the
+    /// first one stopped at its cap (`warm_max_iter`), before the cold path; 0 = none.
+    /// Skipped when the warm re-solve's Hessian is already exact. Next to an optimum an
+    /// inexact Hessian can cost Newton's quadratic convergence: the warm step creeps
+    /// (docs/solve.md, "A creeping warm step goes on with the exact Hessian").
+    pub warm_retry_max_iter: u32,
     /// Barrier parameter at which the warm re-solve starts (Ipopt `mu_init`), > 0. The
     /// neighbour's point sits at a barrier of about 1e-9 (its `tol`); a larger start lets
     /// the iterates leave the neighbour's active set instead of creeping along it.
@@ -151,6 +157,7 @@ impl Default for StrategyConfig {
             continuation: true,
             coarse_max_iter: 1000,
             warm_max_iter: 300,
+            warm_retry_max_iter: 300,
             warm_mu_init: 1e-6,
             warm_mu_strategy: None,
             reach_tolerance: 1e-3,
