@@ -19,8 +19,14 @@
 //! times its RK4 sub-steps over the default 4 (rounded up: an iteration's cost), a
 //! chain's first job also carrying the work of every chain below it; for a certification
 //! re-solve (warm-started), its job's `seeds` times the rounds its certification may still
-//! take (`certify_rounds` minus the rounds started, plus one). Ties go to the sweep listed
-//! first, then to the earlier chain (grid order), then to the earlier re-solve.
+//! take (`certify_rounds` minus the rounds started, plus one). A chain job of a sweep that
+//! certifies with re-solves also carries its weight as a re-solve times `certify_rounds`
+//! plus one: the sweep's certification waits for its last chain job, so that job ranks
+//! above the re-solves of any round with as many rounds left (in the all.sh run at eeb4348,
+//! Fig. S3's force-squared lambda 0.9, one warm job and the last of its chain, was ready
+//! for 20 minutes while Fig. 3A's and Fig. 4A's re-solves ran, and Fig. S3's
+//! certification waited with it). Ties go to the sweep listed first, then to the earlier
+//! chain (grid order), then to the earlier re-solve.
 //!
 //! **Copies.** A job is copied instead of solved when a converged job is the same problem
 //! (equal resolved configs, the model by file name) started the same way (both cold, or
@@ -271,6 +277,14 @@ impl<'a> Unit<'a> {
         let mut chains = Vec::new();
         let mut chain_left = Vec::new();
         let mut live = 0;
+        // every chain job gates its sweep's certification, which starts when the last one
+        // has ended: it ranks above a re-solve of as many rounds left (see the module doc)
+        let rounds = sweep.certify.rounds;
+        let gate = if l.certify && sweep.certify.enabled && rounds > 0 {
+            rounds + 1
+        } else {
+            0
+        };
         for (c, chain) in plan.chains.iter().enumerate() {
             let mut ids = Vec::new();
             for (pos, &i) in chain.iter().enumerate() {
@@ -326,7 +340,7 @@ impl<'a> Unit<'a> {
                     let cold = if head { COLD_WEIGHT } else { 1 };
                     work += cold * weight(&plan.problems[node.job], !head);
                 }
-                node.rank = work;
+                node.rank = work + gate * weight(&plan.problems[node.job], true);
             }
             live += usize::from(left > 0);
             chain_left.push(left);

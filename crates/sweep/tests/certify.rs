@@ -795,3 +795,44 @@ fn a_capped_sweep_is_opened_again_by_another_sweeps_new_solution() {
         [(job.to_string(), "c/lambda=0.7".to_string())]
     );
 }
+
+/// A sweep's certification starts when its last chain job has ended, so a chain job ranks
+/// above the re-solves of another sweep's round: with one worker, every job of b's long
+/// chain runs before a's re-solve of its stuck job (without that, the re-solve, ranked by
+/// the rounds a's certification may still take, would run before b's last chain job).
+#[test]
+fn a_chain_job_runs_before_the_re_solves_of_another_sweeps_round() {
+    let f = fixture();
+    std::fs::write(f.root.join("stuck-0.7"), "").unwrap();
+    let a = f.sweep("", LINE);
+    let b = f.sweep(
+        "[set]\nsymmetry = true\n",
+        "lambda = [0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8]\n",
+    );
+    let all = vec![
+        f.listed(&a, "a", false, true),
+        f.listed(&b, "b", false, true),
+    ];
+    run_queue(&f.queue(1, all), &mut Silent).unwrap();
+    // runs.txt in the order the one worker ran them
+    let runs = std::fs::read_to_string(f.root.join("runs.txt")).unwrap();
+    // each run's --out
+    let order: Vec<&str> = runs
+        .lines()
+        .map(|l| l.split(" init=").next().unwrap())
+        .collect();
+    let first_re_solve = order
+        .iter()
+        .position(|l| l.contains("/q/a/") && l.contains("/attempts/"))
+        .unwrap_or_else(|| panic!("a's stuck job was not re-solved:\n{runs}"));
+    let last_of_b = order
+        .iter()
+        .rposition(|l| l.contains("/q/b/") && !l.contains("/attempts/"))
+        .unwrap();
+    assert!(last_of_b < first_re_solve, "{runs}");
+    assert_eq!(
+        order.iter().filter(|l| l.contains("/q/b/")).count(),
+        7,
+        "{runs}"
+    );
+}
