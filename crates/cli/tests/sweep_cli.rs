@@ -327,7 +327,9 @@ fn continuation_passes_init_to_the_next_job_of_a_chain() {
     let dir = tempfile::tempdir().unwrap();
     let file = write_sweep(
         dir.path(),
-        &format!("continuation = \"lambda\"\n{TINY}[vary]\nlambda = [0.1, 0.2]\n"),
+        // without certification: a converged second job may beat the first one, whose
+        // re-solve from it would then be kept, and its row name that start instead
+        &format!("continuation = \"lambda\"\ncertify = false\n{TINY}[vary]\nlambda = [0.1, 0.2]\n"),
     );
     let out = dir.path().join("out");
     sweep(&file, &out, &[]);
