@@ -12,6 +12,9 @@ mkdir -p results/figures
 # as its jobs are done. Other sweep folders already in results/ are passed with --reuse.
 # A sweep with non-converged jobs still lets the figures draw.
 sweeps() {
+    # all.sh has run every sweep in one queue, certification included: a figure script
+    # run after it only draws (a sweep run again alone would certify its resumed jobs anew)
+    if [ -n "${GAITOPT_SWEPT:-}" ]; then return 0; fi
     local reuse=() files=() d s listed
     for s in "$@"; do files+=("configs/sweeps/$s.toml"); done
     for d in results/*/; do
