@@ -326,6 +326,18 @@ fn warm_start_with_multipliers_skips_the_cold_path() {
     );
 }
 
+/// Solves `cfg` quietly into `out` with `set`, expecting it to converge; its solution file.
+fn converged_solution(cfg: &Path, out: &Path, set: &str) -> PathBuf {
+    let (code, stdout, err) = run(gaitopt()
+        .args(["solve", "-q"])
+        .arg(cfg)
+        .arg("--out")
+        .arg(out)
+        .args(["--set", set]));
+    assert_eq!(code, 0, "{stdout}\n{err}");
+    out.join("solution.json")
+}
+
 /// When the warm stage stops at its cap and the cold path fails too (here both are cut
 /// short on purpose), the warm stage goes on where it stopped and converges.
 #[test]
@@ -335,21 +347,14 @@ fn a_capped_warm_stage_goes_on_when_the_cold_path_fails() {
         dir.path(),
         "seeds = 1\nsegments = 3\nsubsteps = 4\n[strategy]\nstarts = 1\n",
     );
-    let first = dir.path().join("a");
-    let (code, out, err) = run(gaitopt()
-        .args(["solve", "-q"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&first)
-        .args(["--set", "lambda=0.5"]));
-    assert_eq!(code, 0, "{out}\n{err}");
+    let first = converged_solution(&cfg, &dir.path().join("a"), "lambda=0.5");
     let (code, out, err) = run(gaitopt()
         .arg("solve")
         .arg(&cfg)
         .arg("--out")
         .arg(dir.path().join("b"))
         .arg("--init")
-        .arg(first.join("solution.json"))
+        .arg(&first)
         .args(["--set", "lambda=0.6"])
         .args(["--set", "strategy.warm_max_iter=5"])
         .args(["--set", "strategy.warm_retry_max_iter=0"])
@@ -381,15 +386,7 @@ fn a_warm_stage_capped_with_the_shared_hessian_goes_on_with_the_exact_one() {
     let body =
         "seeds = 1\nsegments = 3\nsubsteps = 2\n[strategy]\nstarts = 1\nmiddle_substeps = 0\n";
     let cfg = write_config(dir.path(), body);
-    let first = dir.path().join("a");
-    let (code, out, err) = run(gaitopt()
-        .args(["solve", "-q"])
-        .arg(&cfg)
-        .arg("--out")
-        .arg(&first)
-        .args(["--set", "lambda=0.5"]));
-    assert_eq!(code, 0, "{out}\n{err}");
-    let init = first.join("solution.json");
+    let init = converged_solution(&cfg, &dir.path().join("a"), "lambda=0.5");
     let capped = ["lambda=0.7", "strategy.warm_max_iter=3"];
     let stages = |case: &str, more: &[&str]| {
         let sets: Vec<&str> = capped.iter().chain(more).copied().collect();

@@ -334,13 +334,17 @@ impl<'a> Unit<'a> {
             let (mut left, mut work) = (0, 0);
             for &id in ids.iter().rev() {
                 let node = &mut nodes[id];
+                let warm = weight(&plan.problems[node.job], true);
                 if node.phase != Phase::Resumed {
                     left += 1;
                     let head = node.pos == 0 && plan.parents[c].is_none();
-                    let cold = if head { COLD_WEIGHT } else { 1 };
-                    work += cold * weight(&plan.problems[node.job], !head);
+                    work += if head {
+                        COLD_WEIGHT * weight(&plan.problems[node.job], false)
+                    } else {
+                        warm
+                    };
                 }
-                node.rank = work + gate * weight(&plan.problems[node.job], true);
+                node.rank = work + gate * warm;
             }
             live += usize::from(left > 0);
             chain_left.push(left);

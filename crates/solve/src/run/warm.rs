@@ -1,6 +1,6 @@
 //! The warm re-solve of the full problem from a solved neighbour's primal-dual point
 //! (`warm_stage`), and its second try with the exact Hessian when the first one crept to
-//! its cap (`retry_config`).
+//! its cap (`retry_exact`).
 
 use super::{run_stage, warm_options, with_warm_hessian, Progress, StageResult};
 use crate::config::Config;
