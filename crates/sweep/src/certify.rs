@@ -21,6 +21,12 @@
 //! the robotic job whose config is equal apart from `prosthesis.kind` and
 //! `prosthesis.impedance`: its torque is one the ideal motor can apply.
 //!
+//! **Sub-steps.** A refined solution (solved again with finer RK4 sub-steps after it
+//! failed `verify`'s integration checks) meets an unrefined one at the sub-steps both
+//! were solved with ([`beats`]), a refined job is re-solved from a refined solution at the
+//! refined sub-steps (`strategy.inherit_refinement`), and a solution of other sub-steps
+//! counts against a job's mark only until a re-solve from it has converged ([`refuted`]).
+//!
 //! **Across sweeps.** In a queue of several sweeps ([`crate::queue`]), a sweep's jobs are
 //! checked against the other sweeps' converged solutions as well (named
 //! `<folder>/<job>`, the other sweep's output folder name): Fig. 3A's free front, Fig.
@@ -93,7 +99,7 @@ use std::path::{Path, PathBuf};
 mod dominance;
 mod neighbours;
 mod others;
-pub use dominance::{beaten_by, beats, decision_space, families, family, Point};
+pub use dominance::{beaten_by, beats, decision_space, families, family, refuted, Point};
 pub(crate) use others::Others;
 mod mark;
 pub use mark::recheck;
@@ -118,11 +124,16 @@ const NOT_NEIGHBOURS: [&str; 5] = ["segments", "model", "seeds", "symmetry", "la
 /// Whether `record`'s job was tried from `from`'s solution with these costs (equal to
 /// [`SAME_COSTS`] relative: JSON readers may differ in the last bit).
 fn tried(record: &CertifyRecord, from: &str, costs: (f64, f64)) -> bool {
-    let same = |a: f64, b: f64| (a - b).abs() <= SAME_COSTS * a.abs().max(b.abs());
     record
         .attempts
         .iter()
-        .any(|a| a.from == from && same(a.from_costs.0, costs.0) && same(a.from_costs.1, costs.1))
+        .any(|a| a.from == from && same_costs(a.from_costs, costs))
+}
+
+/// Whether two `(human, prosthesis)` cost pairs are one solution's (within [`SAME_COSTS`]).
+fn same_costs(a: (f64, f64), b: (f64, f64)) -> bool {
+    let same = |a: f64, b: f64| (a - b).abs() <= SAME_COSTS * a.abs().max(b.abs());
+    same(a.0, b.0) && same(a.1, b.1)
 }
 
 /// A re-solve that ended, for progress output.
@@ -194,6 +205,10 @@ struct Planned {
     /// kept only below it, is told to stop a seed that cannot get there
     /// (`strategy.stop_above`).
     target: Option<f64>,
+    /// Whether the job's solution and the start were both refined: the re-solve then runs
+    /// at the refined sub-steps from the start (`strategy.inherit_refinement`), where the
+    /// start's advantage was measured.
+    refined: bool,
 }
 
 /// A certification under way: its rounds so far and the re-solves of the current one.
@@ -310,6 +325,10 @@ impl Certifier<'_> {
         let mut job = self.jobs[p.job].clone();
         if let Some(target) = p.target {
             job.sets.push(format!("strategy.stop_above={target:?}"));
+        }
+        if p.refined {
+            job.sets
+                .push("strategy.inherit_refinement=true".to_string());
         }
         Resolve {
             job,
@@ -430,6 +449,7 @@ impl Certifier<'_> {
             let state = CertifyRecord::read_in(&dir);
             let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
             let target = converged_objective(row);
+            let own = pts.iter().find(|p| p.job == row.job);
             let mut add = |reason, from: usize, planned: &mut Vec<Planned>| {
                 next += 1;
                 let p = &all[from];
@@ -442,6 +462,8 @@ impl Certifier<'_> {
                     from_file: file_of(from),
                     from_costs: (p.human, p.prosthesis),
                     target,
+                    refined: own
+                        .is_some_and(|o| o.refined_substeps.is_some() && o.shares_integration(p)),
                 });
             };
             if let Some(k) = pts.iter().position(|p| p.job == row.job) {

@@ -836,3 +836,92 @@ fn a_chain_job_runs_before_the_re_solves_of_another_sweeps_round() {
         "{runs}"
     );
 }
+
+/// Makes the solution of `job` (a job of `sweep` under `out`) a refined one: its problem
+/// the job's config at 8 sub-steps, what it asked for in `refined_from`, and its objective
+/// before the refinement `coarse`.
+fn mark_refined(sweep: &Sweep, out: &Path, job: &str, coarse: f64) {
+    let jobs = gaitopt_sweep::expand(sweep).unwrap();
+    let k = jobs.iter().position(|j| j.name == job).unwrap();
+    let mut problem = serde_json::to_value(&sweep.check_jobs(&jobs).unwrap()[k]).unwrap();
+    problem["refined_from"] = json!({"substeps": problem["substeps"].clone(),
+        "clearance_per_substep": problem["clearance_per_substep"].clone()});
+    problem["substeps"] = json!(8);
+    problem["clearance_per_substep"] = json!(2);
+    let path = out.join(job).join("solution.json");
+    let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let j = doc["summary"]["total_cost_rate"].clone();
+    doc["problem"] = problem;
+    doc["status"]["refinement"] = json!({"converged": true, "objective": [coarse, j],
+        "substeps": [4, 8], "clearance_per_substep": [4, 2], "passed": true});
+    std::fs::write(path, doc.to_string()).unwrap();
+}
+
+#[test]
+fn a_refined_job_is_compared_at_the_sub_steps_it_shares_and_re_solved_at_its_own() {
+    let f = fixture();
+    let sweep = f.sweep("", LINE);
+    let mut opts = f.options("out");
+    run(&sweep, &opts, &mut Silent).unwrap();
+    let under_09 = |t: f64| {
+        point(t, 0.9)["summary"]["total_cost_rate"]
+            .as_f64()
+            .unwrap()
+    };
+    let (from_07, from_05) = (under_09(optimum(0.7)), under_09(optimum(0.5)));
+    let job = opts.out.join("lambda=0.9");
+    opts.resume = true;
+
+    // lambda = 0.9 refined to a point worse than 0.7's optimum under its weights, but
+    // before its refinement below 0.7's (unrefined) solution: not beaten, nothing solved
+    plant(&job, optimum(0.5), 0.9);
+    mark_refined(&sweep, &opts.out, "lambda=0.9", from_07 - 0.01);
+    std::fs::remove_file(f.root.join("runs.txt")).unwrap();
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!((report.attempts, report.certified), (0, 3));
+    assert!(f.runs().is_empty(), "{:?}", f.runs());
+    assert!(num(&outcome.summary, "lambda=0.9", "total_cost_rate") > from_07);
+
+    // before its refinement above 0.7's: beaten, and re-solved from 0.7 at the sub-steps
+    // it asks for; that re-solve ends higher (stuck at t = 0.5), so 0.7's claim is refuted
+    let t = 0.6;
+    let own = under_09(t);
+    assert!(from_07 < own && own < from_05);
+    plant(&job, t, 0.9);
+    mark_refined(&sweep, &opts.out, "lambda=0.9", own);
+    std::fs::write(f.root.join("stuck-0.9"), "").unwrap();
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!(
+        (report.attempts, report.certified),
+        (1, 3),
+        "{:?}",
+        report.beaten
+    );
+    assert!(report.repaired.is_empty());
+    let command = std::fs::read_to_string(job.join("attempts/1/command.txt")).unwrap();
+    assert!(command.contains("lambda=0.7/solution.json -q"), "{command}");
+    assert!(!command.contains("inherit_refinement"), "{command}");
+    assert_eq!(text(&outcome.summary, "lambda=0.9", "certified"), "true");
+
+    // once 0.7's solution is refined too (a point nearby), the two meet at 8 sub-steps,
+    // where 0.7's is a point of 0.9's problem: re-solved at the refined sub-steps from
+    // it, and beaten while that re-solve does not reach it
+    plant(&opts.out.join("lambda=0.7"), optimum(0.7) + 0.002, 0.7);
+    mark_refined(&sweep, &opts.out, "lambda=0.7", 0.0);
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!(report.attempts, 1);
+    assert_eq!(
+        report.beaten,
+        [("lambda=0.9".to_string(), "lambda=0.7".to_string())]
+    );
+    let command = std::fs::read_to_string(job.join("attempts/2/command.txt")).unwrap();
+    assert!(
+        command.contains("--set strategy.inherit_refinement=true")
+            && command.contains("lambda=0.7/solution.json -q"),
+        "{command}"
+    );
+    assert_eq!(text(&outcome.summary, "lambda=0.9", "certified"), "false");
+}

@@ -4,6 +4,17 @@
 //! one decision space, or a solution of a more constrained problem against a job of the
 //! less constrained one: a symmetric solution against a free job, an impedance-controlled
 //! prosthesis's solution against the ideal-torque (robotic) job of the same config.
+//!
+//! Solutions are compared in the integration they share. A job whose solution was
+//! refined (`status.refinement`: solved again with finer RK4 sub-steps because the
+//! search's solution failed `verify`'s integration checks) is compared with an unrefined
+//! solution by its objective before the refinement, at the sub-steps the two were both
+//! solved with. The refined objective is dearer by what the coarser integration let the
+//! optimiser gain (4-6% along Fig. S3's force-squared front), so against it an unrefined
+//! neighbour looked better where at equal sub-steps it was not: in all.sh at eeb4348,
+//! lambda 0.4-0.6 of that front were "beaten" by 0.7's unrefined solution, and each
+//! re-solve from it slid back to the job's own 4-sub-step optimum (0.05876 against
+//! 0.05880 at lambda 0.4) before the refinement took it up again.
 
 use super::*;
 
@@ -33,6 +44,13 @@ pub struct Point {
     pub prosthesis: f64,
     /// Its own objective.
     pub objective: f64,
+    /// For a refined solution, its objective before the refinement (the search's, at the
+    /// sub-steps the config asks for); `None` for an unrefined one, or a refined one
+    /// without that record (a solve that started at the refined sub-steps).
+    pub unrefined_objective: Option<f64>,
+    /// The sub-steps it was refined to ([`SolutionFile::refined_substeps`]); `None`:
+    /// solved at the sub-steps its config asks for.
+    pub refined_substeps: Option<u64>,
 }
 
 /// The decision-space key of a resolved config: equal keys, equal problems apart from
@@ -94,6 +112,14 @@ impl Point {
         };
         let objective =
             known(s.total_cost_rate).unwrap_or(weights.0 * human + weights.1 * prosthesis);
+        let refined_substeps = doc.refined_substeps();
+        let unrefined_objective = doc
+            .status
+            .refinement
+            .as_ref()
+            .filter(|r| refined_substeps.is_some() && r.converged)
+            .and_then(|r| r.objective[0])
+            .and_then(known);
         let free_space = free_space(problem);
         let kind = problem["prosthesis"]["kind"].as_str().unwrap_or("robotic");
         let motor_space =
@@ -109,7 +135,17 @@ impl Point {
             human,
             prosthesis,
             objective,
+            unrefined_objective,
+            refined_substeps,
         })
+    }
+
+    /// Whether this solution and `other` were solved with the same RK4 sub-steps (both
+    /// refined to the same, or neither). When they were not, neither is a feasible point
+    /// of the other's problem, and a solution that beats a job is a claim that a re-solve
+    /// from it tests ([`refuted`]).
+    pub fn shares_integration(&self, other: &Point) -> bool {
+        self.refined_substeps == other.refined_substeps
     }
 
     /// This solution's objective under `weights`.
@@ -121,7 +157,8 @@ impl Point {
 /// By how much solution `j` beats job `i` under i's weights: `Some(J_i - value)` when it
 /// does (by more than `margin |J_i|`), `None` when it does not or the two are not
 /// comparable (other decision spaces, a free solution against a symmetric job, the same
-/// job).
+/// job). `J_i` is i's objective at the sub-steps both were solved with: before its
+/// refinement when i was refined and j was not.
 pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
     if i.job == j.job {
         return None;
@@ -137,8 +174,30 @@ pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
     if !comparable {
         return None;
     }
-    let gain = i.objective - j.under(i.weights);
-    (gain > margin * i.objective.abs()).then_some(gain)
+    // at the sub-steps both were solved with
+    let own = match i.unrefined_objective {
+        Some(coarse) if j.refined_substeps.is_none() => coarse,
+        _ => i.objective,
+    };
+    let gain = own - j.under(i.weights);
+    (gain > margin * own.abs()).then_some(gain)
+}
+
+/// Whether the claim of solution `j` to beat the job with certification record `record`,
+/// solved with other sub-steps than `j` ([`Point::shares_integration`]), was tested and
+/// failed: a re-solve of the job from `j`'s solution (with `j`'s costs of now) converged,
+/// and the job's current objective is at or below where it ended (a job keeps the lower
+/// of its solutions). A beaten job's certification counts
+/// such a solution no more: `j` is not a point of the job's problem, and the job's own
+/// problem, solved from it, does not go lower. Along Fig. S3's force-squared front in
+/// all.sh at eeb4348, the refined jobs at lambda 0.5 and 0.6, re-solved at 8 sub-steps
+/// from their refined neighbour, came out 0.65% lower, and then seemed beaten by lambda
+/// 0.7's 4-sub-step solution, from which each had been re-solved at its own sub-steps
+/// before and ended at its own objective.
+pub fn refuted(record: &CertifyRecord, j: &Point) -> bool {
+    record.attempts.iter().any(|a| {
+        a.converged && a.from == j.job && same_costs(a.from_costs, (j.human, j.prosthesis))
+    })
 }
 
 /// For each point, the points that beat it, best first: `(index, gain)`.

@@ -1,5 +1,7 @@
 //! Marking a sweep's summary: which converged jobs are certified (no other solution
-//! beats them under their own weights), from the solutions in the job folders.
+//! beats them under their own weights, [`beats`]; a solution of other RK4 sub-steps only
+//! until a re-solve from it has failed to, [`refuted`]), from the solutions in the job
+//! folders.
 
 use super::*;
 
@@ -48,8 +50,14 @@ pub(super) fn mark(summary: &mut Summary, out: &Path, points: &[Point], margin: 
     for (row, dir) in summary.rows.iter_mut().zip(dirs) {
         row.cells
             .retain(|(c, _)| !CERTIFY_COLUMNS.contains(&c.as_str()));
+        let state = CertifyRecord::read_in(&dir);
         let certified = match points.iter().position(|p| p.job == row.job) {
-            Some(k) => match by[k].first() {
+            // a solution of other sub-steps beats a job only until a re-solve from it
+            // says otherwise
+            Some(k) => match by[k].iter().find(|(j, _)| {
+                let j = &points[*j];
+                points[k].shares_integration(j) || !refuted(&state, j)
+            }) {
                 None => {
                     report.certified += 1;
                     true
@@ -64,7 +72,6 @@ pub(super) fn mark(summary: &mut Summary, out: &Path, points: &[Point], margin: 
             None if row.converged() => continue,
             None => false,
         };
-        let state = CertifyRecord::read_in(&dir);
         row.cells.push(("certified".into(), json!(certified)));
         row.cells.push(("repairs".into(), json!(state.repairs())));
         row.cells

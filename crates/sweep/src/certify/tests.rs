@@ -146,3 +146,55 @@ fn beaten_by_lists_the_best_first() {
     assert_eq!(by[1].iter().map(|x| x.0).collect::<Vec<_>>(), [2]);
     assert!(by[2].is_empty());
 }
+
+/// A point as [`at`] (free), refined from 4 to 8 sub-steps when `coarse` is given (its
+/// objective before the refinement).
+fn refined_at(job: &str, lambda: f64, (h, p): (f64, f64), coarse: Option<f64>) -> Point {
+    let mut problem = config();
+    problem["lambda"] = json!(lambda);
+    let mut doc = json!({"summary": {
+        "human_cost_rate": h, "prosthesis_cost_rate": p,
+        "total_cost_rate": lambda * h + (1.0 - lambda) * p,
+        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}});
+    if let Some(c) = coarse {
+        doc["problem"] = json!({"substeps": 8,
+            "refined_from": {"substeps": 4, "clearance_per_substep": 4}});
+        doc["status"] = json!({"refinement": {"converged": true,
+            "objective": [c, lambda * h + (1.0 - lambda) * p], "substeps": [4, 8]}});
+    }
+    Point::new(job, &problem, &solution(doc)).unwrap()
+}
+
+#[test]
+fn a_refined_job_meets_an_unrefined_solution_at_the_sub_steps_both_were_solved_with() {
+    // lambda 0.4 of Fig. S3's force-squared front at eeb4348: 0.0617 refined, 0.0588
+    // before; lambda 0.7's unrefined solution weighs 0.0601 under 0.4's weights
+    let i = refined_at("0.4", 0.4, (0.149577, 0.003122), Some(0.058802));
+    assert!((i.objective - 0.061704).abs() < 1e-5, "{}", i.objective);
+    assert_eq!(i.refined_substeps, Some(8));
+    let unrefined = refined_at("0.7", 0.7, (0.138957, 0.007575), None);
+    assert_eq!(unrefined.refined_substeps, None);
+    assert_eq!(beats(&i, &unrefined, DEFAULT_MARGIN), None);
+    // a refined solution with the same costs meets i at 8 sub-steps, and beats it there
+    let refined = refined_at("0.7r", 0.7, (0.138957, 0.007575), Some(0.0990));
+    assert!(beats(&i, &refined, DEFAULT_MARGIN).is_some());
+    // an unrefined solution below i's objective before the refinement still beats it
+    let better = refined_at("b", 0.7, (0.13, 0.007), None); // 0.052 + 0.0042
+    let gain = beats(&i, &better, DEFAULT_MARGIN).unwrap();
+    assert!((gain - (0.058802 - 0.0562)).abs() < 1e-9, "{gain}");
+    // and an unrefined job meets either at its own objective
+    let j = refined_at("0.5", 0.5, (0.149087, 0.004365), None); // 0.076726
+    assert!(beats(&j, &unrefined, DEFAULT_MARGIN).is_some());
+    // a refinement that did not converge left the search's solution: not refined
+    let mut doc = json!({"summary": {"human_cost_rate": 0.15, "prosthesis_cost_rate": 0.003,
+        "total_cost_rate": 0.0618, "objective_weights": {"human": 0.4, "prosthesis": 0.6}}});
+    doc["status"] = json!({"refinement": {"converged": false, "objective": [0.0618, null]}});
+    let mut problem = config();
+    problem["lambda"] = json!(0.4);
+    let kept = Point::new("k", &problem, &solution(doc)).unwrap();
+    assert_eq!(
+        (kept.refined_substeps, kept.unrefined_objective),
+        (None, None)
+    );
+    assert!(beats(&kept, &unrefined, DEFAULT_MARGIN).is_some());
+}
