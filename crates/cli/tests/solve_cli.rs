@@ -746,6 +746,20 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
 /// integration checks; the solve then refines it to 4 sub-steps (4 clearance samples per
 /// segment kept: 1 per sub-step), and the file it writes is the refined problem's, passes
 /// `verify`, and records what the config asked for and what the refinement did.
+/// The deepest swing point below the floor that `failed` (a refinement's failed checks)
+/// names, mm: "... at 0.27 mm below the clearance ...".
+fn report_depth_mm(failed: &[serde_json::Value]) -> f64 {
+    failed
+        .iter()
+        .filter_map(|f| {
+            let f = f.as_str()?;
+            let before = f.split(" mm below the clearance").next()?;
+            f.contains(" mm below the clearance")
+                .then(|| before.rsplit(' ').next()?.parse::<f64>().ok())?
+        })
+        .fold(f64::NAN, f64::max)
+}
+
 #[test]
 fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies() {
     let dir = tempfile::tempdir().unwrap();
@@ -772,6 +786,16 @@ fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies()
     assert_eq!(doc["problem"]["clearance_per_substep"], 1);
     assert_eq!(doc["problem"]["refined_from"]["substeps"], 1);
     assert_eq!(doc["problem"]["refined_from"]["clearance_per_substep"], 4);
+    // the toes dipped below the floor between the samples: the margin is raised by 1.2
+    // times the depth, and the config's is what the problem was asked for
+    let [before, after] = [0, 1].map(|k| r["clearance_margin"][k].as_f64().unwrap());
+    let depth = 1e-3 * report_depth_mm(r["failed"].as_array().unwrap());
+    assert_eq!(before, 0.0, "{r}");
+    // (the message gives the depth to 0.01 mm)
+    let (lo, hi) = (1.2 * (depth - 5e-6), 1.2 * (depth + 5e-6) + 1e-5);
+    assert!(after >= lo && after <= hi, "{after} for {depth}");
+    assert_eq!(doc["problem"]["clearance_margin"], after);
+    assert_eq!(doc["problem"]["refined_from"]["clearance_margin"], 0.0);
     let refined = doc["summary"]["total_cost_rate"].as_f64().unwrap();
     assert!((refined - r["objective"][1].as_f64().unwrap()).abs() <= 1e-9 * refined);
     let (vcode, vout, _) = run(gaitopt()

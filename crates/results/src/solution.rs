@@ -137,6 +137,10 @@ pub struct RefinementRecord {
     /// Clearance samples per sub-step before and after (the samples per segment kept when
     /// the counts allow it).
     pub clearance_per_substep: [u64; 2],
+    /// The clearance margin before and after, m, when the refinement raised it (a swing
+    /// point dipped below the floor between the clearance samples); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clearance_margin: Option<[f64; 2]>,
     /// Objective of the search's best solution and of the refined one (`None`: not finite).
     pub objective: [Option<f64>; 2],
     /// The refined solve's status word.

@@ -306,13 +306,14 @@ pub struct Config {
     pub solver: gaitopt_ipopt::Options,
     /// Written by the solver, not set by hand: the discretisation this config asked for
     /// before the integration refinement ([`crate::refinement`]) replaced `substeps` and
-    /// `clearance_per_substep` with finer ones. Configs are compared
+    /// `clearance_per_substep` with finer ones (and `clearance_margin` with a higher one). Configs are compared
     /// ([`problem_without`]) as they were asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refined_from: Option<Discretisation>,
 }
 
-/// The RK4 sub-steps of a segment and the clearance samples of each.
+/// The RK4 sub-steps of a segment and the clearance samples of each (and the clearance
+/// margin, when the refinement raised it).
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Discretisation {
@@ -320,6 +321,9 @@ pub struct Discretisation {
     pub substeps: Substeps,
     /// `clearance_per_substep`.
     pub clearance_per_substep: usize,
+    /// `clearance_margin`, m, when the refinement changed it (`None`: it did not).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clearance_margin: Option<f64>,
 }
 
 impl Default for Config {

@@ -13,7 +13,9 @@
 //! re-solved with
 //! `strategy.refine_substeps` sub-steps, warm from its own primal-dual point. The
 //! clearance samples per segment are kept (`clearance_per_substep` scaled down when the
-//! counts divide), so the rows, and with them the multipliers, keep their shape.
+//! counts divide), so the rows, and with them the multipliers, keep their shape. When a
+//! swing point dipped below the floor on the fine path, the clearance margin is raised
+//! as well ([`with_raised_margin`]): finer sub-steps do not lift a dip between samples.
 //!
 //! The refined solution is the result: its file records the refined `substeps` and
 //! `clearance_per_substep`, what the config asked for in `refined_from` (configs are
@@ -23,7 +25,7 @@
 
 use crate::config::{Config, Discretisation, Substeps};
 use crate::run::{solve_seeds, InitStart, Progress, RunError, RunOutcome, WarmStart};
-use crate::verify::{integration_failures, verify_solution, Tolerances};
+use crate::verify::{deepest_penetration_m, integration_failures, verify_solution, Tolerances};
 use gaitopt_results::solution::RefinementRecord;
 use gaitopt_results::SolutionFile;
 use std::path::Path;
@@ -45,6 +47,7 @@ pub fn refined_config(config: &Config, substeps: usize) -> Option<Config> {
     refined.refined_from = Some(config.refined_from.unwrap_or(Discretisation {
         substeps: config.substeps,
         clearance_per_substep: config.clearance_per_substep,
+        clearance_margin: None,
     }));
     refined.substeps = Substeps::Count(to);
     refined.clearance_per_substep = per_substep;
@@ -106,6 +109,7 @@ pub fn refine(
     if failed.is_empty() {
         return Ok(None);
     }
+    let refined = with_raised_margin(refined, deepest_penetration_m(&report), &tol);
     // one seed from the search's best point, whatever the config's seed counts
     let mut one_seed = refined.clone();
     one_seed.seeds = 1;
@@ -126,6 +130,8 @@ pub fn refine(
             config.clearance_per_substep as u64,
             refined.clearance_per_substep as u64,
         ],
+        clearance_margin: (refined.clearance_margin != config.clearance_margin)
+            .then_some([config.clearance_margin, refined.clearance_margin]),
         objective: [finite(best.result.objective), finite(new.result.objective)],
         status: new.result.status.clone(),
         converged: new.converged,
@@ -153,6 +159,34 @@ pub fn refine(
         record,
     }))
 }
+
+/// `refined` with its clearance margin raised when a swing point of the search's solution
+/// went `depth_m` below the clearance on the fine integration, more than `tol` allows.
+///
+/// Finer sub-steps do not lift a dip between the clearance samples: force-squared lambda
+/// 0.99 of Fig. S3 (all.sh at eeb4348) had a toe 0.13 mm below the floor at 4 sub-steps
+/// and 0.14 mm at 8, in its 1.16-long swing phase, 16 samples per segment either way.
+/// Denser samples put near-duplicate rows into the phases of minimum duration (there the
+/// refinement's warm stage climbed 14% above the search's objective with the dual
+/// infeasibility at 6e13 before it was stopped). So the samples stay and every clearance
+/// row asks for the margin plus 1.2 times the depth, in steps of 0.01 mm (the segments a
+/// point lifts off or touches down in excepted, as for `clearance_margin` itself); the
+/// refined problem records the config's margin in `refined_from`.
+fn with_raised_margin(mut refined: Config, depth_m: f64, tol: &Tolerances) -> Config {
+    if depth_m.is_nan() || depth_m <= tol.penetration_m {
+        return refined;
+    }
+    let asked = refined.clearance_margin;
+    let raised = ((asked + 1.2 * depth_m) / MARGIN_STEP_M).ceil() * MARGIN_STEP_M;
+    if let Some(d) = refined.refined_from.as_mut() {
+        d.clearance_margin.get_or_insert(asked);
+    }
+    refined.clearance_margin = raised;
+    refined
+}
+
+/// The step of a raised clearance margin, m.
+const MARGIN_STEP_M: f64 = 1e-5;
 
 /// Whether a document passes the integration checks (the refined one's answer goes into
 /// `status.refinement.passed`).
@@ -192,7 +226,8 @@ mod tests {
             r.refined_from,
             Some(Discretisation {
                 substeps: Substeps::Count(4),
-                clearance_per_substep: 4
+                clearance_per_substep: 4,
+                clearance_margin: None,
             })
         );
         // 4 x 4 = 16 samples do not divide into 6 sub-steps: the rate per sub-step stays
@@ -253,5 +288,43 @@ mod tests {
         };
         let other = serde_json::to_value(refined_config(&other, 4).unwrap()).unwrap();
         assert_ne!(problem_without(&other, &[]), problem_without(&asked, &[]));
+    }
+
+    #[test]
+    fn a_dip_between_the_samples_raises_the_margin_and_the_problem_compares_as_asked() {
+        use crate::config::problem_without;
+        let tol = Tolerances::default();
+        let c = asking_for_8();
+        let r = refined_config(&c, 4).unwrap();
+        // within the tolerance (0.1 mm), or above the floor: as refined
+        assert_eq!(with_raised_margin(r.clone(), 0.8e-4, &tol), r);
+        assert_eq!(with_raised_margin(r.clone(), -1e-3, &tol), r);
+        // 0.13 mm down: 1.2 x 0.13 = 0.156, up to 0.16 mm
+        let m = with_raised_margin(r.clone(), 1.3e-4, &tol);
+        assert!(
+            (m.clearance_margin - 1.6e-4).abs() < 1e-12,
+            "{}",
+            m.clearance_margin
+        );
+        assert_eq!(m.refined_from.unwrap().clearance_margin, Some(0.0));
+        assert_eq!(
+            (m.substeps, m.clearance_per_substep),
+            (r.substeps, r.clearance_per_substep)
+        );
+        let asked = serde_json::to_value(&c).unwrap();
+        let solved = serde_json::to_value(&m).unwrap();
+        assert_eq!(problem_without(&solved, &[]), problem_without(&asked, &[]));
+        // a margin asked for already is raised by the depth on top of it
+        let mut with = c.clone();
+        with.clearance_margin = 5e-4;
+        let m = with_raised_margin(refined_config(&with, 4).unwrap(), 1.3e-4, &tol);
+        assert!(
+            (m.clearance_margin - 6.6e-4).abs() < 1e-12,
+            "{}",
+            m.clearance_margin
+        );
+        assert_eq!(m.refined_from.unwrap().clearance_margin, Some(5e-4));
+        // a NaN depth is no measured dip
+        assert_eq!(with_raised_margin(r.clone(), f64::NAN, &tol), r);
     }
 }

@@ -505,9 +505,14 @@ fn print_summary(doc: &SolutionFile, problem: &gaitopt_transcription::GaitProble
     crate::say!("{:<28} {:>14}", "converged", st.converged);
     if let Some(r) = &st.refinement {
         crate::say!(
-            "integration refined          {} -> {} sub-steps ({}): {}, objective {} -> {} ({} iterations, {:.1} s), {}",
+            "integration refined          {} -> {} sub-steps{} ({}): {}, objective {} -> {} ({} iterations, {:.1} s), {}",
             r.substeps[0],
             r.substeps[1],
+            r.clearance_margin.map_or(String::new(), |[a, b]| format!(
+                ", clearance margin {:.2} -> {:.2} mm",
+                1e3 * a,
+                1e3 * b
+            )),
             r.failed.join("; "),
             r.status,
             r.objective[0].map_or("null".into(), |v| format!("{v:.6}")),

@@ -294,7 +294,7 @@ pub fn integration_failures(report: &Report, tol: &Tolerances) -> Vec<String> {
     let mut failures = Vec::new();
     for f in &report.clearance {
         let depth = (report.floor - f.lowest) * report.length_m;
-        if depth.is_nan() || depth > tol.penetration_m {
+        if penetrates(depth, tol) {
             failures.push(format!(
                 "{} foot: {} at {:.2} mm below the clearance in phase {} (allowed {:.1} mm)",
                 f.leg,
@@ -330,6 +330,23 @@ pub fn integration_failures(report: &Report, tol: &Tolerances) -> Vec<String> {
         }
     }
     failures
+}
+
+/// How far the deepest swing heel or toe of `report` goes below the clearance on the
+/// fine integration, m (negative: above it; NaN when a depth is not a number).
+pub fn deepest_penetration_m(report: &Report) -> f64 {
+    report
+        .clearance
+        .iter()
+        .map(|f| (report.floor - f.lowest) * report.length_m)
+        .fold(
+            f64::NEG_INFINITY,
+            |a, d| if d.is_nan() { d } else { a.max(d) },
+        )
+}
+
+fn penetrates(depth_m: f64, tol: &Tolerances) -> bool {
+    depth_m.is_nan() || depth_m > tol.penetration_m
 }
 
 /// Excursions past a range-of-motion bound below this are the node bounds' own tolerance

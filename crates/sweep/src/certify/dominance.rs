@@ -51,6 +51,9 @@ pub struct Point {
     /// The sub-steps it was refined to ([`SolutionFile::refined_substeps`]); `None`:
     /// solved at the sub-steps its config asks for.
     pub refined_substeps: Option<u64>,
+    /// The clearance margin its problem was solved with (`problem.clearance_margin`; a
+    /// refinement may have raised it), m.
+    pub clearance_margin: Option<f64>,
 }
 
 /// The decision-space key of a resolved config: equal keys, equal problems apart from
@@ -137,15 +140,17 @@ impl Point {
             objective,
             unrefined_objective,
             refined_substeps,
+            clearance_margin: doc.problem.get("clearance_margin").and_then(Value::as_f64),
         })
     }
 
     /// Whether this solution and `other` were solved with the same RK4 sub-steps (both
-    /// refined to the same, or neither). When they were not, neither is a feasible point
-    /// of the other's problem, and a solution that beats a job is a claim that a re-solve
-    /// from it tests ([`refuted`]).
+    /// refined to the same, or neither) and clearance margin. When they were not, neither
+    /// is a feasible point of the other's problem, and a solution that beats a job is a
+    /// claim that a re-solve from it tests ([`refuted`]).
     pub fn shares_integration(&self, other: &Point) -> bool {
         self.refined_substeps == other.refined_substeps
+            && self.clearance_margin == other.clearance_margin
     }
 
     /// This solution's objective under `weights`.
