@@ -192,9 +192,8 @@ pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
 /// solved with other sub-steps than `j` ([`Point::shares_integration`]), was tested and
 /// failed: a re-solve of the job from `j`'s solution (with `j`'s costs of now) converged,
 /// and the job's current objective is at or below where it ended (a job keeps the lower
-/// of its solutions). A beaten job's certification counts
-/// such a solution no more: `j` is not a point of the job's problem, and the job's own
-/// problem, solved from it, does not go lower. Along Fig. S3's force-squared front in
+/// of its solutions). The job's mark then counts `j` no more: `j` is not a point of the
+/// job's problem, and that problem, solved from it, went no lower. Along Fig. S3's force-squared front in
 /// all.sh at eeb4348, the refined jobs at lambda 0.5 and 0.6, re-solved at 8 sub-steps
 /// from their refined neighbour, came out 0.65% lower, and then seemed beaten by lambda
 /// 0.7's 4-sub-step solution, from which each had been re-solved at its own sub-steps
