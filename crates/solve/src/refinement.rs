@@ -171,9 +171,12 @@ pub fn refine(
 /// infeasibility at 6e13 before it was stopped). So the samples stay and every clearance
 /// row asks for the margin plus 1.2 times the depth, in steps of 0.01 mm (the segments a
 /// point lifts off or touches down in excepted, as for `clearance_margin` itself); the
-/// refined problem records the config's margin in `refined_from`.
+/// refined problem records the config's margin in `refined_from`. Only for a dip between
+/// samples (`clearance_per_substep > 0`: with rows at the nodes alone, the dips between
+/// them are what was asked for) of at most [`MAX_DIP_M`].
 fn with_raised_margin(mut refined: Config, depth_m: f64, tol: &Tolerances) -> Config {
-    if depth_m.is_nan() || depth_m <= tol.penetration_m {
+    let between_samples = refined.clearance_per_substep > 0;
+    if !between_samples || depth_m.is_nan() || depth_m <= tol.penetration_m || depth_m > MAX_DIP_M {
         return refined;
     }
     let asked = refined.clearance_margin;
@@ -187,6 +190,12 @@ fn with_raised_margin(mut refined: Config, depth_m: f64, tol: &Tolerances) -> Co
 
 /// The step of a raised clearance margin, m.
 const MARGIN_STEP_M: f64 = 1e-5;
+
+/// The deepest dip that raises the margin, m. A deeper one says the clearance samples are
+/// too sparse for the gait, not that its path runs a little off them: half a millimetre
+/// of margin already costs the default case 2.3% (docs/solve.md, "A margin for the
+/// integration error"). Such a solution is refined without it, and `verify` fails it.
+const MAX_DIP_M: f64 = 5e-4;
 
 /// Whether a document passes the integration checks (the refined one's answer goes into
 /// `status.refinement.passed`).
@@ -324,7 +333,16 @@ mod tests {
             m.clearance_margin
         );
         assert_eq!(m.refined_from.unwrap().clearance_margin, Some(5e-4));
-        // a NaN depth is no measured dip
+        // a NaN depth is no measured dip; nor is one deeper than half a millimetre, or one
+        // between the nodes of a problem with rows at the nodes alone
         assert_eq!(with_raised_margin(r.clone(), f64::NAN, &tol), r);
+        assert_eq!(with_raised_margin(r.clone(), 5.1e-4, &tol), r);
+        assert!(with_raised_margin(r.clone(), 5.0e-4, &tol).clearance_margin > 0.0);
+        let mut nodes_only = r.clone();
+        nodes_only.clearance_per_substep = 0;
+        assert_eq!(
+            with_raised_margin(nodes_only.clone(), 1.3e-4, &tol),
+            nodes_only
+        );
     }
 }
