@@ -35,7 +35,9 @@ fn clearance_violation(sets: &[&str], z: &[f64]) -> (f64, usize) {
 
 #[test]
 fn a_toe_that_dips_between_the_nodes_is_seen_by_the_rows_between_them() {
-    let coarse = ["segments=2", "substeps=2", "seeds=1"];
+    // one start, the built-in guess (the paper config screens 16: four minutes of this
+    // test that the rows do not need)
+    let coarse = ["segments=2", "substeps=2", "seeds=1", "strategy.starts=1"];
     let nodes_only: Vec<&str> = coarse
         .iter()
         .copied()
