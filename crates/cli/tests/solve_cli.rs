@@ -742,24 +742,22 @@ fn a_non_amputee_solution_maps_onto_the_amputee_problem() {
     );
 }
 
-/// `strategy.refine_substeps`: a solution of the 1-sub-step problem fails `verify`'s
-/// integration checks; the solve then refines it to 4 sub-steps (4 clearance samples per
-/// segment kept: 1 per sub-step), and the file it writes is the refined problem's, passes
-/// `verify`, and records what the config asked for and what the refinement did.
 /// The deepest swing point below the floor that `failed` (a refinement's failed checks)
 /// names, mm: "... at 0.27 mm below the clearance ...".
 fn report_depth_mm(failed: &[serde_json::Value]) -> f64 {
     failed
         .iter()
         .filter_map(|f| {
-            let f = f.as_str()?;
-            let before = f.split(" mm below the clearance").next()?;
-            f.contains(" mm below the clearance")
-                .then(|| before.rsplit(' ').next()?.parse::<f64>().ok())?
+            let (before, _) = f.as_str()?.split_once(" mm below the clearance")?;
+            before.rsplit(' ').next()?.parse::<f64>().ok()
         })
         .fold(f64::NAN, f64::max)
 }
 
+/// `strategy.refine_substeps`: a solution of the 1-sub-step problem fails `verify`'s
+/// integration checks; the solve then refines it to 4 sub-steps (4 clearance samples per
+/// segment kept: 1 per sub-step), and the file it writes is the refined problem's, passes
+/// `verify`, and records what the config asked for and what the refinement did.
 #[test]
 fn a_solution_the_fine_integration_disagrees_with_is_refined_until_it_verifies() {
     let dir = tempfile::tempdir().unwrap();

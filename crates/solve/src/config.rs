@@ -306,8 +306,8 @@ pub struct Config {
     pub solver: gaitopt_ipopt::Options,
     /// Written by the solver, not set by hand: the discretisation this config asked for
     /// before the integration refinement ([`crate::refinement`]) replaced `substeps` and
-    /// `clearance_per_substep` with finer ones (and `clearance_margin` with a higher one). Configs are compared
-    /// ([`problem_without`]) as they were asked for.
+    /// `clearance_per_substep` with finer ones (and `clearance_margin` with a higher one).
+    /// Configs are compared ([`problem_without`]) as they were asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refined_from: Option<Discretisation>,
 }

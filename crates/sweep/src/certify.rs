@@ -124,16 +124,19 @@ const NOT_NEIGHBOURS: [&str; 5] = ["segments", "model", "seeds", "symmetry", "la
 /// Whether `record`'s job was tried from `from`'s solution with these costs (equal to
 /// [`SAME_COSTS`] relative: JSON readers may differ in the last bit).
 fn tried(record: &CertifyRecord, from: &str, costs: (f64, f64)) -> bool {
-    record
-        .attempts
-        .iter()
-        .any(|a| a.from == from && same_costs(a.from_costs, costs))
+    attempts_from(record, from, costs).next().is_some()
 }
 
-/// Whether two `(human, prosthesis)` cost pairs are one solution's (within [`SAME_COSTS`]).
-fn same_costs(a: (f64, f64), b: (f64, f64)) -> bool {
+/// The attempts of `record` started from `from`'s solution with these costs.
+fn attempts_from<'a>(
+    record: &'a CertifyRecord,
+    from: &'a str,
+    costs: (f64, f64),
+) -> impl Iterator<Item = &'a Attempt> {
     let same = |a: f64, b: f64| (a - b).abs() <= SAME_COSTS * a.abs().max(b.abs());
-    same(a.0, b.0) && same(a.1, b.1)
+    record.attempts.iter().filter(move |a| {
+        a.from == from && same(a.from_costs.0, costs.0) && same(a.from_costs.1, costs.1)
+    })
 }
 
 /// A re-solve that ended, for progress output.

@@ -193,15 +193,13 @@ pub fn beats(i: &Point, j: &Point, margin: f64) -> Option<f64> {
 /// failed: a re-solve of the job from `j`'s solution (with `j`'s costs of now) converged,
 /// and the job's current objective is at or below where it ended (a job keeps the lower
 /// of its solutions). The job's mark then counts `j` no more: `j` is not a point of the
-/// job's problem, and that problem, solved from it, went no lower. Along Fig. S3's force-squared front in
-/// all.sh at eeb4348, the refined jobs at lambda 0.5 and 0.6, re-solved at 8 sub-steps
-/// from their refined neighbour, came out 0.65% lower, and then seemed beaten by lambda
-/// 0.7's 4-sub-step solution, from which each had been re-solved at its own sub-steps
-/// before and ended at its own objective.
+/// job's problem, and that problem, solved from it, went no lower. Along Fig. S3's
+/// force-squared front in all.sh at eeb4348, the refined jobs at lambda 0.5 and 0.6,
+/// re-solved at 8 sub-steps from their refined neighbour, came out 0.65% lower, and then
+/// seemed beaten by lambda 0.7's 4-sub-step solution, from which each had been re-solved
+/// at its own sub-steps before and ended at its own objective.
 pub fn refuted(record: &CertifyRecord, j: &Point) -> bool {
-    record.attempts.iter().any(|a| {
-        a.converged && a.from == j.job && same_costs(a.from_costs, (j.human, j.prosthesis))
-    })
+    attempts_from(record, &j.job, (j.human, j.prosthesis)).any(|a| a.converged)
 }
 
 /// For each point, the points that beat it, best first: `(index, gain)`.

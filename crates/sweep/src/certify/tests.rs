@@ -9,11 +9,16 @@ fn at(job: &str, lambda: f64, symmetry: bool, (h, p): (f64, f64)) -> Point {
     let mut problem = config();
     problem["lambda"] = json!(lambda);
     problem["symmetry"] = json!(symmetry);
-    let doc = solution(json!({"summary": {
+    let doc = solution(weighted(lambda, (h, p)));
+    Point::new(job, &problem, &doc).unwrap()
+}
+
+/// The summary of a solution with costs `(h, p)` and weights `(lambda, 1 - lambda)`.
+fn weighted(lambda: f64, (h, p): (f64, f64)) -> Value {
+    json!({"summary": {
         "human_cost_rate": h, "prosthesis_cost_rate": p,
         "total_cost_rate": lambda * h + (1.0 - lambda) * p,
-        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}}));
-    Point::new(job, &problem, &doc).unwrap()
+        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}})
 }
 
 /// A solution file with the keys of `doc` (the others at their defaults).
@@ -56,10 +61,7 @@ fn of_kind(job: &str, kind: &str, lambda: f64, (h, p): (f64, f64)) -> Point {
     let mut problem = config();
     problem["lambda"] = json!(lambda);
     problem["prosthesis"]["kind"] = json!(kind);
-    let doc = solution(json!({"summary": {
-        "human_cost_rate": h, "prosthesis_cost_rate": p,
-        "total_cost_rate": lambda * h + (1.0 - lambda) * p,
-        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}}));
+    let doc = solution(weighted(lambda, (h, p)));
     Point::new(job, &problem, &doc).unwrap()
 }
 
@@ -152,10 +154,7 @@ fn beaten_by_lists_the_best_first() {
 fn refined_at(job: &str, lambda: f64, (h, p): (f64, f64), coarse: Option<f64>) -> Point {
     let mut problem = config();
     problem["lambda"] = json!(lambda);
-    let mut doc = json!({"summary": {
-        "human_cost_rate": h, "prosthesis_cost_rate": p,
-        "total_cost_rate": lambda * h + (1.0 - lambda) * p,
-        "objective_weights": {"human": lambda, "prosthesis": 1.0 - lambda}}});
+    let mut doc = weighted(lambda, (h, p));
     if let Some(c) = coarse {
         doc["problem"] = json!({"substeps": 8,
             "refined_from": {"substeps": 4, "clearance_per_substep": 4}});
