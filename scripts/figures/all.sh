@@ -15,8 +15,10 @@ source "$(dirname "$0")/_common.sh"
 here=scripts/figures
 t0=$(date +%s)
 sweeps fig3a fig3a-passive fig3a-non-amputee figS3-non-amputee fig4a figS3 fig4b
-# the figure scripts below find every sweep done and only draw (in the all.sh run at
-# eeb4348, fig4a.sh's sweep, resumed alone, started a new exploring round of 50 re-solves)
+# the figure scripts below find every sweep done and only draw: the queue above has
+# certified each sweep against all the others, and a sweep resumed alone would read every
+# job back to check it against its own jobs only (before the rounds counted across runs,
+# fig4a.sh's sweep, resumed alone in the all.sh run at eeb4348, explored again: 50 re-solves)
 export GAITOPT_SWEPT=1
 for s in fig3a fig3b fig2 fig4a fig4b figS3 figS5; do
     "$here/$s.sh"

@@ -71,8 +71,13 @@
 //! they are a search, and in a speed or mass sweep each round of them moves some jobs,
 //! whose new solutions are new starts for their neighbours (Fig. 4B: a third of 50-70
 //! starts per round, for as many rounds as were run). After those rounds, a round
-//! re-solves only beaten jobs, and these rounds end: each kept repair lowers a job's
-//! objective by more than the margin.
+//! re-solves beaten jobs and, with `certify_follow_margin`, tries the neighbours along the
+//! other numeric keys of each job that the last round lowered by more than that fraction
+//! (no dominance check can see what a moved solution offers another mass or speed); these
+//! rounds end: each kept re-solve lowers a job's objective by more than the margin. The
+//! rounds count across runs: a resumed sweep or `--certify-only` numbers its rounds on
+//! from the last one its jobs' `certify.json` record, so an ended exploration is not run
+//! again (a larger `certify_explore_rounds` asks for more), and the cap counts afresh.
 //!
 //! **Marks.** The summary gains the columns [`CERTIFY_COLUMNS`]: `certified` (converged
 //! and beaten by no converged solution of its decision space in this summary or in the
@@ -98,6 +103,8 @@ use std::path::{Path, PathBuf};
 
 mod dominance;
 mod neighbours;
+mod plan;
+use plan::Starts;
 mod others;
 pub use dominance::{beaten_by, beats, decision_space, families, family, refuted, Point};
 pub(crate) use others::Others;
@@ -235,6 +242,18 @@ pub(crate) struct Progress {
 }
 
 impl Progress {
+    /// A certification that goes on after the `rounds` rounds its folder records (0 for a
+    /// new one): a resumed sweep or `--certify-only` numbers its rounds on from there, so
+    /// that `certify_explore_rounds` counts the rounds of all runs, and its rounds cap
+    /// counts afresh.
+    pub(crate) fn after(rounds: usize) -> Self {
+        Self {
+            rounds,
+            opened: rounds,
+            ..Self::default()
+        }
+    }
+
     /// Opens an ended certification again (another sweep's solutions changed): the rounds
     /// cap counts afresh from here, while the neighbour starts stay within the first
     /// `certify_explore_rounds` rounds of all.
@@ -281,6 +300,17 @@ impl Certifier<'_> {
         self.jobs.iter().position(|j| j.name == job)
     }
 
+    /// The last round that the records of `summary`'s jobs name (0: none recorded).
+    pub(crate) fn recorded_rounds(&self, summary: &Summary) -> usize {
+        summary
+            .rows
+            .iter()
+            .flat_map(|r| CertifyRecord::read_in(&job_dir(summary, self.out, &r.job)).attempts)
+            .map(|a| a.round)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Checks the front of `summary`, re-solving beaten jobs round by round, marks every
     /// row and writes the summary. The re-solves run over `workers` processes: the queue of
     /// [`crate::queue`] with this certification alone in it.
@@ -304,9 +334,20 @@ impl Certifier<'_> {
     ) -> bool {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let pts = points(summary, self.out, &problem_of);
-        // the round to plan is `rounds + 1`: neighbour starts only within the first ones
-        let explore = progress.rounds < self.settings.explore_rounds;
-        let planned = self.plan(summary, &pts, others, explore);
+        // the round to plan is `rounds + 1`: neighbour starts only within the first ones,
+        // then only from the neighbours that the last round moved far enough
+        let starts = if progress.rounds < self.settings.explore_rounds {
+            Starts::Explore
+        } else {
+            match self.settings.follow_margin {
+                Some(margin) if progress.rounds > 0 => Starts::Follow {
+                    round: progress.rounds,
+                    margin,
+                },
+                _ => Starts::Repairs,
+            }
+        };
+        let planned = self.plan(summary, &pts, others, starts);
         if planned.is_empty() {
             return false;
         }
@@ -425,84 +466,6 @@ impl Certifier<'_> {
         }));
         summary.write(self.out)?;
         Ok(report)
-    }
-
-    /// The re-solves of the next round: each beaten job from the best solution beating it
-    /// (its sweep's or one of `others`) that it was not tried from, and when `explore`,
-    /// each job from its neighbours' solutions not tried.
-    fn plan(
-        &self,
-        summary: &Summary,
-        pts: &[Point],
-        others: &Others,
-        explore: bool,
-    ) -> Vec<Planned> {
-        let all: Vec<Point> = pts.iter().chain(&others.points).cloned().collect();
-        let by = beaten_by(&all, self.settings.margin);
-        let file_of = |k: usize| match k.checked_sub(pts.len()) {
-            Some(o) => others.files[o].clone(),
-            None => job_dir(summary, self.out, &pts[k].job).join(SOLUTION_FILE),
-        };
-        let mut planned: Vec<Planned> = Vec::new();
-        for row in &summary.rows {
-            let Some(job) = self.index(&row.job) else {
-                continue;
-            };
-            let dir = job_dir(summary, self.out, &row.job);
-            let state = CertifyRecord::read_in(&dir);
-            let mut next = state.attempts.iter().map(|a| a.number).max().unwrap_or(0);
-            let target = converged_objective(row);
-            let own = pts.iter().find(|p| p.job == row.job);
-            let mut add = |reason, from: usize, planned: &mut Vec<Planned>| {
-                next += 1;
-                let p = &all[from];
-                planned.push(Planned {
-                    job,
-                    dir: dir.clone(),
-                    number: next,
-                    reason,
-                    from: p.job.clone(),
-                    from_file: file_of(from),
-                    from_costs: (p.human, p.prosthesis),
-                    target,
-                    refined: own
-                        .is_some_and(|o| o.refined_substeps.is_some() && o.shares_integration(p)),
-                });
-            };
-            if let Some(k) = pts.iter().position(|p| p.job == row.job) {
-                let best = by[k].iter().map(|(j, _)| *j).find(|&j| {
-                    let p = &all[j];
-                    !tried(&state, &p.job, (p.human, p.prosthesis))
-                });
-                if let Some(j) = best {
-                    add(Reason::Beaten, j, &mut planned);
-                }
-            }
-            if !explore {
-                continue;
-            }
-            let along = self
-                .continuation_neighbours(job)
-                .into_iter()
-                .filter(|&n| !self.same_branch(summary, job, &state, n));
-            // a chain head started from its neighbour's solution (`heads_along`) would
-            // only repeat its own solve from that solution while it is unchanged
-            let across = self
-                .neighbours(job)
-                .into_iter()
-                .filter(|&n| !self.started_from_current(summary, job, &state, n));
-            for n in across.chain(along) {
-                let Some(k) = pts.iter().position(|p| p.job == self.jobs[n].name) else {
-                    continue;
-                };
-                let p = &pts[k];
-                let already = planned.iter().any(|q| q.job == job && q.from == p.job);
-                if !already && !tried(&state, &p.job, (p.human, p.prosthesis)) {
-                    add(Reason::Neighbour, k, &mut planned);
-                }
-            }
-        }
-        planned
     }
 
     /// Records a finished re-solve in the job's `certify.json` and, when it is better

@@ -7,6 +7,7 @@
 //! certify_rounds = 5               # chains (crate::certify), its rounds cap and margin
 //! certify_margin = 1e-4
 //! certify_explore_rounds = 1       # optional: neighbour starts in the first rounds only
+//! certify_follow_margin = 0.005    # optional: then from neighbours a round moved by > 0.5%
 //! heads_along = "prosthesis.mass_factor"  # optional: each chain's first job starts from
 //! heads_from = 1.0                 # the first job of its neighbour along this key, nearer
 //!                                  # to this value; the chain at the value starts cold
@@ -29,6 +30,10 @@ use serde::Deserialize;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
+
+mod certify;
+use certify::{certify_settings, RawCertify};
+pub use certify::{CertifySettings, MAX_CERTIFY_MARGIN, MAX_CERTIFY_ROUNDS};
 
 /// The value of `continuation` that disables warm starts between jobs.
 pub const NO_CONTINUATION: &str = "none";
@@ -138,44 +143,6 @@ pub struct Heads {
     pub from: usize,
 }
 
-/// The certification settings of a sweep file (`certify`, `certify_rounds`,
-/// `certify_margin`, `certify_explore_rounds`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CertifySettings {
-    /// Whether to check and repair the front after the chains (`certify`, default true).
-    pub enabled: bool,
-    /// Most rounds of re-solves (`certify_rounds`, default
-    /// [`crate::certify::DEFAULT_ROUNDS`], 0 ..= [`MAX_CERTIFY_ROUNDS`]; 0 checks and marks
-    /// the jobs without re-solving any).
-    pub rounds: usize,
-    /// Relative margin of the dominance check (`certify_margin`, default
-    /// [`crate::certify::DEFAULT_MARGIN`], 0 <= margin <= [`MAX_CERTIFY_MARGIN`]): job i is
-    /// beaten by a solution only when that solution's objective under i's weights is below
-    /// `J_i - margin |J_i|`.
-    pub margin: f64,
-    /// The rounds in which neighbour starts are planned (`certify_explore_rounds`, default
-    /// every round, 0 ..= [`MAX_CERTIFY_ROUNDS`]): after them a round re-solves only the
-    /// jobs that another solution beats, so that certification ends once the dominance
-    /// repairs do (0: no neighbour starts at all).
-    pub explore_rounds: usize,
-}
-
-impl Default for CertifySettings {
-    fn default() -> Self {
-        Self {
-            enabled: true,
-            rounds: crate::certify::DEFAULT_ROUNDS,
-            margin: crate::certify::DEFAULT_MARGIN,
-            explore_rounds: MAX_CERTIFY_ROUNDS,
-        }
-    }
-}
-
-/// Largest `certify_rounds` allowed.
-pub const MAX_CERTIFY_ROUNDS: usize = 100;
-/// Largest `certify_margin` allowed.
-pub const MAX_CERTIFY_MARGIN: f64 = 0.1;
-
 /// The file as written, before validation.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -186,6 +153,7 @@ struct RawSweep {
     certify_rounds: Option<i64>,
     certify_margin: Option<f64>,
     certify_explore_rounds: Option<i64>,
+    certify_follow_margin: Option<f64>,
     heads_along: Option<String>,
     heads_from: Option<toml::Value>,
     split_at: Option<Vec<toml::Value>>,
@@ -475,59 +443,6 @@ fn continuation_key(written: Option<&str>, vary: &[Axis]) -> Result<Option<Strin
     Ok(continuation)
 }
 
-/// A count of rounds, `0 ..= MAX_CERTIFY_ROUNDS`, from `key`'s value; `zero` says what 0
-/// means.
-fn rounds_count(key: &str, value: i64, zero: &str) -> Result<usize, SpecError> {
-    usize::try_from(value)
-        .ok()
-        .filter(|r| *r <= MAX_CERTIFY_ROUNDS)
-        .ok_or_else(|| {
-            invalid(
-                key,
-                value,
-                &format!("a whole number 0 <= {key} <= {MAX_CERTIFY_ROUNDS} (0: {zero})"),
-            )
-        })
-}
-
-/// `certify`, `certify_rounds`, `certify_margin`, `certify_explore_rounds`: each optional,
-/// the rounds and margin within their limits.
-fn certify_settings(
-    enabled: Option<bool>,
-    (rounds, explore_rounds): (Option<i64>, Option<i64>),
-    margin: Option<f64>,
-) -> Result<CertifySettings, SpecError> {
-    let mut certify = CertifySettings::default();
-    if let Some(enabled) = enabled {
-        certify.enabled = enabled;
-    }
-    if let Some(rounds) = rounds {
-        certify.rounds = rounds_count(
-            "certify_rounds",
-            rounds,
-            "check and mark the jobs without re-solving",
-        )?;
-    }
-    if let Some(explore) = explore_rounds {
-        certify.explore_rounds = rounds_count(
-            "certify_explore_rounds",
-            explore,
-            "no neighbour starts, only the repairs of beaten jobs",
-        )?;
-    }
-    if let Some(margin) = margin {
-        if !(0.0..=MAX_CERTIFY_MARGIN).contains(&margin) {
-            return Err(invalid(
-                "certify_margin",
-                margin,
-                &format!("a relative margin 0 <= certify_margin <= {MAX_CERTIFY_MARGIN}"),
-            ));
-        }
-        certify.margin = margin;
-    }
-    Ok(certify)
-}
-
 /// `heads_along`, `heads_from`: both or neither; `along` a varied key other than the
 /// continuation key that keeps the problem size, `from` one of its values.
 fn chain_heads(
@@ -636,11 +551,13 @@ impl Sweep {
         let set = set_overrides(raw.set, dir)?;
         let vary = grid_axes(raw.vary, &set, dir)?;
         let continuation = continuation_key(raw.continuation.as_deref(), &vary)?;
-        let certify = certify_settings(
-            raw.certify,
-            (raw.certify_rounds, raw.certify_explore_rounds),
-            raw.certify_margin,
-        )?;
+        let certify = certify_settings(RawCertify {
+            enabled: raw.certify,
+            rounds: raw.certify_rounds,
+            explore_rounds: raw.certify_explore_rounds,
+            margin: raw.certify_margin,
+            follow_margin: raw.certify_follow_margin,
+        })?;
         let heads = chain_heads(
             raw.heads_along,
             raw.heads_from,

@@ -431,6 +431,79 @@ fn neighbour_starts_stop_after_the_explore_rounds() {
     }
 }
 
+/// With `certify_follow_margin`, a job that a round moved by more than the margin is
+/// offered to its neighbours in the next round, after the exploring rounds too: the
+/// planted job (49% above its optimum) is repaired in round 1, and round 2 tries its
+/// neighbour from the new solution; a margin above that move plans no second round.
+#[test]
+fn a_job_moved_beyond_the_follow_margin_is_offered_to_its_neighbours() {
+    let f = fixture();
+    let vary = "speed = [1.1, 1.3]\nlambda = [0.7]\n";
+    let (job, other) = ("speed=1.3_lambda=0.7", "speed=1.1_lambda=0.7");
+    for (follow, rounds, attempts) in [(0.005, 2, 3), (0.6, 1, 2)] {
+        let top = format!("certify_explore_rounds = 1\ncertify_follow_margin = {follow}\n");
+        let sweep = f.sweep(&top, vary);
+        let out = format!("follow{follow}");
+        let mut opts = RunOptions {
+            certify: false,
+            ..f.options(&out)
+        };
+        run(&sweep, &opts, &mut Silent).unwrap();
+        plant(&opts.out.join(job), 0.1, 0.7);
+        opts.resume = true;
+        opts.certify = true;
+        let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+        let report = outcome.certification.unwrap();
+        assert_eq!(
+            (report.rounds, report.attempts, report.capped),
+            (rounds, attempts, false),
+            "follow {follow}"
+        );
+        assert_eq!(report.repaired, [job], "follow {follow}");
+        let state = CertifyRecord::read_in(&opts.out.join(other));
+        let from_moved: Vec<usize> = state
+            .attempts
+            .iter()
+            .filter(|a| a.from == job)
+            .map(|a| a.round)
+            .collect();
+        let expected: &[usize] = if rounds == 2 { &[1, 2] } else { &[1] };
+        assert_eq!(from_moved, expected, "follow {follow}");
+    }
+}
+
+/// A certification resumed on a folder that records its rounds numbers its rounds on
+/// from there: the exploring round is not run again, so the neighbour's new solution
+/// (which round 1 moved) is not tried without `certify_follow_margin`.
+#[test]
+fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
+    let f = fixture();
+    let sweep = f.sweep(
+        "certify_explore_rounds = 1\n",
+        "speed = [1.1, 1.3]\nlambda = [0.7]\n",
+    );
+    let mut opts = RunOptions {
+        certify: false,
+        ..f.options("resumed")
+    };
+    run(&sweep, &opts, &mut Silent).unwrap();
+    plant(&opts.out.join("speed=1.3_lambda=0.7"), 0.1, 0.7);
+    opts.resume = true;
+    opts.certify = true;
+    let first = run(&sweep, &opts, &mut Silent)
+        .unwrap()
+        .certification
+        .unwrap();
+    assert_eq!((first.rounds, first.attempts), (1, 2));
+    let again = run(&sweep, &opts, &mut Silent)
+        .unwrap()
+        .certification
+        .unwrap();
+    assert_eq!((again.rounds, again.attempts, again.capped), (1, 0, false));
+    let (_, alone) = certify_folder(&sweep, &opts.program, &opts.out, 2, &mut Silent).unwrap();
+    assert_eq!((alone.rounds, alone.attempts), (1, 0));
+}
+
 /// A chain head started from its neighbour's solution (`heads_along`) is not tried from
 /// that solution again while it is unchanged (the re-solve would repeat the chain's own
 /// solve); the neighbour is tried from the head, and once the neighbour moves, the head

@@ -370,10 +370,11 @@ impl<'a> Core<'a, '_> {
         if self.failure.is_some() {
             return;
         }
+        let c = self.certifier(u);
         let unit = &mut self.units[u];
         unit.chains_over = true;
         if unit.certify {
-            unit.progress = Some(Progress::default());
+            unit.progress = Some(Progress::after(c.recorded_rounds(&unit.summary)));
             self.next_round(u);
         } else {
             unit.done = true;

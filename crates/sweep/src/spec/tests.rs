@@ -144,7 +144,7 @@ fn certify_settings_have_defaults_and_are_validated() {
     assert_eq!(s.certify.margin, 1e-4);
     let s = parse(&format!(
         "{BASE}certify = false\ncertify_rounds = 0\ncertify_margin = 0.001\n\
-         certify_explore_rounds = 2\n"
+         certify_explore_rounds = 2\ncertify_follow_margin = 0.005\n"
     ))
     .unwrap();
     assert_eq!(
@@ -154,6 +154,7 @@ fn certify_settings_have_defaults_and_are_validated() {
             rounds: 0,
             margin: 0.001,
             explore_rounds: 2,
+            follow_margin: Some(0.005),
         }
     );
     for (line, expected) in [
@@ -172,6 +173,11 @@ fn certify_settings_have_defaults_and_are_validated() {
             "certify_margin = 0.5 is not allowed: a relative margin",
         ),
         ("certify_margin = -0.1", "certify_margin = -0.1"),
+        (
+            "certify_follow_margin = 0.0",
+            "certify_follow_margin = 0 is not allowed: a fraction 0 < certify_follow_margin < 1",
+        ),
+        ("certify_follow_margin = 1.5", "certify_follow_margin = 1.5"),
     ] {
         let err = parse(&format!("{BASE}{line}\n")).unwrap_err().to_string();
         assert!(err.contains(expected), "{line}: {err}");
