@@ -504,6 +504,46 @@ fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
     assert_eq!((alone.rounds, alone.attempts), (1, 0));
 }
 
+/// The `heads_along` key is a neighbour axis even when its values are words (the cost
+/// models of Fig. S3's non-amputee): a worse solution planted at the root is repaired
+/// from the heads' solutions, which no dominance check compares with it (another cost
+/// model is another objective).
+#[test]
+fn jobs_along_a_heads_key_of_words_are_tried_from_each_other() {
+    let f = fixture();
+    let sweep = f.sweep(
+        "heads_along = \"cost_model\"\nheads_from = \"alexander-minetti\"\n",
+        "cost_model = [\"force-squared\", \"alexander-minetti\", \"work\"]\nlambda = [0.7]\n",
+    );
+    let root = "cost_model=alexander-minetti_lambda=0.7";
+    let mut opts = RunOptions {
+        certify: false,
+        ..f.options("words")
+    };
+    run(&sweep, &opts, &mut Silent).unwrap();
+    plant(&opts.out.join(root), 0.1, 0.7);
+    opts.resume = true;
+    opts.certify = true;
+    let outcome = run(&sweep, &opts, &mut Silent).unwrap();
+    let report = outcome.certification.unwrap();
+    assert_eq!(report.repaired, [root]);
+    let state = CertifyRecord::read_in(&opts.out.join(root));
+    let mut from: Vec<&str> = state.attempts.iter().map(|a| a.from.as_str()).collect();
+    from.sort_unstable();
+    assert_eq!(
+        from,
+        [
+            "cost_model=force-squared_lambda=0.7",
+            "cost_model=work_lambda=0.7"
+        ]
+    );
+    assert!(state.attempts.iter().all(|a| a.reason == Reason::Neighbour));
+    let planted = point(0.1, 0.7)["summary"]["total_cost_rate"]
+        .as_f64()
+        .unwrap();
+    assert!(num(&outcome.summary, root, "total_cost_rate") < planted);
+}
+
 /// A chain head started from its neighbour's solution (`heads_along`) is not tried from
 /// that solution again while it is unchanged (the re-solve would repeat the chain's own
 /// solve); the neighbour is tried from the head, and once the neighbour moves, the head

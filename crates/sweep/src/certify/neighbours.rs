@@ -88,15 +88,18 @@ impl Certifier<'_> {
     }
 
     /// The jobs next to `job` along a varied numeric key other than the continuation key
-    /// (and other than the keys of [`NOT_NEIGHBOURS`]), every other value equal.
+    /// (and other than the keys of [`NOT_NEIGHBOURS`]), or along the `heads_along` key
+    /// whatever its values (the sweep names it a homotopy: its jobs start from each
+    /// other), every other value equal.
     pub(super) fn neighbours(&self, job: usize) -> Vec<usize> {
+        let heads = self.sweep.heads.as_ref().map(|h| h.along.as_str());
         let mut out = Vec::new();
         for (a, axis) in self.sweep.vary.iter().enumerate() {
             let numeric = axis
                 .values
                 .iter()
                 .all(|v| matches!(v, toml::Value::Float(_) | toml::Value::Integer(_)));
-            if !numeric
+            if !(numeric || heads == Some(axis.key.as_str()))
                 || NOT_NEIGHBOURS.contains(&axis.key.as_str())
                 || self.sweep.continuation.as_deref() == Some(axis.key.as_str())
             {

@@ -102,5 +102,4 @@ impl Certifier<'_> {
         }
         planned
     }
-
 }
