@@ -324,8 +324,6 @@ pub fn refine(
         }
     }
     let mut out = Vec::with_capacity(cands.len());
-    // the lowest objective of the seeds converged so far (`strategy.stop_above_best`)
-    let mut best: Option<f64> = None;
     for (c, screened) in cands {
         // a screened point comes from the one-sub-step problem, with that problem's rows
         let screened = screened.as_ref().filter(|s| s.usable());
@@ -338,15 +336,7 @@ pub fn refine(
             perturbation: c.perturbation,
             screened,
         };
-        let told = best
-            .filter(|_| config.strategy.stop_above_best)
-            .map(|b| stop::below_best(config, b));
-        let seed_config = told.as_ref().unwrap_or(config);
-        let mut r = solve_seed(seed_config, c.seed, &start, &mut full, &mut pre, progress);
-        if r.converged {
-            let j = r.result.objective;
-            best = Some(best.map_or(j, |b| b.min(j)));
-        }
+        let mut r = solve_seed(config, c.seed, &start, &mut full, &mut pre, progress);
         r.origin = c.origin.clone();
         r.screened = screened.map(ScreenInfo::of);
         out.push(r);

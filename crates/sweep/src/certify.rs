@@ -71,9 +71,10 @@
 //! they are a search, and in a speed or mass sweep each round of them moves some jobs,
 //! whose new solutions are new starts for their neighbours (Fig. 4B: a third of 50-70
 //! starts per round, for as many rounds as were run). After those rounds, a round
-//! re-solves beaten jobs and, with `certify_follow_margin`, tries the neighbours along the
-//! other numeric keys of each job that the last round lowered by more than that fraction
-//! (no dominance check can see what a moved solution offers another mass or speed); these
+//! re-solves beaten jobs and, with `certify_follow_margin`, tries each job from the
+//! solution of a neighbour along the other numeric keys that a kept re-solve lowered by
+//! more than that fraction, once per solution (no dominance check can see what a moved
+//! solution offers another mass or speed); these
 //! rounds end: each kept re-solve lowers a job's objective by more than the margin. The
 //! rounds count across runs: a resumed sweep or `--certify-only` numbers its rounds on
 //! from the last one its jobs' `certify.json` record, so an ended exploration is not run
@@ -335,17 +336,13 @@ impl Certifier<'_> {
         let problem_of = |job: &str| self.index(job).map(|i| self.problems[i].clone());
         let pts = points(summary, self.out, &problem_of);
         // the round to plan is `rounds + 1`: neighbour starts only within the first ones,
-        // then only from the neighbours that the last round moved far enough
+        // then only from the neighbours that a re-solve moved far enough
         let starts = if progress.rounds < self.settings.explore_rounds {
             Starts::Explore
         } else {
-            match self.settings.follow_margin {
-                Some(margin) if progress.rounds > 0 => Starts::Follow {
-                    round: progress.rounds,
-                    margin,
-                },
-                _ => Starts::Repairs,
-            }
+            self.settings
+                .follow_margin
+                .map_or(Starts::Repairs, |margin| Starts::Follow { margin })
         };
         let planned = self.plan(summary, &pts, others, starts);
         if planned.is_empty() {

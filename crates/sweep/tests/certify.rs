@@ -474,7 +474,7 @@ fn a_job_moved_beyond_the_follow_margin_is_offered_to_its_neighbours() {
 
 /// A certification resumed on a folder that records its rounds numbers its rounds on
 /// from there: the exploring round is not run again, so the neighbour's new solution
-/// (which round 1 moved) is not tried without `certify_follow_margin`.
+/// (which round 1 moved) is not tried without `certify_follow_margin`, and once with it.
 #[test]
 fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
     let f = fixture();
@@ -502,6 +502,23 @@ fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
     assert_eq!((again.rounds, again.attempts, again.capped), (1, 0, false));
     let (_, alone) = certify_folder(&sweep, &opts.program, &opts.out, 2, &mut Silent).unwrap();
     assert_eq!((alone.rounds, alone.attempts), (1, 0));
+    // with `certify_follow_margin` added, the move recorded in round 1 is followed: the
+    // neighbour is tried from the moved solution in round 2, once
+    let follow = f.sweep(
+        "certify_explore_rounds = 1\ncertify_follow_margin = 0.005\n",
+        "speed = [1.1, 1.3]\nlambda = [0.7]\n",
+    );
+    for attempts in [1, 0] {
+        let (_, report) =
+            certify_folder(&follow, &opts.program, &opts.out, 2, &mut Silent).unwrap();
+        assert_eq!(report.attempts, attempts);
+    }
+    let state = CertifyRecord::read_in(&opts.out.join("speed=1.1_lambda=0.7"));
+    let last = state.attempts.last().unwrap();
+    assert_eq!(
+        (last.round, last.from.as_str()),
+        (2, "speed=1.3_lambda=0.7")
+    );
 }
 
 /// The `heads_along` key is a neighbour axis even when its values are words (the cost

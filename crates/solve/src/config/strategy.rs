@@ -111,14 +111,6 @@ pub struct StrategyConfig {
     pub stop_above: Option<f64>,
     /// Relative margin of `stop_above` (0 ..= 1).
     pub stop_margin: f64,
-    /// Each refined seed after the first that converged is told the best objective so far
-    /// as its `stop_above` (the lower of the two when `stop_above` is set too): a seed
-    /// whose intermediate stage converges above it by more than `stop_margin` stops
-    /// there, with the status [`crate::run::STOPPED_ABOVE`] and that stage's objective
-    /// in its record. Off by default: a stopped seed's optimum is not known, so the
-    /// distinct optima are those of the seeds that went on. The sweeps set it for their
-    /// searches (docs/solve.md, "Later seeds stop above the best").
-    pub stop_above_best: bool,
     /// Two converged seeds are the same optimum when their objectives agree within
     /// `reach_tolerance` (relative) and their signatures within these: stride time
     /// (relative), duty factor of each leg (absolute), peak prosthesis torque (fraction
@@ -186,7 +178,6 @@ impl Default for StrategyConfig {
             inherit_refinement: false,
             stop_above: None,
             stop_margin: 0.01,
-            stop_above_best: false,
             optimum_tolerance: OptimumTolerance::default(),
         }
     }

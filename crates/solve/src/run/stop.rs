@@ -19,14 +19,6 @@ pub(super) fn above_target(config: &Config, r: &StageResult) -> bool {
     })
 }
 
-/// `config` with the best objective of the seeds before as its target
-/// (`strategy.stop_above_best`): the lower of that and `strategy.stop_above`.
-pub(super) fn below_best(config: &Config, best: f64) -> Config {
-    let mut c = config.clone();
-    c.strategy.stop_above = Some(c.strategy.stop_above.map_or(best, |t| t.min(best)));
-    c
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,14 +73,14 @@ impl Certifier<'_> {
             || (chain_init.as_deref() == from_n && sn == 0)
     }
 
-    /// How much a re-solve kept in round `round` lowered job `k`'s objective, relative to
-    /// the objective before it (`None`: its current solution is not from that round, or the
-    /// one before had not converged).
-    pub(super) fn moved_in(&self, summary: &Summary, k: usize, round: usize) -> Option<f64> {
+    /// How much the re-solve that gave job `k` its current solution lowered its objective,
+    /// relative to the objective before it (`None`: the chain's own solution, or the one
+    /// before had not converged).
+    pub(super) fn moved(&self, summary: &Summary, k: usize) -> Option<f64> {
         let record = CertifyRecord::read_in(&job_dir(summary, self.out, &self.jobs[k].name));
         let current = record.current?;
         let a = record.attempts.iter().find(|a| a.number == current)?;
-        if a.round != round || !a.kept {
+        if !a.kept {
             return None;
         }
         let (before, after) = (a.previous?, a.objective?);

@@ -10,9 +10,10 @@ pub(super) enum Starts {
     Repairs,
     /// From every neighbour's solution not tried (`certify_explore_rounds`).
     Explore,
-    /// From the neighbours along the other varied numeric keys whose solution round
-    /// `round` lowered by more than `margin` of its objective (`certify_follow_margin`).
-    Follow { round: usize, margin: f64 },
+    /// From the neighbours along the other varied numeric keys whose current solution is
+    /// a re-solve that lowered its objective by more than `margin` of it
+    /// (`certify_follow_margin`), each solution once.
+    Follow { margin: f64 },
 }
 
 impl Certifier<'_> {
@@ -83,10 +84,10 @@ impl Certifier<'_> {
                         .chain(along)
                         .collect()
                 }
-                Starts::Follow { round, margin } => self
+                Starts::Follow { margin } => self
                     .neighbours(job)
                     .into_iter()
-                    .filter(|&n| self.moved_in(summary, n, round).is_some_and(|d| d > margin))
+                    .filter(|&n| self.moved(summary, n).is_some_and(|d| d > margin))
                     .collect(),
             };
             for n in from {

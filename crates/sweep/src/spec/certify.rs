@@ -22,11 +22,12 @@ pub struct CertifySettings {
     /// jobs that another solution beats, so that certification ends once the dominance
     /// repairs do (0: no neighbour starts at all).
     pub explore_rounds: usize,
-    /// After the exploring rounds, a job whose solution the last round lowered by more
-    /// than this fraction of its objective is offered to its neighbours along the other
-    /// varied numeric keys (mass, speed) in the next round (`certify_follow_margin`,
-    /// `0 < f < 1`; absent: never). Those neighbours are other problems, so no dominance
-    /// check can see what the moved solution offers them; only a start from it can.
+    /// After the exploring rounds, a job whose current solution is a re-solve that lowered
+    /// its objective by more than this fraction is offered to its neighbours along the
+    /// other varied numeric keys (mass, speed) that were not tried from it, in the next
+    /// round (`certify_follow_margin`, `0 < f < 1`; absent: never). Those neighbours are
+    /// other problems, so no dominance check can see what the moved solution offers them;
+    /// only a start from it can.
     pub follow_margin: Option<f64>,
 }
 
