@@ -7,7 +7,7 @@
 //! certify_rounds = 5               # chains (crate::certify), its rounds cap and margin
 //! certify_margin = 1e-4
 //! certify_explore_rounds = 1       # optional: neighbour starts in the first rounds only
-//! certify_follow_margin = 0.005    # optional: then from neighbours a round moved by > 0.5%
+//! certify_follow_margin = 0.005    # optional: then from neighbours a re-solve moved > 0.5%
 //! heads_along = "prosthesis.mass_factor"  # optional: each chain's first job starts from
 //! heads_from = 1.0                 # the first job of its neighbour along this key, nearer
 //!                                  # to this value; the chain at the value starts cold
