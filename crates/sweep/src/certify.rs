@@ -364,10 +364,6 @@ impl Certifier<'_> {
     pub(crate) fn resolve(&self, progress: &Progress, k: usize) -> Resolve {
         let p = &progress.round[k].0;
         let mut job = self.jobs[p.job].clone();
-        // a re-solve asks where this start leads: one seed from it, not the perturbed
-        // seeds a sweep may ask of its chain jobs (`figS3-non-amputee`'s two seeds made
-        // the re-solve of a job from its own optimum, found by another sweep, take 615 s)
-        job.sets.push("strategy.init_seeds=1".to_string());
         if let Some(target) = p.target {
             job.sets.push(format!("strategy.stop_above={target:?}"));
         }

@@ -191,15 +191,10 @@ fn a_planted_worse_job_is_re_solved_from_the_solution_that_beats_it_and_certifie
         f.runs(),
         ["out/lambda=0.9/attempts/1 init=out/lambda=0.7/solution.json"]
     );
-    // the re-solve, kept only below the job's objective, is told to stop short of it,
-    // and refines its start once
+    // the re-solve, kept only below the job's objective, is told to stop short of it
     let command = std::fs::read_to_string(job.join("attempts/1/command.txt")).unwrap();
     assert!(
         command.contains(&format!("--set strategy.stop_above={planted_j:?} ")),
-        "{command}"
-    );
-    assert!(
-        command.contains("--set strategy.init_seeds=1 "),
         "{command}"
     );
     assert_eq!(text(s, "lambda=0.9", "certified"), "true");
