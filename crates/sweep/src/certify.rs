@@ -230,6 +230,8 @@ pub(crate) struct Progress {
     /// Rounds started before its last opening: 0, or the rounds when another sweep's
     /// change opened it again ([`Progress::reopen`]); the rounds cap counts from here.
     opened: usize,
+    /// Rounds its folder recorded when it started ([`Progress::after`]).
+    resumed: usize,
     /// Whether the rounds cap stopped it.
     capped: bool,
     /// Re-solves planned so far.
@@ -251,6 +253,7 @@ impl Progress {
         Self {
             rounds,
             opened: rounds,
+            resumed: rounds,
             ..Self::default()
         }
     }
@@ -448,7 +451,8 @@ impl Certifier<'_> {
         let mut pts = points(summary, self.out, &problem_of);
         pts.extend(others.points.iter().cloned());
         let mut report = mark(summary, self.out, &pts, margin);
-        report.rounds = progress.rounds;
+        // the rounds this run made (the summary's `rounds` counts those of all runs)
+        report.rounds = progress.rounds - progress.resumed;
         report.capped = progress.capped;
         report.attempts = progress.attempts;
         report.repaired = progress.repaired.clone();

@@ -499,9 +499,9 @@ fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
         .unwrap()
         .certification
         .unwrap();
-    assert_eq!((again.rounds, again.attempts, again.capped), (1, 0, false));
+    assert_eq!((again.rounds, again.attempts, again.capped), (0, 0, false));
     let (_, alone) = certify_folder(&sweep, &opts.program, &opts.out, 2, &mut Silent).unwrap();
-    assert_eq!((alone.rounds, alone.attempts), (1, 0));
+    assert_eq!((alone.rounds, alone.attempts), (0, 0));
     // with `certify_follow_margin` added, the move recorded in round 1 is followed: the
     // neighbour is tried from the moved solution in round 2, once
     let follow = f.sweep(
