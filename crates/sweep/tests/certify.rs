@@ -76,6 +76,21 @@ impl Fixture {
         }
     }
 
+    /// Options into `out` after the chains of `sweep` ran there without certification and
+    /// `job`'s solution was replaced by the worse point `t` (at lambda 0.7): the next
+    /// `run` resumes the chains and certifies.
+    fn planted(&self, sweep: &Sweep, out: &str, job: &str, t: f64) -> RunOptions {
+        let mut opts = RunOptions {
+            certify: false,
+            ..self.options(out)
+        };
+        run(sweep, &opts, &mut Silent).unwrap();
+        plant(&opts.out.join(job), t, 0.7);
+        opts.resume = true;
+        opts.certify = true;
+        opts
+    }
+
     /// Lines of runs.txt (`<out> init=<file>`), each `--out` relative to the root.
     fn runs(&self) -> Vec<String> {
         let text = std::fs::read_to_string(self.root.join("runs.txt")).unwrap_or_default();
@@ -403,14 +418,7 @@ fn neighbour_starts_stop_after_the_explore_rounds() {
     for (explore, rounds, attempts, repaired) in [(1, 1, 2, true), (0, 0, 0, false)] {
         let sweep = f.sweep(&format!("certify_explore_rounds = {explore}\n"), vary);
         let out = format!("explore{explore}");
-        let mut opts = RunOptions {
-            certify: false,
-            ..f.options(&out)
-        };
-        run(&sweep, &opts, &mut Silent).unwrap();
-        plant(&opts.out.join(job), 0.1, 0.7);
-        opts.resume = true;
-        opts.certify = true;
+        let opts = f.planted(&sweep, &out, job, 0.1);
         let outcome = run(&sweep, &opts, &mut Silent).unwrap();
         let report = outcome.certification.unwrap();
         assert_eq!(
@@ -444,14 +452,7 @@ fn a_job_moved_beyond_the_follow_margin_is_offered_to_its_neighbours() {
         let top = format!("certify_explore_rounds = 1\ncertify_follow_margin = {follow}\n");
         let sweep = f.sweep(&top, vary);
         let out = format!("follow{follow}");
-        let mut opts = RunOptions {
-            certify: false,
-            ..f.options(&out)
-        };
-        run(&sweep, &opts, &mut Silent).unwrap();
-        plant(&opts.out.join(job), 0.1, 0.7);
-        opts.resume = true;
-        opts.certify = true;
+        let opts = f.planted(&sweep, &out, job, 0.1);
         let outcome = run(&sweep, &opts, &mut Silent).unwrap();
         let report = outcome.certification.unwrap();
         assert_eq!(
@@ -482,14 +483,7 @@ fn a_resumed_certification_goes_on_after_the_rounds_its_folder_records() {
         "certify_explore_rounds = 1\n",
         "speed = [1.1, 1.3]\nlambda = [0.7]\n",
     );
-    let mut opts = RunOptions {
-        certify: false,
-        ..f.options("resumed")
-    };
-    run(&sweep, &opts, &mut Silent).unwrap();
-    plant(&opts.out.join("speed=1.3_lambda=0.7"), 0.1, 0.7);
-    opts.resume = true;
-    opts.certify = true;
+    let opts = f.planted(&sweep, "resumed", "speed=1.3_lambda=0.7", 0.1);
     let first = run(&sweep, &opts, &mut Silent)
         .unwrap()
         .certification
@@ -533,14 +527,7 @@ fn jobs_along_a_heads_key_of_words_are_tried_from_each_other() {
         "cost_model = [\"force-squared\", \"alexander-minetti\", \"work\"]\nlambda = [0.7]\n",
     );
     let root = "cost_model=alexander-minetti_lambda=0.7";
-    let mut opts = RunOptions {
-        certify: false,
-        ..f.options("words")
-    };
-    run(&sweep, &opts, &mut Silent).unwrap();
-    plant(&opts.out.join(root), 0.1, 0.7);
-    opts.resume = true;
-    opts.certify = true;
+    let opts = f.planted(&sweep, "words", root, 0.1);
     let outcome = run(&sweep, &opts, &mut Silent).unwrap();
     let report = outcome.certification.unwrap();
     assert_eq!(report.repaired, [root]);
