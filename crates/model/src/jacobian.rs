@@ -342,6 +342,54 @@ pub fn forward_dynamics_weighted_jacobian(
         adjoints.extend_from_slice(&ws.zq);
         adjoints.extend_from_slice(&ws.zr[..nr]);
     }
+    ws.adjoints = adjoints;
+    weighted_rows(model, ws, q, qd, contacts, stab, out);
+    Ok(())
+}
+
+/// The weighted rows of [`forward_dynamics_weighted_jacobian`]'s last call, re-evaluated
+/// at `(q, qd)` with that call's solution `[qdd; forces]` and adjoints held fixed: the
+/// rows `-mu' dR/d[q, qd, u]` of the residual `R = K(q) z - r(q, qd, u)` at the old `z`.
+///
+/// `K` depends on `q` alone, so along the velocities (the same `q` as that call) the
+/// derivative of these rows is the derivative of the weighted Jacobian itself in its
+/// velocity columns: `d2 (w' z) / dqd dqd = -mu' d2R/dqd2`, with no term through `z`.
+/// That is what the dynamics curvature needs, for a residual pass instead of a whole
+/// forward-dynamics solve. Their position columns miss the term through `z`
+/// (`-mu' dK/dq dz/dqd`) and are not the Jacobian's.
+///
+/// # Panics
+/// If `out` does not hold that call's number of rows (`m x (2 nq + nu)`).
+pub fn forward_dynamics_weighted_rows_at_solution(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    contacts: &ContactSet,
+    stab: Stabilization,
+    out: &mut [f64],
+) {
+    weighted_rows(model, ws, q, qd, contacts, stab, out);
+}
+
+/// `out[i] = -mu_i' dR/d[q, qd, u]` for the adjoints in `ws.adjoints` at the solution in
+/// `ws.data`, the residual's tangents taken at `(q, qd)`.
+fn weighted_rows(
+    model: &Model,
+    ws: &mut JacobianWorkspace,
+    q: &[f64],
+    qd: &[f64],
+    contacts: &ContactSet,
+    stab: Stabilization,
+    out: &mut [f64],
+) {
+    let nq = model.nq();
+    let nu = model.n_controls();
+    let nr = contacts.n_rows();
+    let nw = nq + nr;
+    let ncol = 2 * nq + nu;
+    let adjoints = std::mem::take(&mut ws.adjoints);
+    assert_eq!(out.len(), adjoints.len() / nw * ncol, "weighted rows");
     seed_solution(ws, nq, nr);
     let mut start = 0;
     while start < 2 * nq {
@@ -372,7 +420,6 @@ pub fn forward_dynamics_weighted_jacobian(
         }
     }
     ws.adjoints = adjoints;
-    Ok(())
 }
 
 /// The impact map in `f64` with exact Jacobians with respect to `q` and `qd_minus`

@@ -83,8 +83,9 @@ pub use dynamics::{
 };
 pub use error::ModelError;
 pub use jacobian::{
-    forward_dynamics_jacobian, forward_dynamics_weighted_jacobian, impact_jacobian,
-    DynamicsJacobian, ImpactJacobian, JacobianWorkspace,
+    forward_dynamics_jacobian, forward_dynamics_weighted_jacobian,
+    forward_dynamics_weighted_rows_at_solution, impact_jacobian, DynamicsJacobian, ImpactJacobian,
+    JacobianWorkspace,
 };
 pub use kinematics::{
     angular_momentum_about, center_of_mass, kinetic_energy, linear_momentum, point_position,

@@ -1,8 +1,9 @@
 //! The predictor along the front (`strategy.lambda_predictor`): the tangent of the
 //! primal-dual solution in lambda, from the KKT system, is the derivative of the solution
 //! path (checked against central differences of solutions), and it moves a solution at
-//! lambda_0 much closer to the solution at lambda_1 than the solution itself is (to first
-//! order the distance falls from O(d lambda) to O(d lambda^2)), on a reduced problem.
+//! lambda_0 much closer to the solution at lambda_1 than the solution itself is: its
+//! distance falls like d lambda^2 where the solution's falls like d lambda (checked at two
+//! step sizes), on a reduced problem.
 //!
 //! Both hold only while the active set holds: where a free variable or an inactive row
 //! reaches its bound the path bends. The step is therefore taken inside the stretch the
@@ -115,7 +116,9 @@ fn the_tangent_is_the_solution_paths_derivative_and_its_step_lands_much_closer_t
         &dg,
         (&rows.lower, &rows.upper),
     );
-    let step = (0.5 * reach).min(0.02);
+    // at most 0.01: from the cold solve's optimum at lambda 0.5 the path bends within 0.02
+    // (there the solution moves 2.4 times its tangent's step), beyond first order
+    let step = (0.5 * reach).min(0.01);
     eprintln!("the active set holds for d lambda < {reach:.3e}; step {step:.3e}");
     assert!(step > 1e-5, "too short a stretch to test on: {reach}");
 
@@ -134,22 +137,37 @@ fn the_tangent_is_the_solution_paths_derivative_and_its_step_lands_much_closer_t
     assert!(size > 1e-3, "the path must move: {size}");
     assert!(err < 0.1 * size, "{err} vs {size}");
 
-    // the predictor's step
-    let l1 = l0 + step;
-    let c1 = config(l1);
-    let (x1, m1) = solve_from(&c1, x0, &m0);
-    let problem1 = c1.problem().unwrap();
-    let (x_pred, _) = predict(&c1, &problem1, x0, &m0, l0).unwrap();
-    let plain = distance(x0, &x1);
-    let predicted = distance(&x_pred, &x1);
-    // the multipliers' tangent itself (the predictor moves only the equality rows' ones)
-    let y_pred: Vec<f64> = m0.g.iter().zip(&t.dy).map(|(y, d)| y + step * d).collect();
-    let (plain_y, predicted_y) = (distance(&m0.g, &m1.g), distance(&y_pred, &m1.g));
-    eprintln!(
-        "lambda {l0} -> {l1}: |x0 - x1| = {plain:.3e}, |x_pred - x1| = {predicted:.3e}; \
-         |y0 - y1| = {plain_y:.3e}, |y_pred - y1| = {predicted_y:.3e}"
+    // the predictor's step, at two step sizes: with a true tangent the predicted point's
+    // distance to the solution falls like the step squared, the solution's own distance
+    // like the step (how much closer the prediction lands at one size depends on the
+    // path's curvature there, which differs between local optima)
+    let mut dist = Vec::new();
+    for s in [step, 0.5 * step] {
+        let l1 = l0 + s;
+        let c1 = config(l1);
+        let (x1, m1) = solve_from(&c1, x0, &m0);
+        let problem1 = c1.problem().unwrap();
+        let (x_pred, _) = predict(&c1, &problem1, x0, &m0, l0).unwrap();
+        let plain = distance(x0, &x1);
+        let predicted = distance(&x_pred, &x1);
+        // the multipliers' tangent itself (the predictor moves only the equality rows' ones)
+        let y_pred: Vec<f64> = m0.g.iter().zip(&t.dy).map(|(y, d)| y + s * d).collect();
+        let (plain_y, predicted_y) = (distance(&m0.g, &m1.g), distance(&y_pred, &m1.g));
+        eprintln!(
+            "lambda {l0} -> {l1}: |x0 - x1| = {plain:.3e}, |x_pred - x1| = {predicted:.3e}; \
+             |y0 - y1| = {plain_y:.3e}, |y_pred - y1| = {predicted_y:.3e}"
+        );
+        assert!(plain > 1e-4, "the step must move the solution: {plain}");
+        assert!(predicted < 0.5 * plain, "{predicted} vs {plain}");
+        assert!(predicted_y < 0.5 * plain_y, "{predicted_y} vs {plain_y}");
+        dist.push((plain, predicted));
+    }
+    let (plain_ratio, predicted_ratio) = (dist[0].0 / dist[1].0, dist[0].1 / dist[1].1);
+    eprintln!("halving the step: the solution's distance / {plain_ratio:.2}, the prediction's / {predicted_ratio:.2}");
+    // a wrong tangent leaves the prediction a first-order distance: both ratios alike
+    assert!(predicted_ratio > 3.0, "second order: {predicted_ratio}");
+    assert!(
+        predicted_ratio > 1.5 * plain_ratio,
+        "{predicted_ratio} against {plain_ratio}"
     );
-    assert!(plain > 1e-4, "the step must move the solution: {plain}");
-    assert!(predicted < 0.25 * plain, "{predicted} vs {plain}");
-    assert!(predicted_y < 0.5 * plain_y, "{predicted_y} vs {plain_y}");
 }

@@ -5,8 +5,9 @@
 
 use crate::problem::{GaitProblem, Prosthesis};
 use gaitopt_model::{
-    forward_dynamics, forward_dynamics_jacobian, forward_dynamics_weighted_jacobian, ContactSet,
-    Data, DynamicsJacobian, JacobianWorkspace, ModelError,
+    forward_dynamics, forward_dynamics_jacobian, forward_dynamics_weighted_jacobian,
+    forward_dynamics_weighted_rows_at_solution, ContactSet, Data, DynamicsJacobian,
+    JacobianWorkspace, ModelError,
 };
 
 /// Reusable buffers for dynamics evaluations of one problem.
@@ -123,6 +124,30 @@ impl StageDynamics {
         )?;
         fold_passive_rows(problem, nq, self.nu, out);
         Ok(())
+    }
+
+    /// The rows of the last [`StageDynamics::weighted_jacobian`] at the state `x` of the
+    /// same positions, its solution and adjoints held fixed
+    /// ([`gaitopt_model::forward_dynamics_weighted_rows_at_solution`]): their velocity
+    /// columns differenced along the velocities are the weighted curvature there.
+    pub fn weighted_rows_at_solution(
+        &mut self,
+        problem: &GaitProblem,
+        contacts: &ContactSet,
+        x: &[f64],
+        out: &mut [f64],
+    ) {
+        let nq = self.nq;
+        forward_dynamics_weighted_rows_at_solution(
+            &problem.model,
+            &mut self.ws,
+            &x[..nq],
+            &x[nq..],
+            contacts,
+            problem.stabilization,
+            out,
+        );
+        fold_passive_rows(problem, nq, self.nu, out);
     }
 
     /// The controls actually applied at the last evaluation (passive torque filled in).

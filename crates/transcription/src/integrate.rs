@@ -10,13 +10,13 @@
 #![allow(clippy::needless_range_loop)] // dense index arithmetic reads best with indices
 
 mod chain;
+mod dynamics_curvature;
 mod second_order;
 
 pub(crate) use chain::{chain_rows, ControlChain, TermGeometry};
 
-pub(crate) use second_order::{
-    add_curvature, chain_state_curvature, sym_add, weighted_curvature, FdBuffers,
-};
+pub(crate) use dynamics_curvature::{add_curvature, weighted_curvature, FdBuffers};
+pub(crate) use second_order::{chain_state_curvature, sym_add};
 pub use second_order::{SampleWeight, SegmentWeights};
 
 use crate::dynamics::StageDynamics;
@@ -94,6 +94,10 @@ pub struct SegmentResult {
     /// `sum over stages of w D' H D`, the curvature of the cost terms in their own inputs
     /// chained through the first-order sensitivities `D` of those inputs (symmetric).
     pub cost_curvature: Vec<f64>,
+    /// With [`Integrator::set_record`]: every RK4 stage of the pass, for the second-order
+    /// pass at the same point ([`Integrator::segment_hessian`]), which then need not
+    /// integrate again.
+    pub(crate) stages: Vec<second_order::Stage>,
 }
 
 /// Workspace for integrating segments of one problem.
@@ -183,6 +187,12 @@ impl Integrator {
     /// [`Integrator::with_sensitivities`] (for the block Hessian).
     pub fn set_cost_curvature(&mut self, on: bool) {
         self.curvature = on;
+    }
+
+    /// Keep every stage of [`Integrator::with_sensitivities`] in its result
+    /// ([`SegmentResult`]'s stages; the buffers are exchanged, not copied).
+    pub fn set_record(&mut self, on: bool) {
+        self.record = on;
     }
 
     /// Number of segment parameters.
@@ -433,6 +443,12 @@ impl Integrator {
                     m[c * np + r] = m[r * np + c];
                 }
             }
+        }
+        if self.record {
+            std::mem::swap(&mut self.stages, &mut out.stages);
+            out.stages.truncate(substeps * 4);
+        } else {
+            out.stages.clear();
         }
         Ok(())
     }

@@ -108,7 +108,7 @@ impl GaitNlp {
         );
         let (x_lower, x_upper) = bounds::variable_bounds(&problem, &layout);
         let mut nlp = Self {
-            integrator: Integrator::new(&problem),
+            integrator: recording_integrator(&problem),
             impact_data: Data::new(&problem.model),
             impact_ws: JacobianWorkspace::new(&problem.model),
             layout,
@@ -420,4 +420,12 @@ impl gaitopt_ipopt::Problem for GaitNlp {
 /// A failed evaluation as Ipopt's recoverable error (it shortens the step).
 fn recoverable(e: EvalFailure) -> gaitopt_ipopt::EvalError {
     gaitopt_ipopt::EvalError::recoverable(e.to_string())
+}
+
+/// The evaluation's integrator: it keeps each segment's RK4 stages in the cache, so the
+/// exact Hessian at the same point does not integrate the segments again.
+fn recording_integrator(problem: &GaitProblem) -> Integrator {
+    let mut integrator = Integrator::new(problem);
+    integrator.set_record(true);
+    integrator
 }

@@ -69,18 +69,68 @@ impl TermGeometry {
                 }
             }
         }
-        // sparse-sparse
-        for (ai, da) in sparse.iter().enumerate() {
-            for (bi, db) in sparse.iter().enumerate() {
-                let hab = w * hm[ai][bi];
-                if hab == 0.0 {
-                    continue;
+        add_sparse_sparse(m, np, w, hm, sparse);
+    }
+
+    /// The part of [`TermGeometry::add`] that is not a state-space weight when the
+    /// term's `v = a' x` is linear in the state: the cross terms of `udot` (and `T`) with
+    /// `v` and the sparse-sparse block. The rest, `w H_vv g g'` and `w H_uv (d_u g' + g d_u')`
+    /// with `g = ds' a`, is `ds' (w H_vv a a') ds` and a cross weight `w H_uv a` on control
+    /// `k`, which the caller takes through the stage tangent in one product.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_outside_state(
+        &self,
+        m: &mut [f64],
+        w: f64,
+        hm: &[[f64; 3]; 3],
+        k: usize,
+        sc: f64,
+        udot: f64,
+        g: &[f64],
+    ) {
+        let np = self.np;
+        let (a, b) = (self.col_s0 + k, self.col_s1 + k);
+        let d0 = [(a, (1.0 - self.theta) * sc), (b, self.theta * sc)];
+        let d1 = [
+            (a, -sc / self.h_seg),
+            (b, sc / self.h_seg),
+            (self.col_t, -udot / self.t_phase),
+        ];
+        let hav = w * hm[1][2];
+        if hav != 0.0 {
+            for &(j, vj) in d1.iter() {
+                let f = hav * vj;
+                for c in 0..=j {
+                    m[j * np + c] += f * g[c];
                 }
-                for &(i, vi) in da.iter() {
-                    for &(j, vj) in db.iter() {
-                        if i >= j {
-                            m[i * np + j] += hab * vi * vj;
-                        }
+                for r in j..np {
+                    m[r * np + j] += f * g[r];
+                }
+            }
+        }
+        add_sparse_sparse(m, np, w, hm, [&d0, &d1]);
+    }
+}
+
+/// `w d_a' H_ab d_b` over the sparse sensitivities `d0` (of `u`) and `d1` (of `udot`),
+/// lower triangle.
+fn add_sparse_sparse(
+    m: &mut [f64],
+    np: usize,
+    w: f64,
+    hm: &[[f64; 3]; 3],
+    sparse: [&[(usize, f64)]; 2],
+) {
+    for (ai, da) in sparse.iter().enumerate() {
+        for (bi, db) in sparse.iter().enumerate() {
+            let hab = w * hm[ai][bi];
+            if hab == 0.0 {
+                continue;
+            }
+            for &(i, vi) in da.iter() {
+                for &(j, vj) in db.iter() {
+                    if i >= j {
+                        m[i * np + j] += hab * vi * vj;
                     }
                 }
             }

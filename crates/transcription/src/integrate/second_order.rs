@@ -3,26 +3,30 @@
 //! weighted sum of the contact forces at the segment start.
 //!
 //! Second-order adjoint of the RK4 recursion. The forward pass (the first-order one, with
-//! every stage recorded) gives each stage's input `Y_i` and its tangent `dY_i/dp`; a
+//! every stage recorded: the evaluation cache's at the same point, else one of its own)
+//! gives each stage's input `Y_i` and its tangent `dY_i/dp`; a
 //! backward pass gives the adjoint `kbar_i` of each stage derivative `k_i = F(Y_i, u, udot)`.
 //! The Hessian is then the sum over the nonlinear operations of adjoint times curvature in
 //! the forward tangents:
 //! - `dY' [d2 (kbar' F) / dY du] dY` per stage: the dynamics part by forward differences of
-//!   the exact dynamics Jacobian along the 18 state directions (the dynamics are linear in
-//!   the controls), the cost part exactly (second-order dual numbers in each cost term's
-//!   three inputs);
+//!   the weighted dynamics Jacobian along the 18 state directions (the dynamics are
+//!   linear in the controls; `dynamics_curvature.rs`), the cost part exactly (second-order
+//!   dual numbers in each cost term's three inputs; the terms in the velocity `v = a' x`
+//!   become state-space weights, taken through the stage's tangent with the dynamics'
+//!   in dense products);
 //! - the products of the step `h(T)` with stage derivatives (`y+ = y + h/6 sum w_i k_i`,
 //!   `Y_i = y + a_i h k_(i-1)`), bilinear in `T` and `k`;
 //! - the control rates `udot = sc (s1 - s0) N / T`, curved in `T`.
 
 use super::{
-    stage_cost, ControlChain, Integrator, SegmentInput, TermGeometry, STAGE_OFFSET, STAGE_WEIGHT,
+    add_curvature, stage_cost, weighted_curvature, ControlChain, FdBuffers, Integrator,
+    SegmentInput, TermGeometry, STAGE_OFFSET, STAGE_WEIGHT,
 };
 use crate::problem::GaitProblem;
+use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
+use faer::Parallelism;
 use gaitopt_model::ModelError;
-
-/// Relative step of the forward differences of the dynamics Jacobian.
-const FD_STEP: f64 = 1e-7;
 
 /// What the segment's element weighs.
 #[derive(Clone, Copy, Debug)]
@@ -122,83 +126,6 @@ impl Workspace {
     }
 }
 
-/// Buffers of [`weighted_curvature`].
-#[derive(Clone, Debug, Default)]
-pub(crate) struct FdBuffers {
-    xp: Vec<f64>,
-    base_rows: Vec<f64>,
-    rows: Vec<f64>,
-}
-
-impl FdBuffers {
-    /// The weighted rows at the base point of the last [`weighted_curvature`]
-    /// (`m x (nx + nu)`): its first derivatives.
-    pub(crate) fn base_rows(&self) -> &[f64] {
-        &self.base_rows
-    }
-}
-
-/// Forward differences of the weighted dynamics Jacobian along the state directions at
-/// `(x, u)`: for each of the weight vectors `w_i` on `[qdd; forces]` (`nq + n_rows` each,
-/// one after another), `out[(i nx + j) ncol + c] = d (w_i' d[qdd; forces] / d[x, u]_c) / d x_j`
-/// (`ncol = nx + nu`). The dynamics are linear in the controls, so these hold every second
-/// derivative the weights see. Each direction costs one weighted Jacobian (one KKT solve
-/// per weight vector, [`gaitopt_model::forward_dynamics_weighted_jacobian`]) instead of a
-/// whole one (one solve per column).
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn weighted_curvature(
-    dyn_: &mut crate::dynamics::StageDynamics,
-    problem: &GaitProblem,
-    contacts: &gaitopt_model::ContactSet,
-    x: &[f64],
-    u: &[f64],
-    weights: &[f64],
-    fd: &mut FdBuffers,
-    out: &mut Vec<f64>,
-) -> Result<(), ModelError> {
-    let nx = x.len();
-    dyn_.weighted_jacobian(problem, contacts, x, u, weights, &mut fd.base_rows)?;
-    let ncol = nx + problem.nu();
-    let m = fd.base_rows.len() / ncol;
-    out.clear();
-    out.resize(m * nx * ncol, 0.0);
-    for j in 0..nx {
-        let hj = FD_STEP * (1.0 + x[j].abs());
-        fd.xp.clear();
-        fd.xp.extend_from_slice(x);
-        fd.xp[j] += hj;
-        dyn_.weighted_jacobian(problem, contacts, &fd.xp, u, weights, &mut fd.rows)?;
-        for i in 0..m {
-            let dst = &mut out[(i * nx + j) * ncol..(i * nx + j + 1) * ncol];
-            let (a, b) = (
-                &fd.rows[i * ncol..(i + 1) * ncol],
-                &fd.base_rows[i * ncol..(i + 1) * ncol],
-            );
-            for c in 0..ncol {
-                dst[c] = (a[c] - b[c]) / hj;
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Adds one weight vector's curvature `t` (`nx x (nx + nu)`, from [`weighted_curvature`])
-/// to `w_xx` (`nx x nx`, symmetrised) and `w_xu` (`nx x nu`).
-pub(crate) fn add_curvature(t: &[f64], nx: usize, nu: usize, w_xx: &mut [f64], w_xu: &mut [f64]) {
-    let ncol = nx + nu;
-    for j in 0..nx {
-        let row = &t[j * ncol..(j + 1) * ncol];
-        for c in 0..nx {
-            let v = 0.5 * row[c];
-            w_xx[j * nx + c] += v;
-            w_xx[c * nx + j] += v;
-        }
-        for c in 0..nu {
-            w_xu[j * nu + c] += row[nx + c];
-        }
-    }
-}
-
 /// Adds `v` to the symmetric pair `(r, c)` of a lower-triangle accumulator: the full matrix
 /// gains `v` at both `(r, c)` and `(c, r)` (`2 v` on the diagonal).
 #[inline]
@@ -227,49 +154,38 @@ pub(crate) fn chain_state_curvature(
 ) {
     let nx = ds.len() / np;
     let nu = controls.c0.len();
-    // m = W_xx ds (nx x np)
-    m[..nx * np].fill(0.0);
-    for j in 0..nx {
-        let mr = &mut m[j * np..(j + 1) * np];
-        for l in 0..nx {
-            let w = w_xx[j * nx + l];
-            if w != 0.0 {
-                let src = &ds[l * np..(l + 1) * np];
-                for (a, b) in mr.iter_mut().zip(src) {
-                    *a += w * b;
-                }
-            }
-        }
-    }
-    // h += ds' m (lower triangle)
-    for j in 0..nx {
-        let dr = &ds[j * np..(j + 1) * np];
-        let mr = &m[j * np..(j + 1) * np];
-        for a in 0..np {
-            let da = dr[a];
-            if da != 0.0 {
-                let row = &mut h[a * np..a * np + a + 1];
-                for (hv, mv) in row.iter_mut().zip(mr) {
-                    *hv += da * mv;
-                }
-            }
-        }
-    }
+    let ds_m = faer::mat::from_row_major_slice(ds, nx, np);
+    // m = W_xx ds (nx x np), then h += ds' m on the lower triangle: dense products
+    // (faer's small-matrix kernels, 2-4x fewer instructions than the loops they replaced)
+    matmul(
+        faer::mat::from_row_major_slice_mut(&mut m[..nx * np], nx, np),
+        faer::mat::from_row_major_slice(w_xx, nx, nx),
+        ds_m,
+        None,
+        1.0,
+        Parallelism::None,
+    );
+    triangular::matmul(
+        faer::mat::from_row_major_slice_mut(&mut h[..np * np], np, np),
+        BlockStructure::TriangularLower,
+        ds_m.transpose(),
+        BlockStructure::Rectangular,
+        faer::mat::from_row_major_slice(&m[..nx * np], nx, np),
+        BlockStructure::Rectangular,
+        Some(1.0),
+        1.0,
+        Parallelism::None,
+    );
     let Some(w_xu) = w_xu else { return };
     // p = ds' W_xu (np x nu); cross terms onto the control columns
-    p[..np * nu].fill(0.0);
-    for j in 0..nx {
-        let dr = &ds[j * np..(j + 1) * np];
-        let wr = &w_xu[j * nu..(j + 1) * nu];
-        for a in 0..np {
-            let da = dr[a];
-            if da != 0.0 {
-                for k in 0..nu {
-                    p[a * nu + k] += da * wr[k];
-                }
-            }
-        }
-    }
+    matmul(
+        faer::mat::from_row_major_slice_mut(&mut p[..np * nu], np, nu),
+        ds_m.transpose(),
+        faer::mat::from_row_major_slice(w_xu, nx, nu),
+        None,
+        1.0,
+        Parallelism::None,
+    );
     for a in 0..np {
         for k in 0..nu {
             let v = p[a * nu + k];
@@ -308,12 +224,13 @@ impl Integrator {
     /// Adds the Hessian of the segment element weighted by `w` to `out` (`np x np`, full
     /// symmetric). Runs its own forward pass (the cached first-order results are not
     /// touched).
-    pub fn segment_hessian(
+    pub(crate) fn segment_hessian(
         &mut self,
         problem: &GaitProblem,
         seg: &SegmentInput,
         substeps: usize,
         w: &SegmentWeights,
+        recorded: Option<&[Stage]>,
         out: &mut [f64],
     ) -> Result<(), ModelError> {
         let (nq, nx, nu) = (self.nq, self.nx, self.nu);
@@ -338,14 +255,23 @@ impl Integrator {
             col_t: nx + 2 * nu,
         };
 
+        // the stages of the first-order pass at this point when the caller kept them
+        // (the evaluation cache records them), else a forward pass of its own
         let mut scratch = super::SegmentResult::default();
-        self.record = true;
-        let curvature = self.curvature;
-        self.curvature = false;
-        let fwd = self.with_sensitivities(problem, seg, substeps, &mut scratch);
-        self.record = false;
-        self.curvature = curvature;
-        fwd?;
+        let recorded = recorded.filter(|st| st.len() >= substeps * 4);
+        if recorded.is_none() {
+            let (record, curvature) = (self.record, self.curvature);
+            self.record = true;
+            self.curvature = false;
+            let fwd = self.with_sensitivities(problem, seg, substeps, &mut scratch);
+            self.record = record;
+            self.curvature = curvature;
+            if let Err(e) = fwd {
+                self.stages = std::mem::take(&mut scratch.stages);
+                return Err(e);
+            }
+        }
+        let stages: &[Stage] = recorded.unwrap_or(&scratch.stages);
 
         let mut ws = std::mem::replace(&mut self.so, Workspace::new(0, 0, 0));
         ws.h.fill(0.0);
@@ -353,10 +279,10 @@ impl Integrator {
         ws.ybar[..nx].copy_from_slice(w.mu_x);
         ws.ybar[nx] = w.kappa[0];
         ws.ybar[nx + 1] = w.kappa[1];
-        self.adjoint_pass(&mut ws, &s, w);
-        let result = self.dynamics_curvature_pass(&mut ws, &s, problem, seg, w);
+        self.adjoint_pass(&mut ws, &s, w, stages);
+        let result = self.dynamics_curvature_pass(&mut ws, &s, problem, seg, w, stages);
         if result.is_ok() {
-            self.stage_pass(&mut ws, &s, problem);
+            self.stage_pass(&mut ws, &s, problem, stages);
             for r in 0..np {
                 for c in 0..=r {
                     let v = ws.h[r * np + c];
@@ -368,13 +294,16 @@ impl Integrator {
             }
         }
         self.so = ws;
+        if recorded.is_none() {
+            self.stages = std::mem::take(&mut scratch.stages);
+        }
         result
     }
 
     /// Pass 1: the first-order adjoint of every stage (it does not depend on the
     /// curvature), so that a stage's dynamics curvature can be taken together with the
     /// other stages that share it.
-    fn adjoint_pass(&self, ws: &mut Workspace, s: &Steps, w: &SegmentWeights) {
+    fn adjoint_pass(&self, ws: &mut Workspace, s: &Steps, w: &SegmentWeights, stages: &[Stage]) {
         let (nq, nx, nz, ncol, h) = (s.nq, s.nx, s.nz, s.ncol, s.h);
         let nst = s.substeps * 4;
         ws.kbars.resize(nst * nz, 0.0);
@@ -390,7 +319,7 @@ impl Integrator {
                 for i in 0..nz {
                     ws.kbar[i] = h / 6.0 * STAGE_WEIGHT[st] * ws.ybar[i] + a_next * h * ws.ynext[i];
                 }
-                let rec = &self.stages[n];
+                let rec = &stages[n];
                 // Ybar_st = J' kbar (x components)
                 ws.ybar_stage.fill(0.0);
                 for j in 0..nq {
@@ -441,6 +370,7 @@ impl Integrator {
         problem: &GaitProblem,
         seg: &SegmentInput,
         w: &SegmentWeights,
+        stages: &[Stage],
     ) -> Result<(), ModelError> {
         let (nq, nx, nu, np, nz, ncol) = (s.nq, s.nx, s.nu, s.np, s.nz, s.ncol);
         let (substeps, nst) = (s.substeps, s.substeps * 4);
@@ -483,7 +413,7 @@ impl Integrator {
                 }
             }
             debug_assert_eq!(ws.weights.len(), users.len() * nw);
-            let rec_src = &self.stages[src];
+            let rec_src = &stages[src];
             weighted_curvature(
                 &mut self.dyn_,
                 problem,
@@ -504,7 +434,7 @@ impl Integrator {
                     &mut ws.w_xx,
                     &mut ws.w_xu,
                 );
-                let rec = &self.stages[n];
+                let rec = &stages[n];
                 let theta = rec.theta;
                 for k in 0..nu {
                     ws.c0[k] = (1.0 - theta) * self.scales[k];
@@ -533,18 +463,24 @@ impl Integrator {
 
     /// Pass 3, per stage: the cost terms, exactly in their own inputs, and the products
     /// of `h(T)` with the stage derivatives.
-    fn stage_pass(&mut self, ws: &mut Workspace, s: &Steps, problem: &GaitProblem) {
+    fn stage_pass(
+        &mut self,
+        ws: &mut Workspace,
+        s: &Steps,
+        problem: &GaitProblem,
+        stages: &[Stage],
+    ) {
         let (nx, np, nz, dh_dt, col_t) = (s.nx, s.np, s.nz, s.dh_dt, s.col_t);
         for n in (0..s.substeps * 4).rev() {
             let st = n % 4;
             let kbar = &ws.kbars[n * nz..(n + 1) * nz];
             let (km, kp) = (kbar[nx], kbar[nx + 1]);
             if km != 0.0 || kp != 0.0 {
-                self.stage_cost_curvature(ws, s, problem, n, km, kp);
+                self.stage_cost_curvature(ws, s, problem, &stages[n], km, kp);
             }
 
             // h(T) k products: y+ = y + h/6 sum w k, Y_st = y + a_st h k_(st-1)
-            let rec = &self.stages[n];
+            let rec = &stages[n];
             let ybar = &ws.ybars[n * nz..(n + 1) * nz];
             let ystage = &ws.ystages[n * nz..(n + 1) * nz];
             for j in 0..np {
@@ -554,7 +490,7 @@ impl Integrator {
                 }
                 v *= STAGE_WEIGHT[st] / 6.0 * dh_dt;
                 if st > 0 {
-                    let prev = &self.stages[n - 1];
+                    let prev = &stages[n - 1];
                     let mut u = 0.0;
                     for i in 0..nx {
                         u += ystage[i] * prev.dk[i * np + j];
@@ -574,13 +510,12 @@ impl Integrator {
         ws: &mut Workspace,
         s: &Steps,
         problem: &GaitProblem,
-        n: usize,
+        rec: &Stage,
         km: f64,
         kp: f64,
     ) {
         let (nq, np, h_seg, t_phase) = (s.nq, s.np, s.h_seg, s.t_phase);
         let (col_s0, col_s1, col_t) = (s.col_s0, s.col_s1, s.col_t);
-        let rec = &self.stages[n];
         stage_cost::hessians(
             problem,
             &self.params,
@@ -598,30 +533,34 @@ impl Integrator {
             h_seg,
             t_phase,
         };
+        // A term's velocity input `v = a' x` is linear in the state, so its curvature in
+        // `v` and its cross curvature with `u` are state-space weights (`a a'`, `a e_k'`),
+        // taken through the stage's tangent in one dense product below; only the terms
+        // in `udot` (and `T`) are added per term.
+        ws.w_xx.fill(0.0);
+        ws.w_xu.fill(0.0);
+        let (nx, nu) = (s.nx, s.nu);
         let muscles = problem.model.muscles();
         for (i, m) in muscles.iter().enumerate() {
             if km == 0.0 {
                 break;
             }
+            let hm = &self.cost.met_hess[i];
             ws.g.fill(0.0);
             for (j, &d) in m.moment_arms.iter().enumerate() {
-                if d != 0.0 {
-                    let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
-                    for (a, b) in ws.g.iter_mut().zip(src) {
-                        *a += d * b;
-                    }
+                if d == 0.0 {
+                    continue;
+                }
+                let src = &rec.ds[(nq + j) * np..(nq + j + 1) * np];
+                for (a, b) in ws.g.iter_mut().zip(src) {
+                    *a += d * b;
+                }
+                ws.w_xu[(nq + j) * nu + i] += km * hm[0][2] * d;
+                for (l, &e) in m.moment_arms.iter().enumerate() {
+                    ws.w_xx[(nq + j) * nx + nq + l] += km * hm[2][2] * d * e;
                 }
             }
-            let sc = self.scales[i];
-            geom.add(
-                &mut ws.h,
-                km,
-                &self.cost.met_hess[i],
-                i,
-                sc,
-                rec.udot[i],
-                &ws.g,
-            );
+            geom.add_outside_state(&mut ws.h, km, hm, i, self.scales[i], rec.udot[i], &ws.g);
         }
         for (a, act) in problem.model.actuators().iter().enumerate() {
             let hm = &self.cost.pros_hess[a];
@@ -631,9 +570,30 @@ impl Integrator {
             let kk = muscles.len() + a;
             let c = nq + act.coordinate;
             ws.g.copy_from_slice(&rec.ds[c * np..(c + 1) * np]);
-            let sc = self.scales[kk];
-            geom.add(&mut ws.h, kp, hm, kk, sc, rec.udot[kk], &ws.g);
+            ws.w_xu[c * nu + kk] += kp * hm[0][2];
+            ws.w_xx[c * nx + c] += kp * hm[2][2];
+            geom.add_outside_state(&mut ws.h, kp, hm, kk, self.scales[kk], rec.udot[kk], &ws.g);
         }
+        for k in 0..nu {
+            ws.c0[k] = (1.0 - rec.theta) * self.scales[k];
+            ws.c1[k] = rec.theta * self.scales[k];
+        }
+        let controls = ControlChain {
+            col_s0,
+            col_s1,
+            c0: &ws.c0,
+            c1: &ws.c1,
+        };
+        chain_state_curvature(
+            &mut ws.h,
+            np,
+            &rec.ds,
+            &ws.w_xx,
+            Some(&ws.w_xu),
+            controls,
+            &mut ws.m,
+            &mut ws.p,
+        );
         // udot = sc (s1 - s0) N / T is curved in T
         for k in 0..s.nu {
             let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];

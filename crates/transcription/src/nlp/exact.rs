@@ -166,9 +166,10 @@ impl GaitNlp {
             samples: &samples,
         };
         let seg = SegmentInput::at(&self.problem, at.z, at.node);
+        let recorded = (hs == substeps).then(|| self.cache.segs[s].stages.as_slice());
         worker
             .integrator
-            .segment_hessian(&self.problem, &seg, hs, &weights, out)
+            .segment_hessian(&self.problem, &seg, hs, &weights, recorded, out)
             .map_err(|e| at.err(e))
     }
 
