@@ -512,16 +512,16 @@ fn a_planted_worse_solution_is_re_solved_from_the_one_that_beats_it_and_certifie
     let doc = json(&job.join("solution.json"));
     assert_eq!(doc["status"]["converged"], true);
     // the job's own problem; the file also records the objective the re-solve was told to
-    // beat (the job's, as the planted solution had it)
+    // beat (the job's, as the planted solution had it), and whether it inherited its
+    // start's refinement (when that start was refined)
     assert_eq!(
         doc["problem"]["strategy"]["stop_above"].as_f64(),
         Some(planted_j)
     );
     let without_target = |mut problem: serde_json::Value| {
-        problem["strategy"]
-            .as_object_mut()
-            .unwrap()
-            .remove("stop_above");
+        let st = problem["strategy"].as_object_mut().unwrap();
+        st.remove("stop_above");
+        st.remove("inherit_refinement");
         problem
     };
     assert_eq!(

@@ -73,14 +73,17 @@ pub const SOLVE_KEYS: [&str; 4] = ["lambda", "seeds", "solver", "strategy"];
 /// A resolved config, as a solution file records it (`problem`), without the keys of
 /// `drop`, with its model by file name, with renamed keys under their current names (a
 /// file written before a rename records the same problem) and with the discretisation it
-/// asked for before an integration refinement (`refined_from`), and without
-/// `strategy.stop_above` (the objective a certification re-solve was told to beat: a kept
-/// re-solve solved the job's own config): the form in which two configs are compared.
+/// asked for before an integration refinement (`refined_from`), and without the two keys
+/// a certification re-solve adds to its job's config, `strategy.stop_above` (the objective
+/// it was told to beat) and `strategy.inherit_refinement` (set when its start was refined:
+/// the start's sub-steps, which `refined_from` already accounts for), since a kept
+/// re-solve solved the job's own problem: the form in which two configs are compared.
 pub fn problem_without(problem: &serde_json::Value, drop: &[&str]) -> serde_json::Value {
     let mut v = problem.clone();
     gaitopt_results::upgrade_recorded_config(&mut v);
     if let Some(serde_json::Value::Object(st)) = v.get_mut("strategy") {
         st.remove("stop_above");
+        st.remove("inherit_refinement");
     }
     if let Some(map) = v.as_object_mut() {
         if let Some(serde_json::Value::Object(asked)) = map.remove("refined_from") {

@@ -90,4 +90,17 @@ mod tests {
         kept["strategy"]["stop_margin"] = json!(0.05);
         assert!(!same_problem(&kept, &expected));
     }
+
+    /// A re-solve from a refined start inherits its sub-steps
+    /// (`strategy.inherit_refinement`, which the certification sets); kept, it is still
+    /// the job's own problem.
+    #[test]
+    fn a_re_solve_that_inherited_its_starts_refinement_is_the_jobs_own_problem() {
+        let expected = config();
+        let mut kept = expected.clone();
+        kept["strategy"]["inherit_refinement"] = json!(true);
+        assert!(same_problem(&kept, &expected));
+        kept["strategy"]["refine_substeps"] = json!(16);
+        assert!(!same_problem(&kept, &expected));
+    }
 }

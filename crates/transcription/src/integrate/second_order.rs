@@ -12,8 +12,8 @@
 //!   the weighted dynamics Jacobian along the 18 state directions (the dynamics are
 //!   linear in the controls; `dynamics_curvature.rs`), the cost part exactly (second-order
 //!   dual numbers in each cost term's three inputs; the terms in the velocity `v = a' x`
-//!   become state-space weights, taken through the stage's tangent with the dynamics'
-//!   in dense products);
+//!   become state-space weights, taken through the stage's tangent in one dense
+//!   product);
 //! - the products of the step `h(T)` with stage derivatives (`y+ = y + h/6 sum w_i k_i`,
 //!   `Y_i = y + a_i h k_(i-1)`), bilinear in `T` and `k`;
 //! - the control rates `udot = sc (s1 - s0) N / T`, curved in `T`.
