@@ -19,6 +19,8 @@ use gaitopt_ad::Dual;
 const DYN_DIRS: usize = 18;
 /// Dual directions per pass of the impact residual (covers `nq = 9` in one pass).
 const IMP_DIRS: usize = 9;
+/// Dual directions per pass of the residual along the velocities alone (`nq = 9`).
+const VEL_DIRS: usize = 9;
 
 /// Forward-dynamics values and Jacobians.
 ///
@@ -54,14 +56,11 @@ pub struct ImpactJacobian {
 #[derive(Clone, Debug)]
 pub struct JacobianWorkspace {
     data: Data<f64>,
-    dyn_data: Data<Dual<DYN_DIRS>>,
+    /// The residual's tangents along every state direction, and along the velocities
+    /// alone (half as wide: [`forward_dynamics_weighted_rows_at_solution`]).
+    dyn_t: Tangents<DYN_DIRS>,
+    vel_t: Tangents<VEL_DIRS>,
     imp_data: Data<Dual<IMP_DIRS>>,
-    dq: Vec<Dual<DYN_DIRS>>,
-    dqd: Vec<Dual<DYN_DIRS>>,
-    dqdd: Vec<Dual<DYN_DIRS>>,
-    dforces: Vec<Dual<DYN_DIRS>>,
-    dr1: Vec<Dual<DYN_DIRS>>,
-    dr2: Vec<Dual<DYN_DIRS>>,
     iq: Vec<Dual<IMP_DIRS>>,
     iv: Vec<Dual<IMP_DIRS>>,
     idelta: Vec<Dual<IMP_DIRS>>,
@@ -84,14 +83,9 @@ impl JacobianWorkspace {
         let rows = model.max_contact_rows().max(2 * model.points().len());
         JacobianWorkspace {
             data: Data::new(model),
-            dyn_data: Data::new(model),
+            dyn_t: Tangents::new(model, rows),
+            vel_t: Tangents::new(model, rows),
             imp_data: Data::new(model),
-            dq: vec![Dual::default(); nq],
-            dqd: vec![Dual::default(); nq],
-            dqdd: vec![Dual::default(); nq],
-            dforces: vec![Dual::default(); rows],
-            dr1: vec![Dual::default(); nq],
-            dr2: vec![Dual::default(); rows],
             iq: vec![Dual::default(); nq],
             iv: vec![Dual::default(); nq],
             idelta: vec![Dual::default(); nq],
@@ -185,17 +179,18 @@ pub fn forward_dynamics_jacobian(
     out.forces.extend_from_slice(&ws.data.contact_forces);
     out.d_qdd.resize(nq * ncol, 0.0);
     out.d_forces.resize(nr * ncol, 0.0);
-    seed_solution(ws, nq, nr);
     let mut start = 0;
     while start < 2 * nq {
         let end = (start + DYN_DIRS).min(2 * nq);
-        residual_tangents(model, ws, q, qd, contacts, stab, start, end);
+        let sol = (&ws.data.qdd[..], &ws.data.contact_forces[..]);
+        ws.dyn_t
+            .residual(model, q, qd, sol, contacts, stab, start..end);
         for j in start..end {
             for k in 0..nq {
-                ws.c1[k] = ws.dr1[k].eps[j - start];
+                ws.c1[k] = ws.dyn_t.r1[k].eps[j - start];
             }
             for r in 0..nr {
-                ws.c2[r] = ws.dr2[r].eps[j - start];
+                ws.c2[r] = ws.dyn_t.r2[r].eps[j - start];
             }
             kkt_solve(model, ws);
             store_column(
@@ -231,63 +226,131 @@ pub fn forward_dynamics_jacobian(
     Ok(())
 }
 
-/// Sets the dual copies of `qdd` and the contact forces to the solution of the last
-/// forward dynamics (constants: the residual is differentiated at fixed `z`).
-fn seed_solution(ws: &mut JacobianWorkspace, nq: usize, nr: usize) {
-    for k in 0..nq {
-        ws.dqdd[k] = Dual::constant(ws.data.qdd[k]);
-    }
-    for r in 0..nr {
-        ws.dforces[r] = Dual::constant(ws.data.contact_forces[r]);
-    }
+/// Dual copies, in `N` directions, of the state, of a solution `[qdd; forces]` held
+/// constant (the residual is differentiated at fixed `z`) and of the residual.
+#[derive(Clone, Debug)]
+struct Tangents<const N: usize> {
+    data: Data<Dual<N>>,
+    q: Vec<Dual<N>>,
+    qd: Vec<Dual<N>>,
+    qdd: Vec<Dual<N>>,
+    forces: Vec<Dual<N>>,
+    /// Equations of motion.
+    r1: Vec<Dual<N>>,
+    /// Contact rows.
+    r2: Vec<Dual<N>>,
 }
 
-/// The residual's derivatives along the state directions `start..end` (at most
-/// [`DYN_DIRS`]) into `ws.dr1` (equations of motion) and `ws.dr2` (contact rows), at the
-/// solution seeded by [`seed_solution`]: one inverse-dynamics pass in dual numbers.
-#[allow(clippy::too_many_arguments)]
-fn residual_tangents(
-    model: &Model,
-    ws: &mut JacobianWorkspace,
-    q: &[f64],
-    qd: &[f64],
-    contacts: &ContactSet,
-    stab: Stabilization,
-    start: usize,
-    end: usize,
-) {
-    let nq = model.nq();
-    let nr = contacts.n_rows();
-    let alpha = stab.alpha;
-    let seed = |v: f64, i: usize| {
-        if (start..end).contains(&i) {
-            Dual::variable(v, i - start)
-        } else {
-            Dual::constant(v)
+impl<const N: usize> Tangents<N> {
+    fn new(model: &Model, rows: usize) -> Self {
+        let nq = model.nq();
+        Self {
+            data: Data::new(model),
+            q: vec![Dual::default(); nq],
+            qd: vec![Dual::default(); nq],
+            qdd: vec![Dual::default(); nq],
+            forces: vec![Dual::default(); rows],
+            r1: vec![Dual::default(); nq],
+            r2: vec![Dual::default(); rows],
         }
-    };
-    for k in 0..nq {
-        ws.dq[k] = seed(q[k], k);
-        ws.dqd[k] = seed(qd[k], nq + k);
     }
-    let d = &mut ws.dyn_data;
-    d.kin.compute(model, &ws.dq, Some(&ws.dqd), Some(&ws.dqdd));
-    backward_pass(
-        model,
-        d,
-        model.gravity(),
-        contacts,
-        &ws.dforces[..nr],
-        &mut ws.dr1,
-    );
-    for (r, row) in contacts.rows().iter().enumerate() {
-        let pk = d.kin.point(model, row.point);
-        ws.dr2[r] = match row.axis {
-            Axis::X => pk.acc[0] + pk.vel[0] * (2.0 * alpha),
-            Axis::Y => {
-                pk.acc[1] + pk.vel[1] * (2.0 * alpha) + (pk.pos[1] + ws.dq[1]) * (alpha * alpha)
+
+    /// The residual's derivatives along the state directions `dirs` (at most `N` of the
+    /// `2 nq`) into `r1` and `r2`, at `(q, qd)` and the solution `sol = (qdd, forces)`: one
+    /// inverse-dynamics pass in dual numbers.
+    #[allow(clippy::too_many_arguments)]
+    fn residual(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        sol: (&[f64], &[f64]),
+        contacts: &ContactSet,
+        stab: Stabilization,
+        dirs: std::ops::Range<usize>,
+    ) {
+        debug_assert!(dirs.len() <= N);
+        let nq = model.nq();
+        let nr = contacts.n_rows();
+        let alpha = stab.alpha;
+        let seed = |v: f64, i: usize| {
+            if dirs.contains(&i) {
+                Dual::variable(v, i - dirs.start)
+            } else {
+                Dual::constant(v)
             }
         };
+        for k in 0..nq {
+            self.q[k] = seed(q[k], k);
+            self.qd[k] = seed(qd[k], nq + k);
+            self.qdd[k] = Dual::constant(sol.0[k]);
+        }
+        for r in 0..nr {
+            self.forces[r] = Dual::constant(sol.1[r]);
+        }
+        let d = &mut self.data;
+        d.kin
+            .compute(model, &self.q, Some(&self.qd), Some(&self.qdd));
+        backward_pass(
+            model,
+            d,
+            model.gravity(),
+            contacts,
+            &self.forces[..nr],
+            &mut self.r1,
+        );
+        for (r, row) in contacts.rows().iter().enumerate() {
+            let pk = d.kin.point(model, row.point);
+            self.r2[r] = match row.axis {
+                Axis::X => pk.acc[0] + pk.vel[0] * (2.0 * alpha),
+                Axis::Y => {
+                    pk.acc[1]
+                        + pk.vel[1] * (2.0 * alpha)
+                        + (pk.pos[1] + self.q[1]) * (alpha * alpha)
+                }
+            };
+        }
+    }
+
+    /// `out[i][j] = -a_i' dR1/dx_j + b_i' dR2/dx_j` for the columns `j` of `dirs`, passes
+    /// of at most `N` directions, each adjoint `[a_i; b_i]` (`nq + n_rows`) of `adjoints`.
+    #[allow(clippy::too_many_arguments)]
+    fn weighted_columns(
+        &mut self,
+        model: &Model,
+        q: &[f64],
+        qd: &[f64],
+        sol: (&[f64], &[f64]),
+        contacts: &ContactSet,
+        stab: Stabilization,
+        dirs: std::ops::Range<usize>,
+        adjoints: &[f64],
+        out: &mut [f64],
+    ) {
+        let nq = model.nq();
+        let nr = contacts.n_rows();
+        let nw = nq + nr;
+        let ncol = 2 * nq + model.n_controls();
+        let mut start = dirs.start;
+        while start < dirs.end {
+            let end = (start + N).min(dirs.end);
+            self.residual(model, q, qd, sol, contacts, stab, start..end);
+            for (i, ab) in adjoints.chunks(nw).enumerate() {
+                let (a, b) = ab.split_at(nq);
+                let row = &mut out[i * ncol..(i + 1) * ncol];
+                for j in start..end {
+                    let mut v = 0.0;
+                    for k in 0..nq {
+                        v -= a[k] * self.r1[k].eps[j - start];
+                    }
+                    for r in 0..nr {
+                        v += b[r] * self.r2[r].eps[j - start];
+                    }
+                    row[j] = v;
+                }
+            }
+            start = end;
+        }
     }
 }
 
@@ -343,7 +406,7 @@ pub fn forward_dynamics_weighted_jacobian(
         adjoints.extend_from_slice(&ws.zr[..nr]);
     }
     ws.adjoints = adjoints;
-    weighted_rows(model, ws, q, qd, contacts, stab, out);
+    weighted_rows(model, ws, q, qd, contacts, stab, false, out);
     Ok(())
 }
 
@@ -354,9 +417,10 @@ pub fn forward_dynamics_weighted_jacobian(
 /// `K` depends on `q` alone, so along the velocities (the same `q` as that call) the
 /// derivative of these rows is the derivative of the weighted Jacobian itself in its
 /// velocity columns: `d2 (w' z) / dqd dqd = -mu' d2R/dqd2`, with no term through `z`.
-/// That is what the dynamics curvature needs, for a residual pass instead of a whole
-/// forward-dynamics solve. Their position columns miss the term through `z`
-/// (`-mu' dK/dq dz/dqd`) and are not the Jacobian's.
+/// That is what the dynamics curvature needs, for a residual pass in the velocity
+/// directions alone instead of a whole forward-dynamics solve. Only the velocity and
+/// control columns of `out` are written (the position columns, which would miss the term
+/// through `z`, `-mu' dK/dq dz/dqd`, keep what they held).
 ///
 /// # Panics
 /// If `out` does not hold that call's number of rows (`m x (2 nq + nu)`).
@@ -369,11 +433,13 @@ pub fn forward_dynamics_weighted_rows_at_solution(
     stab: Stabilization,
     out: &mut [f64],
 ) {
-    weighted_rows(model, ws, q, qd, contacts, stab, out);
+    weighted_rows(model, ws, q, qd, contacts, stab, true, out);
 }
 
 /// `out[i] = -mu_i' dR/d[q, qd, u]` for the adjoints in `ws.adjoints` at the solution in
-/// `ws.data`, the residual's tangents taken at `(q, qd)`.
+/// `ws.data`, the residual's tangents taken at `(q, qd)`; with `velocities_only`, the
+/// velocity and control columns alone.
+#[allow(clippy::too_many_arguments)]
 fn weighted_rows(
     model: &Model,
     ws: &mut JacobianWorkspace,
@@ -381,6 +447,7 @@ fn weighted_rows(
     qd: &[f64],
     contacts: &ContactSet,
     stab: Stabilization,
+    velocities_only: bool,
     out: &mut [f64],
 ) {
     let nq = model.nq();
@@ -390,26 +457,23 @@ fn weighted_rows(
     let ncol = 2 * nq + nu;
     let adjoints = std::mem::take(&mut ws.adjoints);
     assert_eq!(out.len(), adjoints.len() / nw * ncol, "weighted rows");
-    seed_solution(ws, nq, nr);
-    let mut start = 0;
-    while start < 2 * nq {
-        let end = (start + DYN_DIRS).min(2 * nq);
-        residual_tangents(model, ws, q, qd, contacts, stab, start, end);
-        for (i, ab) in adjoints.chunks(nw).enumerate() {
-            let (a, b) = ab.split_at(nq);
-            let row = &mut out[i * ncol..(i + 1) * ncol];
-            for j in start..end {
-                let mut v = 0.0;
-                for k in 0..nq {
-                    v -= a[k] * ws.dr1[k].eps[j - start];
-                }
-                for r in 0..nr {
-                    v += b[r] * ws.dr2[r].eps[j - start];
-                }
-                row[j] = v;
-            }
-        }
-        start = end;
+    let sol = (&ws.data.qdd[..], &ws.data.contact_forces[..]);
+    if velocities_only {
+        let t = &mut ws.vel_t;
+        t.weighted_columns(
+            model,
+            q,
+            qd,
+            sol,
+            contacts,
+            stab,
+            nq..2 * nq,
+            &adjoints,
+            out,
+        );
+    } else {
+        let t = &mut ws.dyn_t;
+        t.weighted_columns(model, q, qd, sol, contacts, stab, 0..2 * nq, &adjoints, out);
     }
     // controls: c = -[B_u; 0], so w' z_u = a' B_u
     let map = model.control_map();
