@@ -14,8 +14,8 @@ use thiserror::Error;
 mod stage;
 mod stop;
 mod warm;
-pub use stage::run_stage;
 pub(crate) use stage::{raw_unless_set, warm_options, with_warm_hessian};
+pub use stage::{run_stage, Runaway, REGULARIZATION_RUNAWAY};
 use stop::above_target;
 pub use stop::STOPPED_ABOVE;
 use warm::{capped, retry_exact, warm_stage};
@@ -77,6 +77,9 @@ pub struct StageResult {
     /// Barrier parameter at the last iteration (NaN when unknown); a stage that goes on
     /// from this point starts its barrier there.
     pub mu: f64,
+    /// The longest run of consecutive iterations whose Hessian regularisation was at or
+    /// above the runaway guard's (`strategy.runaway_regularization`); 0 when unknown.
+    pub high_regularization_run: usize,
 }
 
 impl StageResult {
@@ -488,6 +491,7 @@ fn solve_seed(
                 full,
                 &opts,
                 r.multipliers.as_ref(),
+                Runaway::of(config),
                 progress,
                 seed,
                 "polish",
@@ -596,7 +600,15 @@ fn cold_path(
         }
         let one_substep = c.problem.substeps == 1;
         let label = if one_substep { "coarse" } else { "middle" };
-        let r = run_stage(c, &opts, m.as_ref(), progress, seed, label);
+        let r = run_stage(
+            c,
+            &opts,
+            m.as_ref(),
+            Runaway::of(config),
+            progress,
+            seed,
+            label,
+        );
         iterations += r.iterations;
         wall += r.wall;
         if !r.usable() {
@@ -633,7 +645,8 @@ fn cold_path(
     if let Some(mu) = mu_init {
         opts.mu_init = mu;
     }
-    let r = run_stage(full, &opts, warm.as_ref(), progress, seed, "full");
+    let guard = Runaway::of(config);
+    let r = run_stage(full, &opts, warm.as_ref(), guard, progress, seed, "full");
     iterations += r.iterations;
     wall += r.wall;
     (r, iterations, wall)

@@ -12,7 +12,7 @@
 use crate::config::Config;
 use crate::run::{
     hessian_threads, run_stage, stage_problem, summarize, InitStart, Progress, RunError,
-    RunOutcome, StageResult,
+    RunOutcome, Runaway, StageResult,
 };
 use crate::solution::{multiplier_record, multipliers_of_record};
 use gaitopt_ipopt::Multipliers;
@@ -246,7 +246,15 @@ pub fn screen(
             max_iter: config.strategy.screen_max_iter.min(config.solver.max_iter),
             ..config.solver.clone()
         };
-        let result = run_stage(nlp, &opts, None, progress, seed, "screen");
+        let result = run_stage(
+            nlp,
+            &opts,
+            None,
+            Runaway::of(config),
+            progress,
+            seed,
+            "screen",
+        );
         out.push(Screened { seed, result });
     }
     Ok(out)
@@ -386,6 +394,7 @@ impl Screened {
                 x: r.x,
                 multipliers: multipliers_of_record(&r.multipliers),
                 mu: r.mu.unwrap_or(f64::NAN),
+                high_regularization_run: 0,
             },
         }
     }
@@ -410,6 +419,7 @@ mod tests {
                 x: vec![0.0; 3],
                 multipliers: None,
                 mu: 1e-3,
+                high_regularization_run: 0,
             },
         }
     }

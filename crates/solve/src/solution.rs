@@ -557,6 +557,7 @@ pub fn read_seed_result(path: &Path, seed: u32) -> Result<crate::run::SeedResult
         x,
         multipliers,
         mu: f64::NAN,
+        high_regularization_run: 0,
     };
     let screened = s.screened.as_ref().map(|c| crate::run::ScreenInfo {
         status: c.status.clone(),

@@ -56,25 +56,38 @@ impl Progress for Terminal {
     fn iteration(&mut self, seed: u32, stage: &str, info: &IterationInfo) {
         if info.iteration % self.every == 0 {
             eprintln!(
-                "seed {seed} {stage:>6} iter {:>5}  objective {:>12.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}{}",
+                "seed {seed} {stage:>6} iter {:>5}  objective {:>12.6e}  inf_pr {:>9.2e}  inf_du {:>9.2e}  lg(rg) {:>5}{}",
                 info.iteration,
                 info.objective,
                 info.inf_pr,
                 info.inf_du,
+                if info.regularization > 0.0 {
+                    format!("{:.1}", info.regularization.log10())
+                } else {
+                    "-".to_string()
+                },
                 if info.restoration { "  (restoration)" } else { "" }
             );
         }
     }
     fn stage_done(&mut self, seed: u32, stage: &str, r: &StageResult) {
         eprintln!(
-            "seed {seed} {stage:>6} done: {} after {} iterations, objective {:.6}, violation {:.2e} (solver's last {:.2e}), {:.1} s ({:.0}% in evaluations)",
+            "seed {seed} {stage:>6} done: {} after {} iterations, objective {:.6}, violation {:.2e} (solver's last {:.2e}), {:.1} s ({:.0}% in evaluations){}",
             r.status,
             r.iterations,
             r.objective,
             r.violation,
             r.solver_violation,
             r.wall.as_secs_f64(),
-            100.0 * r.eval.as_secs_f64() / r.wall.as_secs_f64().max(1e-9)
+            100.0 * r.eval.as_secs_f64() / r.wall.as_secs_f64().max(1e-9),
+            if r.high_regularization_run > 0 {
+                format!(
+                    ", regularisation high for up to {} iterations in a row",
+                    r.high_regularization_run
+                )
+            } else {
+                String::new()
+            }
         );
     }
 }

@@ -23,6 +23,15 @@ pub struct StrategyConfig {
     /// inexact Hessian can cost Newton's quadratic convergence: the warm step creeps
     /// (docs/solve.md, "A creeping warm step goes on with the exact Hessian").
     pub warm_retry_max_iter: u32,
+    /// The Hessian regularisation (Ipopt's inertia correction `delta_w`, `lg(rg)` in its
+    /// log) that counts toward a runaway, > 0.
+    pub runaway_regularization: f64,
+    /// A stage whose regularisation stays at or above `runaway_regularization` for this
+    /// many iterations in a row is stopped and goes on once from that point, without its
+    /// multipliers and with the exact Hessian; 0 = no guard. In a runaway the inertia
+    /// correction climbs to 1e7 and stays there for hundreds of iterations, each of them
+    /// several factorisations (docs/solve.md, "The regularisation runaway guard").
+    pub runaway_iterations: u32,
     /// Barrier parameter at which the warm re-solve starts (Ipopt `mu_init`), > 0. The
     /// neighbour's point sits at a barrier of about 1e-9 (its `tol`); a larger start lets
     /// the iterates leave the neighbour's active set instead of creeping along it.
@@ -158,6 +167,8 @@ impl Default for StrategyConfig {
             coarse_max_iter: 1000,
             warm_max_iter: 300,
             warm_retry_max_iter: 300,
+            runaway_regularization: 1e4,
+            runaway_iterations: 10,
             warm_mu_init: 1e-6,
             warm_mu_strategy: None,
             reach_tolerance: 1e-3,

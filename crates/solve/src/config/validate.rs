@@ -78,6 +78,12 @@ impl StrategyConfig {
             )?;
         }
         require(
+            self.runaway_regularization > 0.0,
+            "strategy.runaway_regularization",
+            self.runaway_regularization,
+            "> 0 (or strategy.runaway_iterations = 0: no guard)",
+        )?;
+        require(
             self.screen_violation > 0.0,
             "strategy.screen_violation",
             self.screen_violation,

@@ -37,6 +37,7 @@ mod tests {
             x: vec![0.0],
             multipliers: None,
             mu: f64::NAN,
+            high_regularization_run: 0,
         }
     }
 

@@ -2,7 +2,7 @@
 //! (`warm_stage`), and its second try with the exact Hessian when the first one crept to
 //! its cap (`retry_exact`).
 
-use super::{run_stage, warm_options, with_warm_hessian, Progress, StageResult};
+use super::{run_stage, warm_options, with_warm_hessian, Progress, Runaway, StageResult};
 use crate::config::Config;
 use gaitopt_ipopt::Multipliers;
 use gaitopt_transcription::{GaitNlp, HessianModel};
@@ -66,6 +66,14 @@ pub(super) fn warm_stage(
         ..warm
     };
     with_warm_hessian(config, full, |full| {
-        run_stage(full, &opts, Some(m), progress, seed, stage)
+        run_stage(
+            full,
+            &opts,
+            Some(m),
+            Runaway::of(config),
+            progress,
+            seed,
+            stage,
+        )
     })
 }
