@@ -98,8 +98,7 @@ pub fn run_stage(
     seed: u32,
     stage: &str,
 ) -> StageResult {
-    let first = solve_once(nlp, options, warm, guard, progress, seed, stage);
-    let (r, tripped) = first;
+    let (r, tripped) = solve_once(nlp, options, warm, guard, progress, seed, stage);
     if !tripped {
         return r;
     }

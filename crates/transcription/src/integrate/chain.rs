@@ -33,13 +33,7 @@ impl TermGeometry {
         g: &[f64],
     ) {
         let np = self.np;
-        let (a, b) = (self.col_s0 + k, self.col_s1 + k);
-        let d0 = [(a, (1.0 - self.theta) * sc), (b, self.theta * sc)];
-        let d1 = [
-            (a, -sc / self.h_seg),
-            (b, sc / self.h_seg),
-            (self.col_t, -udot / self.t_phase),
-        ];
+        let (d0, d1) = self.sparse(k, sc, udot);
         let sparse: [&[(usize, f64)]; 2] = [&d0, &d1];
         // dense-dense: H_vv g g'
         let hvv = w * hm[2][2];
@@ -55,19 +49,7 @@ impl TermGeometry {
         }
         // sparse-dense: H_av (d_a g' + g d_a')
         for (ai, da) in sparse.iter().enumerate() {
-            let hav = w * hm[ai][2];
-            if hav == 0.0 {
-                continue;
-            }
-            for &(j, vj) in da.iter() {
-                let f = hav * vj;
-                for c in 0..=j {
-                    m[j * np + c] += f * g[c];
-                }
-                for r in j..np {
-                    m[r * np + j] += f * g[r];
-                }
-            }
+            add_sparse_dense(m, np, w * hm[ai][2], da, g);
         }
         add_sparse_sparse(m, np, w, hm, sparse);
     }
@@ -89,6 +71,19 @@ impl TermGeometry {
         g: &[f64],
     ) {
         let np = self.np;
+        let (d0, d1) = self.sparse(k, sc, udot);
+        add_sparse_dense(m, np, w * hm[1][2], &d1, g);
+        add_sparse_sparse(m, np, w, hm, [&d0, &d1]);
+    }
+}
+
+/// A term's sparse sensitivities: of `u` (2 columns) and of `udot` (3 columns).
+type Sparse = ([(usize, f64); 2], [(usize, f64); 3]);
+
+impl TermGeometry {
+    /// The sparse sensitivities of control `k`'s term: of `u` (`s0`, `s1` columns) and
+    /// of `udot` (`s0`, `s1` and `T` columns).
+    fn sparse(&self, k: usize, sc: f64, udot: f64) -> Sparse {
         let (a, b) = (self.col_s0 + k, self.col_s1 + k);
         let d0 = [(a, (1.0 - self.theta) * sc), (b, self.theta * sc)];
         let d1 = [
@@ -96,19 +91,23 @@ impl TermGeometry {
             (b, sc / self.h_seg),
             (self.col_t, -udot / self.t_phase),
         ];
-        let hav = w * hm[1][2];
-        if hav != 0.0 {
-            for &(j, vj) in d1.iter() {
-                let f = hav * vj;
-                for c in 0..=j {
-                    m[j * np + c] += f * g[c];
-                }
-                for r in j..np {
-                    m[r * np + j] += f * g[r];
-                }
-            }
+        (d0, d1)
+    }
+}
+
+/// `hav (d g' + g d')` for the sparse sensitivity `d` and the dense `g`, lower triangle.
+fn add_sparse_dense(m: &mut [f64], np: usize, hav: f64, d: &[(usize, f64)], g: &[f64]) {
+    if hav == 0.0 {
+        return;
+    }
+    for &(j, vj) in d {
+        let f = hav * vj;
+        for c in 0..=j {
+            m[j * np + c] += f * g[c];
         }
-        add_sparse_sparse(m, np, w, hm, [&d0, &d1]);
+        for r in j..np {
+            m[r * np + j] += f * g[r];
+        }
     }
 }
 

@@ -124,6 +124,40 @@ impl Workspace {
             g: vec![0.0; np],
         }
     }
+
+    /// Adds `Z' W Z` for the workspace's weights `w_xx`, `w_xu` to `h`
+    /// ([`chain_state_curvature`]), `Z` the stage's state tangent `ds` and its control
+    /// tangent: the controls interpolated at `theta` between the columns `cols` of `s0`
+    /// and `s1`, times their `scales`.
+    fn chain_stage(
+        &mut self,
+        np: usize,
+        ds: &[f64],
+        theta: f64,
+        scales: &[f64],
+        cols: (usize, usize),
+    ) {
+        for ((c0, c1), &sc) in self.c0.iter_mut().zip(&mut self.c1).zip(scales) {
+            *c0 = (1.0 - theta) * sc;
+            *c1 = theta * sc;
+        }
+        let controls = ControlChain {
+            col_s0: cols.0,
+            col_s1: cols.1,
+            c0: &self.c0,
+            c1: &self.c1,
+        };
+        chain_state_curvature(
+            &mut self.h,
+            np,
+            ds,
+            &self.w_xx,
+            Some(&self.w_xu),
+            controls,
+            &mut self.m,
+            &mut self.p,
+        );
+    }
 }
 
 /// Adds `v` to the symmetric pair `(r, c)` of a lower-triangle accumulator: the full matrix
@@ -435,27 +469,7 @@ impl Integrator {
                     &mut ws.w_xu,
                 );
                 let rec = &stages[n];
-                let theta = rec.theta;
-                for k in 0..nu {
-                    ws.c0[k] = (1.0 - theta) * self.scales[k];
-                    ws.c1[k] = theta * self.scales[k];
-                }
-                let controls = ControlChain {
-                    col_s0: s.col_s0,
-                    col_s1: s.col_s1,
-                    c0: &ws.c0,
-                    c1: &ws.c1,
-                };
-                chain_state_curvature(
-                    &mut ws.h,
-                    np,
-                    &rec.ds,
-                    &ws.w_xx,
-                    Some(&ws.w_xu),
-                    controls,
-                    &mut ws.m,
-                    &mut ws.p,
-                );
+                ws.chain_stage(np, &rec.ds, rec.theta, &self.scales, (s.col_s0, s.col_s1));
             }
         }
         Ok(())
@@ -574,26 +588,7 @@ impl Integrator {
             ws.w_xx[c * nx + c] += kp * hm[2][2];
             geom.add_outside_state(&mut ws.h, kp, hm, kk, self.scales[kk], rec.udot[kk], &ws.g);
         }
-        for k in 0..nu {
-            ws.c0[k] = (1.0 - rec.theta) * self.scales[k];
-            ws.c1[k] = rec.theta * self.scales[k];
-        }
-        let controls = ControlChain {
-            col_s0,
-            col_s1,
-            c0: &ws.c0,
-            c1: &ws.c1,
-        };
-        chain_state_curvature(
-            &mut ws.h,
-            np,
-            &rec.ds,
-            &ws.w_xx,
-            Some(&ws.w_xu),
-            controls,
-            &mut ws.m,
-            &mut ws.p,
-        );
+        ws.chain_stage(np, &rec.ds, rec.theta, &self.scales, (col_s0, col_s1));
         // udot = sc (s1 - s0) N / T is curved in T
         for k in 0..s.nu {
             let gk = km * rec.met_udot[k] + kp * rec.pros_udot[k];
